@@ -1,0 +1,69 @@
+# radarcal: north (azimuth) calibration of FMCW radar networks from one drone flight.
+cmake_minimum_required(VERSION 3.25)
+project(radarcal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# All dependencies come from Debian 12 packages (see tools/setup).
+find_package(Ceres 2.1 REQUIRED)  # brings Eigen, SuiteSparse, glog, gflags
+find_package(gflags REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+
+add_library(radarcal
+  src/core/angles.cc
+  src/core/geodesy.cc
+  src/core/types.cc
+  src/io/calibration_io.cc
+  src/io/csv.cc
+  src/io/file_util.cc
+  src/io/json.cc
+  src/io/measurements_io.cc
+  src/io/network_io.cc
+  src/io/tables_io.cc
+  src/sim/problem.cc
+  src/sim/random.cc
+  src/sim/route.cc
+  src/sim/simulator.cc
+  src/estimators/epoch_average.cc
+  src/estimators/batch.cc
+  src/estimators/batch_problem.cc
+  src/estimators/cost_functions.cc
+  src/estimators/information.cc
+  src/estimators/radar_series.cc
+  src/estimators/noise.cc
+  src/estimators/initialization.cc
+)
+target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(radarcal SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(radarcal
+  PUBLIC Ceres::ceres nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
+target_compile_options(radarcal PRIVATE -Wall -Wextra)
+
+add_executable(radarcal_cli
+  tools/radarcal/main.cc
+  tools/radarcal/cli.cc
+  tools/radarcal/common_flags.cc
+  tools/radarcal/report.cc
+  tools/radarcal/apply.cc
+  tools/radarcal/calibrate.cc
+  tools/radarcal/demo.cc
+  tools/radarcal/simulate.cc
+)
+set_target_properties(radarcal_cli PROPERTIES
+  OUTPUT_NAME radarcal RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(radarcal_cli PRIVATE
+  RADARCAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(radarcal_cli PRIVATE radarcal gflags)
+target_compile_options(radarcal_cli PRIVATE -Wall -Wextra)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,162 @@
+// The data every layer shares: the radar network, the measurements of one
+// calibration flight, and the calibration an estimator returns. ENU metres,
+// radians, seconds.
+#ifndef RADARCAL_CORE_TYPES_H_
+#define RADARCAL_CORE_TYPES_H_
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/geodesy.h"
+
+namespace radarcal {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One radar: its antenna position (known from GNSS) and, when the operator
+// knows them, its noise sigmas. A NaN sigma means "not given": the batch
+// estimator then estimates it.
+struct RadarSite {
+  std::string id;
+  Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();  // antenna, ENU
+  double range_sigma_m = kNaN;        // 1-sigma slant-range noise
+  double azimuth_sigma_rad = kNaN;    // 1-sigma azimuth noise
+  double elevation_sigma_rad = kNaN;  // 1-sigma elevation noise (3D radars)
+};
+
+// The radars of one deployment. `origin` is set when the file gave one;
+// geodetic radar positions have already been converted to ENU about it.
+struct Network {
+  std::optional<GeodeticPoint> origin;
+  std::vector<RadarSite> radars;
+
+  // Index of the radar with this id, or -1.
+  int FindRadar(const std::string& id) const;
+};
+
+// One detection as the radar reported it: slant range, its own (uncorrected)
+// azimuth and, for 3D radars, elevation (NaN when the radar measures none).
+struct Measurement {
+  double time_s = 0.0;
+  int radar = -1;  // index into Network::radars
+  double range_m = 0.0;
+  double azimuth_rad = 0.0;     // clockwise from the radar's own north
+  double elevation_rad = kNaN;  // NaN: not measured
+  std::string track_id;         // empty: not given
+  int line = 0;  // 1-based line in the source file, 0 if synthetic
+
+  bool HasElevation() const { return !std::isnan(elevation_rad); }
+};
+
+// A calibration flight: the network and its measurements, sorted by time
+// (stable, so rows with equal times keep their file order).
+struct FlightLog {
+  Network network;
+  std::vector<Measurement> measurements;
+
+  // Number of measurements of each radar, indexed like network.radars.
+  std::vector<int> CountPerRadar() const;
+  // Number of distinct radars that have at least one measurement.
+  int RadarsSeen() const;
+  // True when any measurement carries an elevation.
+  bool HasElevation() const;
+};
+
+// Outcome of an estimator. Only kConverged results carry numbers a user may
+// apply.
+enum class CalibrationStatus { kConverged, kFailed };
+
+// "converged" / "failed", the strings used in calibration.json.
+const char* CalibrationStatusName(CalibrationStatus status);
+
+// The result for one radar. Optional estimates are NaN when not estimated.
+struct RadarCalibration {
+  std::string id;
+  double azimuth_correction_rad = kNaN;        // c = -bias (Eq. 23)
+  double azimuth_correction_sigma_rad = kNaN;  // 1-sigma of c
+  int measurements_used = 0;
+  int outliers = 0;
+  double range_bias_m = kNaN;  // measured range = true range + range_bias_m
+  double range_bias_sigma_m = kNaN;
+  double time_offset_s = kNaN;  // stamped time = true time + time_offset_s
+  double time_offset_sigma_s = kNaN;
+  double range_sigma_m = kNaN;      // noise sigma used for whitening
+  double azimuth_sigma_rad = kNaN;  // noise sigma used for whitening
+  bool sigmas_estimated =
+      false;  // true when the sigmas came from the residuals
+};
+
+// What an estimator returns: one entry per radar of the network, in network
+// order.
+struct Calibration {
+  std::string estimator;  // "batch", "epoch_average"
+  CalibrationStatus status = CalibrationStatus::kFailed;
+  std::string message;  // why it failed, or a short summary
+  std::vector<RadarCalibration> radars;
+  std::vector<std::string> warnings;  // observability and data warnings
+
+  // Solver report.
+  int iterations = 0;
+  double solve_time_s = 0.0;
+  std::string termination;
+
+  // Estimator-specific counts; -1 when they do not apply.
+  int epochs_used = -1;     // epoch_average: common epochs solved
+  int epochs_dropped = -1;  // epoch_average: epochs that hit the iteration cap
+  int knots = -1;           // batch: trajectory knots
+
+  double target_height_m = kNaN;  // drone height used or estimated (ENU up)
+  double target_height_sigma_m = kNaN;
+
+  bool IsUsable() const { return status == CalibrationStatus::kConverged; }
+};
+
+// A drone position at one time (trajectory.csv, trajectory_truth.csv). Sigmas
+// are NaN when unknown.
+struct TrajectorySample {
+  double time_s = 0.0;
+  Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_enu_m = Eigen::Vector3d::Constant(kNaN);
+};
+
+// The fit of one measurement (residuals.csv): measured minus modelled.
+struct ResidualRecord {
+  double time_s = 0.0;
+  int radar = -1;
+  double range_residual_m = 0.0;
+  double azimuth_residual_rad = 0.0;
+  double elevation_residual_rad = kNaN;  // NaN without elevation
+  double robust_weight = 1.0;            // loss-function weight at the solution
+  bool outlier = false;
+};
+
+// What the simulator drew for one radar (truth.json).
+struct RadarTruth {
+  std::string id;
+  double azimuth_bias_rad =
+      0.0;  // measured = true + bias; expected correction = -bias
+  double range_bias_m = 0.0;
+  double time_offset_s = 0.0;
+  double range_sigma_m = 0.0;
+  double azimuth_sigma_rad = 0.0;
+  double elevation_sigma_rad = kNaN;  // NaN for 2D radars
+  double scan_rate_hz = 0.0;
+  double scan_phase_s = 0.0;  // time of the first scan after the flight starts
+};
+
+// The truth behind one simulated flight.
+struct SimulationTruth {
+  std::string problem;  // problem name
+  unsigned long long seed = 0;
+  double target_height_m = 0.0;  // ENU up of the drone
+  double flight_duration_s = 0.0;
+  std::vector<RadarTruth> radars;
+};
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_CORE_TYPES_H_

@@ -1,0 +1,40 @@
+// calibration.json (written by `radarcal calibrate`, read by `radarcal apply`)
+// and truth.json (written by `radarcal simulate`). DESIGN.md, File formats.
+#ifndef RADARCAL_IO_CALIBRATION_IO_H_
+#define RADARCAL_IO_CALIBRATION_IO_H_
+
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+
+namespace radarcal {
+
+// Format version written into calibration.json; bumped when a key changes
+// meaning.
+inline constexpr int kCalibrationFormatVersion = 1;
+
+// The JSON text of the results, one entry per estimator. A result that is not
+// usable has null corrections, so nothing can be applied from it by mistake.
+std::string CalibrationsToJson(const std::vector<Calibration>& results);
+
+bool WriteCalibrations(const std::string& path,
+                       const std::vector<Calibration>& results,
+                       std::string* error);
+
+// Reads calibration.json: every result with its status and per-radar
+// corrections.
+bool ReadCalibrations(const std::string& path,
+                      std::vector<Calibration>* results, std::string* error);
+
+std::string TruthToJson(const SimulationTruth& truth);
+
+bool WriteTruth(const std::string& path, const SimulationTruth& truth,
+                std::string* error);
+
+bool ReadTruth(const std::string& path, SimulationTruth* truth,
+               std::string* error);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_IO_CALIBRATION_IO_H_

@@ -1,0 +1,48 @@
+// measurements.csv (DESIGN.md, File formats): one detection per row,
+// time_s,radar_id,range_m,azimuth_deg required, elevation_deg and track_id
+// optional, columns in any order, rows in any time order.
+#ifndef RADARCAL_IO_MEASUREMENTS_IO_H_
+#define RADARCAL_IO_MEASUREMENTS_IO_H_
+
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+#include "radarcal/io/csv.h"
+
+namespace radarcal {
+
+// Reads and validates measurements.csv against the network's radar ids and
+// returns the measurements sorted by time (stable). Fails when fewer than
+// `min_radars` radars appear (calibration needs 2). An empty elevation_deg
+// field means "not measured".
+bool ReadMeasurements(const std::string& path, const Network& network,
+                      std::vector<Measurement>* measurements,
+                      std::string* error, int min_radars = 2);
+
+// Reads network.json and measurements.csv into one flight log.
+bool ReadFlightLog(const std::string& network_path,
+                   const std::string& measurements_path, FlightLog* log,
+                   std::string* error);
+
+// The CSV text of the measurements: elevation_deg only when some row has one,
+// track_id only when some row has one. Fixed decimals, so output is
+// reproducible.
+std::string MeasurementsToCsv(const FlightLog& log);
+
+bool WriteMeasurements(const std::string& path, const FlightLog& log,
+                       std::string* error);
+
+// Re-emits a validated measurements table (rows in file order, all columns as
+// read) with each azimuth corrected, azimuth + correction (Eq. 24), wrapped to
+// [0, 360). `correction_rad` is indexed like `network.radars`.
+std::string CorrectedMeasurementsCsv(const CsvTable& table,
+                                     const Network& network,
+                                     const std::vector<double>& correction_rad);
+
+// Formats with a fixed number of decimals ("%.*f"), without a negative zero.
+std::string FormatFixed(double value, int decimals);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_IO_MEASUREMENTS_IO_H_

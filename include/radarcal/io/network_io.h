@@ -1,0 +1,26 @@
+// network.json (DESIGN.md, File formats): the radars of one deployment, each
+// either in ENU (east_m, north_m, up_m) or geodetic (lat_deg, lon_deg,
+// height_m, needing "origin"), with optional noise sigmas.
+#ifndef RADARCAL_IO_NETWORK_IO_H_
+#define RADARCAL_IO_NETWORK_IO_H_
+
+#include <string>
+
+#include "radarcal/core/types.h"
+
+namespace radarcal {
+
+// Reads and validates network.json; geodetic radars are converted to ENU about
+// the origin. Errors name the file and the JSON pointer of the offending value.
+bool ReadNetwork(const std::string& path, Network* network, std::string* error);
+
+// The JSON text of a network, radars in ENU, sigmas where known.
+std::string NetworkToJson(const Network& network);
+
+// Writes network.json atomically.
+bool WriteNetwork(const std::string& path, const Network& network,
+                  std::string* error);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_IO_NETWORK_IO_H_

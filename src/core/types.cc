@@ -1,0 +1,42 @@
+// Small helpers on the shared types.
+#include "radarcal/core/types.h"
+
+#include <algorithm>
+
+namespace radarcal {
+
+int Network::FindRadar(const std::string& id) const {
+  for (size_t i = 0; i < radars.size(); ++i) {
+    if (radars[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<int> FlightLog::CountPerRadar() const {
+  std::vector<int> counts(network.radars.size(), 0);
+  for (const Measurement& m : measurements) ++counts[m.radar];
+  return counts;
+}
+
+int FlightLog::RadarsSeen() const {
+  const std::vector<int> counts = CountPerRadar();
+  return static_cast<int>(
+      std::count_if(counts.begin(), counts.end(), [](int c) { return c > 0; }));
+}
+
+bool FlightLog::HasElevation() const {
+  return std::any_of(measurements.begin(), measurements.end(),
+                     [](const Measurement& m) { return m.HasElevation(); });
+}
+
+const char* CalibrationStatusName(CalibrationStatus status) {
+  switch (status) {
+    case CalibrationStatus::kConverged:
+      return "converged";
+    case CalibrationStatus::kFailed:
+      return "failed";
+  }
+  return "failed";
+}
+
+}  // namespace radarcal

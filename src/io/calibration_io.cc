@@ -1,0 +1,246 @@
+// calibration.json and truth.json: writing, and validated reading.
+#include "radarcal/io/calibration_io.h"
+
+#include <cmath>
+#include <set>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/json.h"
+
+namespace radarcal {
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+
+// A finite number, or null (NaN means "not estimated" or "not valid").
+OrderedJson NumberOrNull(double value) {
+  return std::isfinite(value) ? OrderedJson(value) : OrderedJson(nullptr);
+}
+
+OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
+  auto valid = [usable](double value) {
+    return usable ? NumberOrNull(value) : nullptr;
+  };
+  OrderedJson j;
+  j["id"] = r.id;
+  j["azimuth_correction_deg"] = valid(RadToDeg(r.azimuth_correction_rad));
+  j["azimuth_correction_sigma_deg"] =
+      valid(RadToDeg(r.azimuth_correction_sigma_rad));
+  j["measurements_used"] = r.measurements_used;
+  j["outliers"] = r.outliers;
+  if (!std::isnan(r.range_bias_m)) {
+    j["range_bias_m"] = valid(r.range_bias_m);
+    j["range_bias_sigma_m"] = valid(r.range_bias_sigma_m);
+  }
+  if (!std::isnan(r.time_offset_s)) {
+    j["time_offset_s"] = valid(r.time_offset_s);
+    j["time_offset_sigma_s"] = valid(r.time_offset_sigma_s);
+  }
+  if (!std::isnan(r.range_sigma_m))
+    j["range_sigma_m"] = NumberOrNull(r.range_sigma_m);
+  if (!std::isnan(r.azimuth_sigma_rad)) {
+    j["azimuth_sigma_deg"] = NumberOrNull(RadToDeg(r.azimuth_sigma_rad));
+  }
+  if (!std::isnan(r.range_sigma_m) || !std::isnan(r.azimuth_sigma_rad)) {
+    j["sigmas_estimated"] = r.sigmas_estimated;
+  }
+  return j;
+}
+
+OrderedJson CalibrationToJson(const Calibration& c) {
+  const bool usable = c.IsUsable();
+  OrderedJson j;
+  j["estimator"] = c.estimator;
+  j["status"] = CalibrationStatusName(c.status);
+  if (!c.message.empty()) j["message"] = c.message;
+  j["radars"] = OrderedJson::array();
+  for (const RadarCalibration& r : c.radars)
+    j["radars"].push_back(RadarToJson(r, usable));
+  OrderedJson solver;
+  solver["iterations"] = c.iterations;
+  solver["solve_time_s"] = c.solve_time_s;
+  solver["termination"] = c.termination;
+  j["solver"] = solver;
+  if (c.epochs_used >= 0) j["epochs_used"] = c.epochs_used;
+  if (c.epochs_dropped >= 0) j["epochs_dropped"] = c.epochs_dropped;
+  if (c.knots >= 0) j["knots"] = c.knots;
+  if (!std::isnan(c.target_height_m)) {
+    j["target_height_m"] = NumberOrNull(c.target_height_m);
+    if (!std::isnan(c.target_height_sigma_m)) {
+      j["target_height_sigma_m"] = NumberOrNull(c.target_height_sigma_m);
+    }
+  }
+  j["warnings"] = c.warnings;
+  return j;
+}
+
+bool ReadRadarResult(const std::string& path, const std::string& pointer,
+                     const nlohmann::json& json, bool usable,
+                     RadarCalibration* r, std::string* error) {
+  JsonFields f(path, pointer, json);
+  f.String("id", &r->id);
+  double correction_deg = kNaN, sigma_deg = kNaN;
+  if (usable) {
+    f.Number("azimuth_correction_deg", &correction_deg);
+    if (f.ok() && std::abs(correction_deg) > 360.0) {
+      f.Fail("azimuth_correction_deg", "must lie in [-360, 360]");
+    }
+  }
+  f.OptionalNumber("azimuth_correction_sigma_deg", &sigma_deg);
+  long long used = 0, outliers = 0;
+  f.OptionalInteger("measurements_used", &used);
+  f.OptionalInteger("outliers", &outliers);
+  if (!f.ok()) {
+    *error = f.error();
+    return false;
+  }
+  r->azimuth_correction_rad = DegToRad(correction_deg);
+  r->azimuth_correction_sigma_rad = DegToRad(sigma_deg);
+  r->measurements_used = static_cast<int>(used);
+  r->outliers = static_cast<int>(outliers);
+  return true;
+}
+
+}  // namespace
+
+std::string CalibrationsToJson(const std::vector<Calibration>& results) {
+  OrderedJson json;
+  json["format_version"] = kCalibrationFormatVersion;
+  json["results"] = OrderedJson::array();
+  for (const Calibration& c : results)
+    json["results"].push_back(CalibrationToJson(c));
+  return json.dump(2) + "\n";
+}
+
+bool WriteCalibrations(const std::string& path,
+                       const std::vector<Calibration>& results,
+                       std::string* error) {
+  return WriteFileAtomically(path, CalibrationsToJson(results), error);
+}
+
+bool ReadCalibrations(const std::string& path,
+                      std::vector<Calibration>* results, std::string* error) {
+  nlohmann::json json;
+  if (!ReadJsonFile(path, &json, error)) return false;
+  JsonFields root(path, "", json);
+  const nlohmann::json* list = root.Array("results", true);
+  if (!root.ok()) {
+    *error = root.error();
+    return false;
+  }
+  results->clear();
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string pointer = "/results/" + std::to_string(i);
+    JsonFields f(path, pointer, (*list)[i]);
+    Calibration c;
+    std::string status;
+    f.String("estimator", &c.estimator);
+    f.String("status", &status);
+    if (f.ok() && status != "converged" && status != "failed") {
+      f.Fail("status",
+             "must be \"converged\" or \"failed\", got \"" + status + "\"");
+    }
+    f.OptionalString("message", &c.message);
+    const nlohmann::json* radars = f.Array("radars", true);
+    if (!f.ok()) {
+      *error = f.error();
+      return false;
+    }
+    c.status = status == "converged" ? CalibrationStatus::kConverged
+                                     : CalibrationStatus::kFailed;
+    std::set<std::string> ids;
+    for (size_t k = 0; k < radars->size(); ++k) {
+      RadarCalibration r;
+      const std::string radar_pointer =
+          pointer + "/radars/" + std::to_string(k);
+      if (!ReadRadarResult(path, radar_pointer, (*radars)[k], c.IsUsable(), &r,
+                           error)) {
+        return false;
+      }
+      if (!ids.insert(r.id).second) {
+        *error = JsonError(path, radar_pointer + "/id",
+                           "duplicate radar id '" + r.id + "'");
+        return false;
+      }
+      c.radars.push_back(r);
+    }
+    results->push_back(std::move(c));
+  }
+  return true;
+}
+
+std::string TruthToJson(const SimulationTruth& truth) {
+  OrderedJson json;
+  json["problem"] = truth.problem;
+  json["seed"] = truth.seed;
+  json["target_height_m"] = truth.target_height_m;
+  json["flight_duration_s"] = truth.flight_duration_s;
+  json["radars"] = OrderedJson::array();
+  for (const RadarTruth& r : truth.radars) {
+    OrderedJson j;
+    j["id"] = r.id;
+    j["azimuth_bias_deg"] = RadToDeg(r.azimuth_bias_rad);
+    j["expected_correction_deg"] = -RadToDeg(r.azimuth_bias_rad);
+    j["range_bias_m"] = r.range_bias_m;
+    j["time_offset_s"] = r.time_offset_s;
+    j["range_sigma_m"] = r.range_sigma_m;
+    j["azimuth_sigma_deg"] = RadToDeg(r.azimuth_sigma_rad);
+    if (!std::isnan(r.elevation_sigma_rad)) {
+      j["elevation_sigma_deg"] = RadToDeg(r.elevation_sigma_rad);
+    }
+    j["scan_rate_hz"] = r.scan_rate_hz;
+    j["scan_phase_s"] = r.scan_phase_s;
+    json["radars"].push_back(j);
+  }
+  return json.dump(2) + "\n";
+}
+
+bool WriteTruth(const std::string& path, const SimulationTruth& truth,
+                std::string* error) {
+  return WriteFileAtomically(path, TruthToJson(truth), error);
+}
+
+bool ReadTruth(const std::string& path, SimulationTruth* truth,
+               std::string* error) {
+  nlohmann::json json;
+  if (!ReadJsonFile(path, &json, error)) return false;
+  *truth = SimulationTruth();
+  JsonFields f(path, "", json);
+  f.OptionalString("problem", &truth->problem);
+  long long seed = 0;
+  f.OptionalInteger("seed", &seed);
+  truth->seed = static_cast<unsigned long long>(seed);
+  f.OptionalNumber("target_height_m", &truth->target_height_m);
+  f.OptionalNumber("flight_duration_s", &truth->flight_duration_s);
+  const nlohmann::json* radars = f.Array("radars", true);
+  if (!f.ok()) {
+    *error = f.error();
+    return false;
+  }
+  for (size_t i = 0; i < radars->size(); ++i) {
+    JsonFields r(path, "/radars/" + std::to_string(i), (*radars)[i]);
+    RadarTruth t;
+    double bias_deg = 0.0, azimuth_sigma_deg = 0.0, elevation_sigma_deg = kNaN;
+    r.String("id", &t.id);
+    r.Number("azimuth_bias_deg", &bias_deg);
+    r.OptionalNumber("range_bias_m", &t.range_bias_m);
+    r.OptionalNumber("time_offset_s", &t.time_offset_s);
+    r.OptionalNumber("range_sigma_m", &t.range_sigma_m);
+    r.OptionalNumber("azimuth_sigma_deg", &azimuth_sigma_deg);
+    r.OptionalNumber("elevation_sigma_deg", &elevation_sigma_deg);
+    r.OptionalNumber("scan_rate_hz", &t.scan_rate_hz);
+    r.OptionalNumber("scan_phase_s", &t.scan_phase_s);
+    if (!r.ok()) {
+      *error = r.error();
+      return false;
+    }
+    t.azimuth_bias_rad = DegToRad(bias_deg);
+    t.azimuth_sigma_rad = DegToRad(azimuth_sigma_deg);
+    t.elevation_sigma_rad = DegToRad(elevation_sigma_deg);
+    truth->radars.push_back(t);
+  }
+  return true;
+}
+
+}  // namespace radarcal

@@ -1,0 +1,169 @@
+// network.json reading (strict: unknown keys, mixed or partial coordinates,
+// duplicate ids and out-of-range values are errors) and writing.
+#include "radarcal/io/network_io.h"
+
+#include <cmath>
+#include <set>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/json.h"
+
+namespace radarcal {
+namespace {
+
+// Fails unless the sigma is absent or positive.
+void PositiveIfPresent(JsonFields* f, const char* key, double* value) {
+  f->OptionalNumber(key, value);
+  if (f->ok() && !std::isnan(*value) && *value <= 0.0)
+    f->Fail(key, "must be > 0");
+}
+
+bool ReadOrigin(const std::string& path, const nlohmann::json& json,
+                GeodeticPoint* origin, std::string* error) {
+  JsonFields f(path, "/origin", json);
+  f.OnlyKeys({"lat_deg", "lon_deg", "height_m"});
+  f.Number("lat_deg", &origin->lat_deg);
+  f.Number("lon_deg", &origin->lon_deg);
+  f.Number("height_m", &origin->height_m);
+  if (f.ok() && std::abs(origin->lat_deg) > 90.0) {
+    f.Fail("lat_deg", "latitude must lie in [-90, 90]");
+  }
+  if (f.ok() && std::abs(origin->lon_deg) > 180.0) {
+    f.Fail("lon_deg", "longitude must lie in [-180, 180]");
+  }
+  if (!f.ok()) *error = f.error();
+  return f.ok();
+}
+
+bool ReadRadar(const std::string& path, const std::string& pointer,
+               const nlohmann::json& json,
+               const std::optional<LocalFrame>& frame, RadarSite* radar,
+               std::string* error) {
+  JsonFields f(path, pointer, json);
+  f.OnlyKeys({"id", "east_m", "north_m", "up_m", "lat_deg", "lon_deg",
+              "height_m", "range_sigma_m", "azimuth_sigma_deg",
+              "elevation_sigma_deg", "comment"});
+  f.String("id", &radar->id);
+  const int enu_keys = f.Has("east_m") + f.Has("north_m") + f.Has("up_m");
+  const int geo_keys = f.Has("lat_deg") + f.Has("lon_deg") + f.Has("height_m");
+  if (f.ok()) {
+    if (enu_keys > 0 && geo_keys > 0) {
+      f.Fail(nullptr, "radar '" + radar->id +
+                          "' has both ENU (east_m/north_m/up_m) and geodetic "
+                          "(lat_deg/lon_deg/height_m) fields; give one");
+    } else if (enu_keys == 0 && geo_keys == 0) {
+      f.Fail(nullptr,
+             "radar '" + radar->id +
+                 "' has no position: give east_m, north_m, up_m or lat_deg, "
+                 "lon_deg, height_m");
+    }
+  }
+  if (enu_keys > 0) {
+    f.Number("east_m", &radar->position_enu_m.x());
+    f.Number("north_m", &radar->position_enu_m.y());
+    f.Number("up_m", &radar->position_enu_m.z());
+  } else {
+    GeodeticPoint point;
+    f.Number("lat_deg", &point.lat_deg);
+    f.Number("lon_deg", &point.lon_deg);
+    f.Number("height_m", &point.height_m);
+    if (f.ok() && std::abs(point.lat_deg) > 90.0) {
+      f.Fail("lat_deg", "latitude must lie in [-90, 90]");
+    }
+    if (f.ok() && std::abs(point.lon_deg) > 180.0) {
+      f.Fail("lon_deg", "longitude must lie in [-180, 180]");
+    }
+    if (f.ok() && !frame) {
+      f.Fail(nullptr,
+             "radar '" + radar->id +
+                 "' is geodetic but the network has no \"origin\" to convert "
+                 "it to ENU");
+    }
+    if (f.ok()) radar->position_enu_m = frame->ToEnu(point);
+  }
+  PositiveIfPresent(&f, "range_sigma_m", &radar->range_sigma_m);
+  double azimuth_sigma_deg = kNaN, elevation_sigma_deg = kNaN;
+  PositiveIfPresent(&f, "azimuth_sigma_deg", &azimuth_sigma_deg);
+  PositiveIfPresent(&f, "elevation_sigma_deg", &elevation_sigma_deg);
+  radar->azimuth_sigma_rad = DegToRad(azimuth_sigma_deg);
+  radar->elevation_sigma_rad = DegToRad(elevation_sigma_deg);
+  if (!f.ok()) *error = f.error();
+  return f.ok();
+}
+
+}  // namespace
+
+bool ReadNetwork(const std::string& path, Network* network,
+                 std::string* error) {
+  nlohmann::json json;
+  if (!ReadJsonFile(path, &json, error)) return false;
+  *network = Network();
+  JsonFields f(path, "", json);
+  f.OnlyKeys({"origin", "radars", "comment"});
+  const nlohmann::json* origin = f.Object("origin", false);
+  const nlohmann::json* radars = f.Array("radars", true);
+  if (!f.ok()) {
+    *error = f.error();
+    return false;
+  }
+  std::optional<LocalFrame> frame;
+  if (origin != nullptr) {
+    GeodeticPoint point;
+    if (!ReadOrigin(path, *origin, &point, error)) return false;
+    network->origin = point;
+    frame.emplace(point);
+  }
+  if (radars->empty()) {
+    *error = JsonError(path, "/radars", "the network has no radars");
+    return false;
+  }
+  std::set<std::string> ids;
+  for (size_t i = 0; i < radars->size(); ++i) {
+    const std::string pointer = "/radars/" + std::to_string(i);
+    RadarSite radar;
+    if (!ReadRadar(path, pointer, (*radars)[i], frame, &radar, error))
+      return false;
+    if (!ids.insert(radar.id).second) {
+      *error = JsonError(path, pointer + "/id",
+                         "duplicate radar id '" + radar.id + "'");
+      return false;
+    }
+    network->radars.push_back(std::move(radar));
+  }
+  return true;
+}
+
+std::string NetworkToJson(const Network& network) {
+  nlohmann::ordered_json json;
+  if (network.origin) {
+    json["origin"] = {{"lat_deg", network.origin->lat_deg},
+                      {"lon_deg", network.origin->lon_deg},
+                      {"height_m", network.origin->height_m}};
+  }
+  json["radars"] = nlohmann::ordered_json::array();
+  for (const RadarSite& radar : network.radars) {
+    nlohmann::ordered_json r;
+    r["id"] = radar.id;
+    r["east_m"] = radar.position_enu_m.x();
+    r["north_m"] = radar.position_enu_m.y();
+    r["up_m"] = radar.position_enu_m.z();
+    if (!std::isnan(radar.range_sigma_m))
+      r["range_sigma_m"] = radar.range_sigma_m;
+    if (!std::isnan(radar.azimuth_sigma_rad)) {
+      r["azimuth_sigma_deg"] = RadToDeg(radar.azimuth_sigma_rad);
+    }
+    if (!std::isnan(radar.elevation_sigma_rad)) {
+      r["elevation_sigma_deg"] = RadToDeg(radar.elevation_sigma_rad);
+    }
+    json["radars"].push_back(r);
+  }
+  return json.dump(2) + "\n";
+}
+
+bool WriteNetwork(const std::string& path, const Network& network,
+                  std::string* error) {
+  return WriteFileAtomically(path, NetworkToJson(network), error);
+}
+
+}  // namespace radarcal

@@ -1,0 +1,19 @@
+# GoogleTest suites, one per module, registered with CTest. Test data paths come in
+# through compile definitions (no working-directory assumptions).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(radarcal_test name)
+  add_executable(${name} ${name}.cc ${ARGN})
+  target_link_libraries(${name} PRIVATE radarcal GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RADARCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RADARCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    RADARCAL_BINARY="$<TARGET_FILE:radarcal_cli>")
+  add_dependencies(${name} radarcal_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+radarcal_test(angles_test)
+radarcal_test(geodesy_test)
+radarcal_test(io_test)

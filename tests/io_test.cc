@@ -1,0 +1,252 @@
+// Readers and writers of the public file formats (DESIGN.md): accepted
+// variants, round trips, and atomic writes. Malformed input is covered by
+// cli_bad_input_test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/io/calibration_io.h"
+#include "radarcal/io/csv.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/measurements_io.h"
+#include "radarcal/io/network_io.h"
+
+namespace radarcal {
+namespace {
+
+class IoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ =
+        std::filesystem::temp_directory_path() /
+        ("radarcal_io_test_" +
+         std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string Write(const std::string& name, const std::string& content) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path, std::ios::binary) << content;
+    return path;
+  }
+
+  std::filesystem::path dir_;
+};
+
+constexpr const char* kNetwork = R"({
+  "origin": {"lat_deg": 54.3520, "lon_deg": 18.6466, "height_m": 0.0},
+  "radars": [
+    {"id": "R1", "east_m": 0.0, "north_m": 0.0, "up_m": 2.0,
+     "range_sigma_m": 1.0, "azimuth_sigma_deg": 1.5},
+    {"id": "R2", "lat_deg": 54.3521, "lon_deg": 18.6771, "height_m": 2.5}
+  ]
+})";
+
+TEST_F(IoTest, ReadsEnuAndGeodeticRadars) {
+  Network network;
+  std::string error;
+  ASSERT_TRUE(ReadNetwork(Write("network.json", kNetwork), &network, &error))
+      << error;
+  ASSERT_EQ(network.radars.size(), 2u);
+  EXPECT_EQ(network.radars[0].id, "R1");
+  EXPECT_DOUBLE_EQ(network.radars[0].position_enu_m.z(), 2.0);
+  EXPECT_DOUBLE_EQ(network.radars[0].range_sigma_m, 1.0);
+  EXPECT_NEAR(network.radars[0].azimuth_sigma_rad, DegToRad(1.5), 1e-15);
+  EXPECT_TRUE(std::isnan(network.radars[1].range_sigma_m));
+  // The geodetic radar is converted about the origin (see geodesy_test).
+  EXPECT_NEAR(network.radars[1].position_enu_m.x(), 1983.1459, 1e-3);
+  EXPECT_NEAR(network.radars[1].position_enu_m.y(), 11.5601, 1e-3);
+  EXPECT_EQ(network.FindRadar("R2"), 1);
+  EXPECT_EQ(network.FindRadar("R9"), -1);
+}
+
+TEST_F(IoTest, NetworkRoundTrip) {
+  Network network;
+  std::string error;
+  ASSERT_TRUE(ReadNetwork(Write("network.json", kNetwork), &network, &error))
+      << error;
+  const std::string out = (dir_ / "copy.json").string();
+  ASSERT_TRUE(WriteNetwork(out, network, &error)) << error;
+  Network copy;
+  ASSERT_TRUE(ReadNetwork(out, &copy, &error)) << error;
+  ASSERT_EQ(copy.radars.size(), 2u);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_LT((copy.radars[r].position_enu_m - network.radars[r].position_enu_m)
+                  .norm(),
+              1e-9);
+  }
+  EXPECT_NEAR(copy.radars[0].azimuth_sigma_rad,
+              network.radars[0].azimuth_sigma_rad, 1e-15);
+}
+
+TEST_F(IoTest, MeasurementsAnyColumnOrderBomCrlfCommentsUnsorted) {
+  Network network;
+  std::string error;
+  ASSERT_TRUE(ReadNetwork(Write("network.json", kNetwork), &network, &error))
+      << error;
+  const std::string csv =
+      "\xEF\xBB\xBF# a comment before the header\r\n"
+      "azimuth_deg,track_id,range_m,radar_id,time_s,elevation_deg\r\n"
+      "10.5,T7,1000.0,R2,2.0,\r\n"
+      "# a comment between rows\r\n"
+      "\r\n"
+      "359.9,T7,900.25,R1,1.0,1.5\r\n"
+      "-5,T8,800,R1,1.0,\r\n";
+  std::vector<Measurement> rows;
+  ASSERT_TRUE(ReadMeasurements(Write("m.csv", csv), network, &rows, &error))
+      << error;
+  ASSERT_EQ(rows.size(), 3u);
+  // Sorted by time, stable for equal times (file order kept).
+  EXPECT_DOUBLE_EQ(rows[0].time_s, 1.0);
+  EXPECT_DOUBLE_EQ(rows[0].range_m, 900.25);
+  EXPECT_NEAR(rows[0].azimuth_rad, DegToRad(359.9), 1e-15);
+  EXPECT_NEAR(rows[0].elevation_rad, DegToRad(1.5), 1e-15);
+  EXPECT_EQ(rows[0].line, 6);
+  EXPECT_EQ(rows[1].track_id, "T8");
+  EXPECT_FALSE(rows[1].HasElevation());
+  EXPECT_EQ(rows[2].radar, 1);
+  EXPECT_EQ(rows[2].track_id, "T7");
+}
+
+TEST_F(IoTest, MeasurementsRoundTripKeepsValues) {
+  FlightLog log;
+  std::string error;
+  ASSERT_TRUE(
+      ReadNetwork(Write("network.json", kNetwork), &log.network, &error))
+      << error;
+  log.measurements = {
+      {0.5, 0, 1234.567891, DegToRad(359.9999999), kNaN, "", 0},
+      {0.75, 1, 99.000001, DegToRad(0.0000001), DegToRad(2.25), "", 0}};
+  const std::string path = (dir_ / "m.csv").string();
+  ASSERT_TRUE(WriteMeasurements(path, log, &error)) << error;
+  std::vector<Measurement> back;
+  ASSERT_TRUE(ReadMeasurements(path, log.network, &back, &error)) << error;
+  ASSERT_EQ(back.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(back[i].time_s, log.measurements[i].time_s, 1e-6);
+    EXPECT_NEAR(back[i].range_m, log.measurements[i].range_m, 1e-6);
+    EXPECT_NEAR(WrapToPi(back[i].azimuth_rad - log.measurements[i].azimuth_rad),
+                0.0, DegToRad(1e-9));
+  }
+  EXPECT_FALSE(back[0].HasElevation());
+  EXPECT_NEAR(back[1].elevation_rad, DegToRad(2.25), 1e-12);
+}
+
+TEST_F(IoTest, CorrectedMeasurementsApplyEq24AndKeepOtherColumns) {
+  Network network;
+  network.radars = {{"A"}, {"B"}};
+  const std::string path =
+      Write("m.csv",
+            "snr_db,time_s,radar_id,range_m,azimuth_deg\n7,0.1,A,500,359.5\n"
+            "8,0.2,B,600,10.0\n");
+  CsvTable table;
+  std::string error;
+  ASSERT_TRUE(ReadCsv(path, &table, &error)) << error;
+  const std::string out = CorrectedMeasurementsCsv(
+      table, network, {DegToRad(1.0), DegToRad(-12.5)});
+  EXPECT_EQ(out,
+            "snr_db,time_s,radar_id,range_m,azimuth_deg\n"
+            "7,0.1,A,500,0.500000000\n"
+            "8,0.2,B,600,357.500000000\n");
+}
+
+TEST_F(IoTest, CalibrationRoundTripAndFailedResultsCarryNoNumbers) {
+  Calibration ok;
+  ok.estimator = "batch";
+  ok.status = CalibrationStatus::kConverged;
+  RadarCalibration r;
+  r.id = "R1";
+  r.azimuth_correction_rad = DegToRad(-5.12);
+  r.azimuth_correction_sigma_rad = DegToRad(0.04);
+  r.measurements_used = 1280;
+  r.outliers = 3;
+  ok.radars = {r};
+  Calibration failed = ok;
+  failed.estimator = "epoch_average";
+  failed.status = CalibrationStatus::kFailed;
+  failed.message = "no common epochs";
+
+  const std::string json = CalibrationsToJson({ok, failed});
+  EXPECT_NE(json.find("\"azimuth_correction_deg\": -5.12"), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"azimuth_correction_deg\": null"), std::string::npos)
+      << json;
+
+  const std::string path = (dir_ / "calibration.json").string();
+  std::string error;
+  ASSERT_TRUE(WriteCalibrations(path, {ok, failed}, &error)) << error;
+  std::vector<Calibration> back;
+  ASSERT_TRUE(ReadCalibrations(path, &back, &error)) << error;
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_TRUE(back[0].IsUsable());
+  EXPECT_NEAR(back[0].radars[0].azimuth_correction_rad, DegToRad(-5.12), 1e-15);
+  EXPECT_EQ(back[0].radars[0].measurements_used, 1280);
+  EXPECT_EQ(back[0].radars[0].outliers, 3);
+  EXPECT_FALSE(back[1].IsUsable());
+  EXPECT_TRUE(std::isnan(back[1].radars[0].azimuth_correction_rad));
+}
+
+TEST_F(IoTest, TruthRoundTrip) {
+  SimulationTruth truth;
+  truth.problem = "p";
+  truth.seed = 42;
+  truth.target_height_m = 20.0;
+  RadarTruth r;
+  r.id = "R1";
+  r.azimuth_bias_rad = DegToRad(7.3);
+  r.range_bias_m = -2.0;
+  r.time_offset_s = 0.25;
+  r.azimuth_sigma_rad = DegToRad(1.2);
+  truth.radars = {r};
+  const std::string path = (dir_ / "truth.json").string();
+  std::string error;
+  ASSERT_TRUE(WriteTruth(path, truth, &error)) << error;
+  SimulationTruth back;
+  ASSERT_TRUE(ReadTruth(path, &back, &error)) << error;
+  EXPECT_EQ(back.seed, 42u);
+  EXPECT_NEAR(back.radars[0].azimuth_bias_rad, DegToRad(7.3), 1e-15);
+  EXPECT_DOUBLE_EQ(back.radars[0].range_bias_m, -2.0);
+  EXPECT_DOUBLE_EQ(back.radars[0].time_offset_s, 0.25);
+}
+
+TEST_F(IoTest, AtomicWriteLeavesNothingOnFailure) {
+  std::string error;
+  const std::string path = (dir_ / "missing" / "out.json").string();
+  EXPECT_FALSE(WriteFileAtomically(path, "{}", &error));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "missing"));
+  const std::string good = (dir_ / "out.json").string();
+  ASSERT_TRUE(WriteFileAtomically(good, "first", &error)) << error;
+  ASSERT_TRUE(WriteFileAtomically(good, "second", &error)) << error;
+  std::string content;
+  ASSERT_TRUE(ReadFileToString(good, &content, &error));
+  EXPECT_EQ(content, "second");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);  // no temporary left behind
+}
+
+TEST(ParseFiniteDouble, AcceptsDecimalsRejectsTheRest) {
+  double v = 0.0;
+  EXPECT_TRUE(ParseFiniteDouble("12.5", &v));
+  EXPECT_DOUBLE_EQ(v, 12.5);
+  EXPECT_TRUE(ParseFiniteDouble("-1e-3", &v));
+  EXPECT_TRUE(ParseFiniteDouble(".5", &v));
+  for (const char* bad :
+       {"", "nan", "NaN", "inf", "-inf", "0x10", "1.5x", "1,5", " ", "1e999"}) {
+    EXPECT_FALSE(ParseFiniteDouble(bad, &v)) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace radarcal
