@@ -1,0 +1,91 @@
+// A problem file (problems/*.json) describes one simulated scenario completely:
+// the radars, the route, the sensor model drawn per run and per radar, and the
+// faults. The format is documented in problems/README.md.
+#ifndef RADARCAL_SIM_PROBLEM_H_
+#define RADARCAL_SIM_PROBLEM_H_
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/geodesy.h"
+#include "radarcal/sim/random.h"
+
+namespace radarcal {
+
+// A scalar drawn once per run and radar. JSON: a number (fixed), {"choice":
+// [..]},
+// {"uniform": [low, high]} or {"normal": [mean, sigma]}.
+struct Distribution {
+  enum class Kind { kFixed, kChoice, kUniform, kNormal };
+  Kind kind = Kind::kFixed;
+  std::vector<double> values = {
+      0.0};  // fixed: {v}; choice: options; uniform: {lo, hi}
+
+  static Distribution Fixed(double value) { return {Kind::kFixed, {value}}; }
+  double Draw(Rng* rng) const;
+  // Smallest and largest value a draw can take (normal: mean -+ 5 sigma).
+  double Min() const;
+  double Max() const;
+  // "uniform[-15, 15]", "choice{0.6, 0.8}", "1.5".
+  std::string Describe() const;
+};
+
+// How one radar measures; drawn per run and per radar.
+struct SensorModel {
+  bool measures_elevation = false;  // 3D radar
+  Distribution range_sigma_m = Distribution::Fixed(1.0);
+  Distribution azimuth_sigma_deg = Distribution::Fixed(1.0);
+  Distribution elevation_sigma_deg =
+      Distribution::Fixed(1.0);  // 3D radars only
+  Distribution scan_rate_hz = Distribution::Fixed(1.0);
+  Distribution azimuth_bias_deg =
+      Distribution::Fixed(0.0);  // the constant north error
+  Distribution time_offset_s = Distribution::Fixed(0.0);  // fault: clock offset
+  Distribution range_bias_m = Distribution::Fixed(0.0);   // fault: range bias
+};
+
+// Faults that act on the detections; each is off by default.
+struct FaultModel {
+  double detection_range_m = 0.0;  // 0: unlimited
+  double min_radial_speed_mps =
+      0.0;  // below it the radar loses the drone; 0: off
+  double detection_probability = 1.0;  // per scan
+  double clutter_rate = 0.0;     // share of detections replaced by outliers
+  double clutter_range_m = 0.0;  // outlier range error, uniform in -+ this
+  double clutter_azimuth_deg =
+      0.0;  // outlier azimuth error, uniform in -+ this
+};
+
+// The drone's route: a polyline flown at constant speed and height, corners
+// rounded with circular arcs of `turn_radius_m`.
+struct Route {
+  std::vector<Eigen::Vector2d> waypoints_enu_m;  // east, north
+  double speed_mps = 10.0;
+  double height_m = 20.0;  // ENU up
+  double turn_radius_m = 50.0;
+};
+
+struct ProblemRadar {
+  std::string id;
+  Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
+  SensorModel
+      sensor;  // the problem's model with this radar's overrides applied
+};
+
+struct Problem {
+  std::string name;
+  std::string description;
+  std::optional<GeodeticPoint> origin;
+  std::vector<ProblemRadar> radars;
+  Route route;
+  FaultModel faults;
+};
+
+// Reads and validates a problem file; errors read "path:/json/pointer: reason".
+bool ReadProblem(const std::string& path, Problem* problem, std::string* error);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_SIM_PROBLEM_H_

@@ -1,0 +1,308 @@
+// Problem file parsing with validation of every distribution and fault.
+#include "radarcal/sim/problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "radarcal/io/json.h"
+
+namespace radarcal {
+
+double Distribution::Draw(Rng* rng) const {
+  switch (kind) {
+    case Kind::kFixed:
+      return values[0];
+    case Kind::kChoice:
+      return values[rng->Index(static_cast<int>(values.size()))];
+    case Kind::kUniform:
+      return rng->Uniform(values[0], values[1]);
+    case Kind::kNormal:
+      return values[0] + values[1] * rng->Normal();
+  }
+  return values[0];
+}
+
+double Distribution::Min() const {
+  if (kind == Kind::kNormal) return values[0] - 5.0 * values[1];
+  return *std::min_element(values.begin(), values.end());
+}
+
+double Distribution::Max() const {
+  if (kind == Kind::kNormal) return values[0] + 5.0 * values[1];
+  return *std::max_element(values.begin(), values.end());
+}
+
+std::string Distribution::Describe() const {
+  std::ostringstream out;
+  auto list = [&](const char* open, const char* close) {
+    out << open;
+    for (size_t i = 0; i < values.size(); ++i)
+      out << (i ? ", " : "") << values[i];
+    out << close;
+  };
+  switch (kind) {
+    case Kind::kFixed:
+      out << values[0];
+      break;
+    case Kind::kChoice:
+      list("choice{", "}");
+      break;
+    case Kind::kUniform:
+      list("uniform[", "]");
+      break;
+    case Kind::kNormal:
+      list("normal(", ")");
+      break;
+  }
+  return out.str();
+}
+
+namespace {
+
+// Parses a distribution at `key` of `f` if present; checks its support lies in
+// [min_value, max_value].
+void ReadDistribution(const std::string& path, JsonFields* f,
+                      const nlohmann::json& parent, const char* key,
+                      double min_value, double max_value, Distribution* d) {
+  if (!f->ok() || !f->Has(key)) return;
+  const nlohmann::json& j = parent.at(key);
+  if (j.is_number()) {
+    double value = 0.0;
+    f->OptionalNumber(key, &value);
+    *d = Distribution::Fixed(value);
+  } else if (j.is_object()) {
+    JsonFields g(path, f->pointer() + "/" + key, j);
+    Distribution parsed;
+    int kinds = 0;
+    if (g.Has("choice")) {
+      parsed.kind = Distribution::Kind::kChoice;
+      g.OptionalNumberList("choice", &parsed.values);
+      ++kinds;
+    }
+    if (g.Has("uniform")) {
+      parsed.kind = Distribution::Kind::kUniform;
+      g.OptionalNumberList("uniform", &parsed.values);
+      if (g.ok() &&
+          (parsed.values.size() != 2 || parsed.values[0] > parsed.values[1])) {
+        g.Fail("uniform", "must be [low, high] with low <= high");
+      }
+      ++kinds;
+    }
+    if (g.Has("normal")) {
+      parsed.kind = Distribution::Kind::kNormal;
+      g.OptionalNumberList("normal", &parsed.values);
+      if (g.ok() && (parsed.values.size() != 2 || parsed.values[1] < 0.0)) {
+        g.Fail("normal", "must be [mean, sigma] with sigma >= 0");
+      }
+      ++kinds;
+    }
+    if (g.ok() && kinds != 1) {
+      g.Fail(nullptr,
+             "give exactly one of \"choice\", \"uniform\", \"normal\"");
+    }
+    g.OnlyKeys({"choice", "uniform", "normal"});
+    if (!g.ok()) return f->Absorb(g);
+    *d = parsed;
+  } else {
+    return f->Fail(
+        key, "must be a number or {\"choice\"|\"uniform\"|\"normal\": [...]}");
+  }
+  if (d->Min() < min_value || d->Max() > max_value) {
+    std::ostringstream range;
+    range << "values must lie in [" << min_value << ", " << max_value
+          << "], got " << d->Describe();
+    f->Fail(key, range.str());
+  }
+}
+
+constexpr std::initializer_list<const char*> kSensorKeys = {
+    "measures_elevation",  "range_sigma_m", "azimuth_sigma_deg",
+    "elevation_sigma_deg", "scan_rate_hz",  "azimuth_bias_deg",
+    "time_offset_s",       "range_bias_m"};
+
+void ReadSensor(const std::string& path, JsonFields* f, const nlohmann::json& j,
+                SensorModel* s) {
+  f->OptionalBool("measures_elevation", &s->measures_elevation);
+  ReadDistribution(path, f, j, "range_sigma_m", 0.0, 1e4, &s->range_sigma_m);
+  ReadDistribution(path, f, j, "azimuth_sigma_deg", 0.0, 90.0,
+                   &s->azimuth_sigma_deg);
+  ReadDistribution(path, f, j, "elevation_sigma_deg", 0.0, 90.0,
+                   &s->elevation_sigma_deg);
+  ReadDistribution(path, f, j, "scan_rate_hz", 1e-3, 1e3, &s->scan_rate_hz);
+  if (f->ok() && s->scan_rate_hz.Min() <= 0.0)
+    f->Fail("scan_rate_hz", "must be > 0");
+  ReadDistribution(path, f, j, "azimuth_bias_deg", -360.0, 360.0,
+                   &s->azimuth_bias_deg);
+  ReadDistribution(path, f, j, "time_offset_s", -60.0, 60.0, &s->time_offset_s);
+  ReadDistribution(path, f, j, "range_bias_m", -1e3, 1e3, &s->range_bias_m);
+}
+
+void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
+                FaultModel* faults, SensorModel* sensor) {
+  f->OnlyKeys({"detection_range_m", "min_radial_speed_mps",
+               "detection_probability", "clutter", "time_offset_s",
+               "range_bias_m"});
+  f->OptionalNumber("detection_range_m", &faults->detection_range_m);
+  if (f->ok() && faults->detection_range_m < 0.0) {
+    f->Fail("detection_range_m", "must be >= 0 (0: unlimited)");
+  }
+  f->OptionalNumber("min_radial_speed_mps", &faults->min_radial_speed_mps);
+  if (f->ok() && faults->min_radial_speed_mps < 0.0) {
+    f->Fail("min_radial_speed_mps", "must be >= 0 (0: off)");
+  }
+  f->OptionalNumber("detection_probability", &faults->detection_probability);
+  if (f->ok() && !(faults->detection_probability > 0.0 &&
+                   faults->detection_probability <= 1.0)) {
+    f->Fail("detection_probability", "must lie in (0, 1]");
+  }
+  if (const nlohmann::json* clutter = f->Object("clutter", false)) {
+    JsonFields c(path, f->pointer() + "/clutter", *clutter);
+    c.OnlyKeys({"rate", "range_m", "azimuth_deg"});
+    c.Number("rate", &faults->clutter_rate);
+    c.OptionalNumber("range_m", &faults->clutter_range_m);
+    c.OptionalNumber("azimuth_deg", &faults->clutter_azimuth_deg);
+    if (c.ok() &&
+        !(faults->clutter_rate >= 0.0 && faults->clutter_rate < 1.0)) {
+      c.Fail("rate", "must lie in [0, 1)");
+    }
+    if (c.ok() &&
+        (faults->clutter_range_m < 0.0 || faults->clutter_azimuth_deg < 0.0 ||
+         faults->clutter_azimuth_deg > 180.0)) {
+      c.Fail(nullptr, "range_m must be >= 0 and azimuth_deg in [0, 180]");
+    }
+    f->Absorb(c);
+  }
+  ReadDistribution(path, f, j, "time_offset_s", -60.0, 60.0,
+                   &sensor->time_offset_s);
+  ReadDistribution(path, f, j, "range_bias_m", -1e3, 1e3,
+                   &sensor->range_bias_m);
+}
+
+void ReadRoute(JsonFields* f, Route* route) {
+  f->OnlyKeys(
+      {"waypoints_enu_m", "speed_mps", "height_m", "turn_radius_m", "comment"});
+  const nlohmann::json* points = f->Array("waypoints_enu_m", true);
+  f->Number("speed_mps", &route->speed_mps);
+  f->Number("height_m", &route->height_m);
+  f->OptionalNumber("turn_radius_m", &route->turn_radius_m);
+  if (!f->ok()) return;
+  if (points->size() < 2)
+    return f->Fail("waypoints_enu_m", "needs at least 2 waypoints");
+  for (size_t i = 0; i < points->size(); ++i) {
+    const nlohmann::json& p = (*points)[i];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() ||
+        !p[1].is_number()) {
+      return f->Fail("waypoints_enu_m", "waypoint " + std::to_string(i) +
+                                            " must be [east_m, north_m]");
+    }
+    route->waypoints_enu_m.emplace_back(p[0].get<double>(), p[1].get<double>());
+  }
+  if (!(route->speed_mps > 0.0)) f->Fail("speed_mps", "must be > 0");
+  if (f->ok() && route->turn_radius_m < 0.0)
+    f->Fail("turn_radius_m", "must be >= 0");
+}
+
+}  // namespace
+
+bool ReadProblem(const std::string& path, Problem* problem,
+                 std::string* error) {
+  nlohmann::json json;
+  if (!ReadJsonFile(path, &json, error)) return false;
+  *problem = Problem();
+  JsonFields f(path, "", json);
+  f.OnlyKeys({"name", "description", "origin", "radars", "sensor", "route",
+              "faults", "comment"});
+  f.String("name", &problem->name);
+  f.OptionalString("description", &problem->description);
+  const nlohmann::json* radars = f.Array("radars", true);
+  const nlohmann::json* sensor = f.Object("sensor", false);
+  const nlohmann::json* route = f.Object("route", true);
+  const nlohmann::json* faults = f.Object("faults", false);
+  if (const nlohmann::json* origin = f.Object("origin", false)) {
+    JsonFields o(path, "/origin", *origin);
+    GeodeticPoint point;
+    o.OnlyKeys({"lat_deg", "lon_deg", "height_m"});
+    o.Number("lat_deg", &point.lat_deg);
+    o.Number("lon_deg", &point.lon_deg);
+    o.Number("height_m", &point.height_m);
+    if (o.ok() &&
+        (std::abs(point.lat_deg) > 90.0 || std::abs(point.lon_deg) > 180.0)) {
+      o.Fail(nullptr,
+             "latitude must lie in [-90, 90] and longitude in [-180, 180]");
+    }
+    if (!o.ok()) {
+      *error = o.error();
+      return false;
+    }
+    problem->origin = point;
+  }
+  if (!f.ok()) {
+    *error = f.error();
+    return false;
+  }
+
+  SensorModel base;
+  if (sensor != nullptr) {
+    JsonFields s(path, "/sensor", *sensor);
+    s.OnlyKeys(kSensorKeys);
+    ReadSensor(path, &s, *sensor, &base);
+    if (!s.ok()) {
+      *error = s.error();
+      return false;
+    }
+  }
+  if (faults != nullptr) {
+    JsonFields g(path, "/faults", *faults);
+    ReadFaults(path, &g, *faults, &problem->faults, &base);
+    if (!g.ok()) {
+      *error = g.error();
+      return false;
+    }
+  }
+  {
+    JsonFields r(path, "/route", *route);
+    ReadRoute(&r, &problem->route);
+    if (!r.ok()) {
+      *error = r.error();
+      return false;
+    }
+  }
+  if (radars->size() < 2) {
+    *error = JsonError(path, "/radars", "a network needs at least 2 radars");
+    return false;
+  }
+  std::set<std::string> ids;
+  for (size_t i = 0; i < radars->size(); ++i) {
+    const std::string pointer = "/radars/" + std::to_string(i);
+    JsonFields r(path, pointer, (*radars)[i]);
+    ProblemRadar radar;
+    radar.sensor = base;
+    r.OnlyKeys({"id", "east_m", "north_m", "up_m", "sensor", "comment"});
+    r.String("id", &radar.id);
+    r.Number("east_m", &radar.position_enu_m.x());
+    r.Number("north_m", &radar.position_enu_m.y());
+    r.Number("up_m", &radar.position_enu_m.z());
+    if (r.ok() && !ids.insert(radar.id).second) {
+      r.Fail("id", "duplicate radar id '" + radar.id + "'");
+    }
+    if (const nlohmann::json* overrides = r.Object("sensor", false)) {
+      JsonFields s(path, pointer + "/sensor", *overrides);
+      s.OnlyKeys(kSensorKeys);
+      ReadSensor(path, &s, *overrides, &radar.sensor);
+      if (!s.ok()) {
+        *error = s.error();
+        return false;
+      }
+    }
+    if (!r.ok()) {
+      *error = r.error();
+      return false;
+    }
+    problem->radars.push_back(radar);
+  }
+  return true;
+}
+
+}  // namespace radarcal

@@ -1,0 +1,117 @@
+// Route geometry: straight legs joined by tangent arcs.
+#include "radarcal/sim/route.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace radarcal {
+
+bool FlightPath::FromRoute(const Route& route, FlightPath* path,
+                           std::string* error) {
+  *path = FlightPath();
+  path->speed_mps_ = route.speed_mps;
+  path->height_m_ = route.height_m;
+  const std::vector<Eigen::Vector2d>& w = route.waypoints_enu_m;
+  const size_t n = w.size();
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if ((w[i + 1] - w[i]).norm() < 1e-6) {
+      *error = "route: waypoints " + std::to_string(i) + " and " +
+               std::to_string(i + 1) + " coincide";
+      return false;
+    }
+  }
+  // Tangent distance of the arc at each interior corner: R tan(turn / 2).
+  std::vector<double> cut(n, 0.0);
+  std::vector<double> turn(n, 0.0);
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const Eigen::Vector2d in = (w[i] - w[i - 1]).normalized();
+    const Eigen::Vector2d out = (w[i + 1] - w[i]).normalized();
+    turn[i] = std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out));
+    if (std::abs(turn[i]) > 0.99 * M_PI) {
+      *error = "route: the route reverses direction at waypoint " +
+               std::to_string(i) + "; add a waypoint to turn around";
+      return false;
+    }
+    cut[i] = route.turn_radius_m * std::tan(std::abs(turn[i]) / 2.0);
+  }
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (cut[i] + cut[i + 1] > (w[i + 1] - w[i]).norm() + 1e-9) {
+      *error = "route: the turn arcs at waypoints " + std::to_string(i) +
+               " and " + std::to_string(i + 1) +
+               " do not fit on the leg between them; " +
+               "reduce turn_radius_m or move the waypoints apart";
+      return false;
+    }
+  }
+  double distance = 0.0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector2d direction = (w[i + 1] - w[i]).normalized();
+    Piece line;
+    line.start = w[i] + direction * cut[i];
+    line.direction = direction;
+    line.start_m = distance;
+    line.length_m = (w[i + 1] - w[i]).norm() - cut[i] - cut[i + 1];
+    distance += line.length_m;
+    path->pieces_.push_back(line);
+    if (i + 2 < n && cut[i + 1] > 0.0) {
+      // Arc from the end of this leg to the start of the next, turning by
+      // turn[i+1].
+      const double sign = turn[i + 1] > 0.0 ? 1.0 : -1.0;
+      const Eigen::Vector2d left(-direction.y(), direction.x());
+      Piece arc;
+      arc.is_arc = true;
+      arc.radius_m = route.turn_radius_m;
+      const Eigen::Vector2d arc_start = w[i + 1] - direction * cut[i + 1];
+      arc.centre = arc_start + sign * arc.radius_m * left;
+      const Eigen::Vector2d from_centre = arc_start - arc.centre;
+      arc.start_angle_rad = std::atan2(from_centre.y(), from_centre.x());
+      arc.sweep_rad = turn[i + 1];
+      arc.start_m = distance;
+      arc.length_m = arc.radius_m * std::abs(turn[i + 1]);
+      distance += arc.length_m;
+      path->pieces_.push_back(arc);
+    }
+  }
+  path->length_m_ = distance;
+  return true;
+}
+
+const FlightPath::Piece& FlightPath::PieceAt(double distance_m) const {
+  auto it = std::upper_bound(
+      pieces_.begin(), pieces_.end(), distance_m,
+      [](double d, const Piece& piece) { return d < piece.start_m; });
+  return it == pieces_.begin() ? pieces_.front() : *(it - 1);
+}
+
+Eigen::Vector3d FlightPath::Position(double time_s) const {
+  const double d = std::clamp(time_s * speed_mps_, 0.0, length_m_);
+  const Piece& piece = PieceAt(d);
+  const double along = std::min(d - piece.start_m, piece.length_m);
+  Eigen::Vector2d p;
+  if (piece.is_arc) {
+    const double angle =
+        piece.start_angle_rad +
+        piece.sweep_rad * (piece.length_m > 0 ? along / piece.length_m : 0);
+    p = piece.centre +
+        piece.radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  } else {
+    p = piece.start + along * piece.direction;
+  }
+  return Eigen::Vector3d(p.x(), p.y(), height_m_);
+}
+
+Eigen::Vector3d FlightPath::Velocity(double time_s) const {
+  const double d = std::clamp(time_s * speed_mps_, 0.0, length_m_);
+  const Piece& piece = PieceAt(d);
+  Eigen::Vector2d direction = piece.direction;
+  if (piece.is_arc) {
+    const double angle = piece.start_angle_rad +
+                         piece.sweep_rad * (d - piece.start_m) / piece.length_m;
+    const double sign = piece.sweep_rad > 0 ? 1.0 : -1.0;
+    direction = sign * Eigen::Vector2d(-std::sin(angle), std::cos(angle));
+  }
+  return Eigen::Vector3d(direction.x() * speed_mps_, direction.y() * speed_mps_,
+                         0.0);
+}
+
+}  // namespace radarcal
