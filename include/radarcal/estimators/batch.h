@@ -1,0 +1,58 @@
+// The joint batch estimator: every knot of the drone's trajectory and every
+// radar's constant azimuth bias (optionally range bias, clock offset, drone
+// height) in one robust sparse nonlinear least-squares problem, solved by Ceres
+// on SuiteSparse. Measurements are used at their own timestamps; nothing is
+// resampled or averaged.
+#ifndef RADARCAL_ESTIMATORS_BATCH_H_
+#define RADARCAL_ESTIMATORS_BATCH_H_
+
+#include <ceres/ceres.h>
+
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+#include "radarcal/estimators/batch_problem.h"
+
+namespace radarcal {
+
+enum class LossKind { kNone, kHuber, kCauchy };
+
+// "none", "huber", "cauchy" <-> LossKind.
+bool ParseLossKind(const std::string& name, LossKind* kind);
+const char* LossKindName(LossKind kind);
+
+// How the batch problem is solved (what is estimated lives in `model`).
+struct BatchOptions {
+  BatchOptions();
+
+  BatchModel model;
+  // Robust loss on each measurement's whitened residual norm. Cauchy at 3 sigma
+  // by default: gross clutter gets nearly zero weight while Gaussian data keep
+  // ~97% of their information (see README, "Choosing the loss").
+  LossKind loss = LossKind::kCauchy;
+  double loss_scale =
+      3.0;  // in sigmas; beyond it a measurement counts as an outlier
+  // Ceres settings; defaults: SPARSE_NORMAL_CHOLESKY on SuiteSparse, LM, 1
+  // thread.
+  ceres::Solver::Options solver;
+  bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
+  double warn_sigma_deg = 1.0;      // warn when a bias's sigma exceeds this
+
+  bool Check(std::string* why) const;
+};
+
+struct BatchResult {
+  Calibration calibration;
+  std::vector<TrajectorySample> trajectory;  // one per knot
+  std::vector<ResidualRecord> residuals;  // one per measurement, in log order
+  ceres::Solver::Summary summary;
+};
+
+// Calibrates every radar of the log. Never throws; a failure is reported in
+// result.calibration.status with a message and no usable numbers.
+BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_BATCH_H_

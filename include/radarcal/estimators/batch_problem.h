@@ -1,0 +1,136 @@
+// The batch calibration problem as a Ceres problem: what is estimated
+// (BatchModel), where the unknowns live (BatchParameters) and how the residual
+// blocks are built. Shared by the batch estimator and by the Cramer-Rao bound,
+// which evaluates the same model at the truth.
+#ifndef RADARCAL_ESTIMATORS_BATCH_PROBLEM_H_
+#define RADARCAL_ESTIMATORS_BATCH_PROBLEM_H_
+
+#include <ceres/ceres.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+
+namespace radarcal {
+
+// What is estimated and what is held fixed (kept apart from how it is solved).
+struct BatchModel {
+  double knot_interval_s = 1.0;  // spacing of the trajectory knots
+  double accel_sigma_mps2 =
+      2.0;  // motion prior: sigma of the knot-mean acceleration
+  // Drone height (ENU up) for 2D radars: known and fixed when set, else one
+  // estimated constant. Ignored when radars measure elevation (knots are then
+  // 3D).
+  std::optional<double> target_height_m;
+  bool estimate_range_bias = false;
+  double range_bias_prior_sigma_m = 10.0;
+  bool estimate_time_offset = false;
+  double time_offset_prior_sigma_s = 1.0;
+  // Use the hand-written Jacobian for 2D knots (same model as the autodiff
+  // functor).
+  bool analytic_derivatives = true;
+
+  bool Check(std::string* why) const;
+};
+
+// The noise sigmas each radar's residuals are whitened with.
+struct NoiseSigmas {
+  double range_m = 1.0;
+  double azimuth_rad = 0.0174533;
+  double elevation_rad = 0.0174533;
+  bool estimated =
+      false;  // true when taken from the data, not the network file
+};
+
+// Uniform knot times t_k = start + k dt, k = 0..count-1, covering every stamp.
+struct KnotGrid {
+  double start_s = 0.0;
+  double interval_s = 1.0;
+  int count = 0;
+
+  // Knots spanning [first_s, last_s] (at least 2).
+  static KnotGrid Covering(double first_s, double last_s, double interval_s);
+  double Time(int k) const { return start_s + k * interval_s; }
+  // Index a of the knot pair (a, a + 1) bracketing t, clamped to [0, count -
+  // 2].
+  int Bracket(double time_s) const;
+};
+
+// All unknowns in one contiguous vector. Memory layout:
+//   [knot 0 | knot 1 | ... | knot K-1]   K blocks of D = knot_dim doubles
+//                                         (D = 2: east, north; D = 3: + up)
+//   [height]                              1 double: drone ENU up (used when D =
+//   2) [azimuth bias 0 .. n-1]               n blocks of 1 (rad) [range bias 0
+//   .. n-1]                 n blocks of 1 (m) [time offset 0 .. n-1] n blocks
+//   of 1 (s)
+class BatchParameters {
+ public:
+  BatchParameters() = default;
+  BatchParameters(int num_knots, int knot_dim, int num_radars);
+
+  int num_knots() const { return num_knots_; }
+  int knot_dim() const { return knot_dim_; }
+  int num_radars() const { return num_radars_; }
+
+  double* knot(int k) { return values_.data() + k * knot_dim_; }
+  const double* knot(int k) const { return values_.data() + k * knot_dim_; }
+  double* height() { return values_.data() + HeightOffset(); }
+  const double* height() const { return values_.data() + HeightOffset(); }
+  double* azimuth_bias(int r) {
+    return values_.data() + HeightOffset() + 1 + r;
+  }
+  const double* azimuth_bias(int r) const {
+    return values_.data() + HeightOffset() + 1 + r;
+  }
+  double* range_bias(int r) { return azimuth_bias(r) + num_radars_; }
+  const double* range_bias(int r) const {
+    return azimuth_bias(r) + num_radars_;
+  }
+  double* time_offset(int r) { return azimuth_bias(r) + 2 * num_radars_; }
+  const double* time_offset(int r) const {
+    return azimuth_bias(r) + 2 * num_radars_;
+  }
+
+  // Drone position (ENU) at knot k; for 2D knots the up coordinate is the
+  // height.
+  Eigen::Vector3d KnotPosition(int k) const;
+
+ private:
+  int HeightOffset() const { return num_knots_ * knot_dim_; }
+
+  int num_knots_ = 0;
+  int knot_dim_ = 2;
+  int num_radars_ = 0;
+  std::vector<double> values_;
+};
+
+// Residual block ids of a built problem, for evaluation and bookkeeping.
+struct BatchBlocks {
+  std::vector<ceres::ResidualBlockId>
+      measurements;                            // aligned with the log's rows
+  std::vector<ceres::ResidualBlockId> priors;  // motion and nuisance priors
+  // Parameter blocks that are estimated (not held constant), in layout order.
+  std::vector<double*> variable_parameters;
+};
+
+// Adds every residual of `log` (measurements, motion prior, nuisance priors) to
+// `problem`, over the blocks of `parameters`. `loss` (may be null) is applied
+// to every measurement block; the problem must not own it. Radars without
+// measurements keep their blocks out of the problem. `grid` and `parameters`
+// must outlive `problem`.
+void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
+                       const std::vector<NoiseSigmas>& sigmas,
+                       const KnotGrid& grid, ceres::LossFunction* loss,
+                       BatchParameters* parameters, ceres::Problem* problem,
+                       BatchBlocks* blocks);
+
+// Problem options for BuildBatchProblem: the problem owns the cost functions
+// but not the shared loss function.
+ceres::Problem::Options BatchProblemOptions();
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_BATCH_PROBLEM_H_

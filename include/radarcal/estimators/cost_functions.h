@@ -1,0 +1,202 @@
+// Residuals of the batch calibration problem (and of its Cramer-Rao bound), one
+// small functor per kind, whitened inside by the measurement's sigma (STYLE.md
+// 2-3).
+//
+// A measurement stamped `stamp_s` by a radar whose clock runs `time_offset`
+// ahead was taken at t = stamp_s - time_offset. The drone position at t is
+// interpolated between the two bracketing trajectory knots a and b = a + 1,
+// alpha = (t - t_a) / dt:
+//   p(t) = (1 - alpha) knot_a + alpha knot_b.
+// Against the radar's antenna position q:
+//   range     = |p - q| + range_bias                     (slant range)
+//   azimuth   = atan2(p_e - q_e, p_n - q_n) + azimuth_bias
+//   elevation = atan2(p_u - q_u, |p_en - q_en|)
+// Each residual is (model - measured) / sigma, angles wrapped first.
+#ifndef RADARCAL_ESTIMATORS_COST_FUNCTIONS_H_
+#define RADARCAL_ESTIMATORS_COST_FUNCTIONS_H_
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace radarcal {
+
+// Wraps an angle to [-pi, pi); safe for ceres::Jet (the derivative passes
+// unchanged).
+template <typename T>
+T NormalizeAngle(const T& angle_rad) {
+  const T two_pi(2.0 * M_PI);
+  return angle_rad - two_pi * ceres::floor((angle_rad + T(M_PI)) / two_pi);
+}
+
+// Where one measurement sits on the knot grid and what it reported.
+struct MeasurementSample {
+  Eigen::Vector3d antenna_enu_m;
+  double stamp_s;        // time as stamped by the radar
+  double knot_a_time_s;  // time of knot a
+  double knot_interval_s;
+  double range_m;
+  double azimuth_rad;
+  double elevation_rad;  // NaN: not measured
+  double range_sigma_m;
+  double azimuth_sigma_rad;
+  double elevation_sigma_rad;
+};
+
+// 2D knots (east, north) with the drone height as one shared block.
+// Parameter blocks: knot_a[2], knot_b[2], height[1], azimuth_bias[1],
+// range_bias[1], time_offset[1]. Residuals: [range, azimuth], whitened.
+class RangeAzimuthError {
+ public:
+  explicit RangeAzimuthError(const MeasurementSample& s) : s_(s) {}
+
+  template <typename T>
+  bool operator()(const T* const knot_a, const T* const knot_b,
+                  const T* const height, const T* const azimuth_bias,
+                  const T* const range_bias, const T* const time_offset,
+                  T* residual) const {
+    const T alpha = (T(s_.stamp_s) - time_offset[0] - T(s_.knot_a_time_s)) /
+                    T(s_.knot_interval_s);
+    const T east = (T(1.0) - alpha) * knot_a[0] + alpha * knot_b[0] -
+                   T(s_.antenna_enu_m.x());
+    const T north = (T(1.0) - alpha) * knot_a[1] + alpha * knot_b[1] -
+                    T(s_.antenna_enu_m.y());
+    const T up = height[0] - T(s_.antenna_enu_m.z());
+    const T range =
+        ceres::sqrt(east * east + north * north + up * up) + range_bias[0];
+    residual[0] = (range - T(s_.range_m)) / T(s_.range_sigma_m);
+    residual[1] = NormalizeAngle(ceres::atan2(east, north) + azimuth_bias[0] -
+                                 T(s_.azimuth_rad)) /
+                  T(s_.azimuth_sigma_rad);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasurementSample& s) {
+    return new ceres::AutoDiffCostFunction<RangeAzimuthError, 2, 2, 2, 1, 1, 1,
+                                           1>(new RangeAzimuthError(s));
+  }
+
+ private:
+  const MeasurementSample s_;
+};
+
+// The same model as RangeAzimuthError with hand-written Jacobians; it computes
+// only the Jacobians Ceres asks for (none for constant blocks). Checked against
+// the autodiff functor in tests; `radarcal bench --suite=derivatives` measures
+// both.
+class RangeAzimuthAnalyticCost
+    : public ceres::SizedCostFunction<2, 2, 2, 1, 1, 1, 1> {
+ public:
+  explicit RangeAzimuthAnalyticCost(const MeasurementSample& s) : s_(s) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const MeasurementSample s_;
+};
+
+// 3D knots (east, north, up), for networks where radars measure elevation.
+// Parameter blocks: knot_a[3], knot_b[3], azimuth_bias[1], range_bias[1],
+// time_offset[1]. Residuals: [range, azimuth, elevation], whitened; the
+// elevation residual is 0 for a row without elevation (a 2D radar in a 3D
+// network).
+class RangeAzimuthElevationError {
+ public:
+  explicit RangeAzimuthElevationError(const MeasurementSample& s) : s_(s) {}
+
+  template <typename T>
+  bool operator()(const T* const knot_a, const T* const knot_b,
+                  const T* const azimuth_bias, const T* const range_bias,
+                  const T* const time_offset, T* residual) const {
+    const T alpha = (T(s_.stamp_s) - time_offset[0] - T(s_.knot_a_time_s)) /
+                    T(s_.knot_interval_s);
+    T d[3];
+    for (int k = 0; k < 3; ++k) {
+      d[k] = (T(1.0) - alpha) * knot_a[k] + alpha * knot_b[k] -
+             T(s_.antenna_enu_m[k]);
+    }
+    const T horizontal = ceres::sqrt(d[0] * d[0] + d[1] * d[1]);
+    const T range =
+        ceres::sqrt(horizontal * horizontal + d[2] * d[2]) + range_bias[0];
+    residual[0] = (range - T(s_.range_m)) / T(s_.range_sigma_m);
+    residual[1] = NormalizeAngle(ceres::atan2(d[0], d[1]) + azimuth_bias[0] -
+                                 T(s_.azimuth_rad)) /
+                  T(s_.azimuth_sigma_rad);
+    if (std::isnan(s_.elevation_rad)) {
+      residual[2] = T(0.0);
+    } else {
+      residual[2] =
+          NormalizeAngle(ceres::atan2(d[2], horizontal) - T(s_.elevation_rad)) /
+          T(s_.elevation_sigma_rad);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasurementSample& s) {
+    return new ceres::AutoDiffCostFunction<RangeAzimuthElevationError, 3, 3, 3,
+                                           1, 1, 1>(
+        new RangeAzimuthElevationError(s));
+  }
+
+ private:
+  const MeasurementSample s_;
+};
+
+// Motion prior over three consecutive knots: the mean acceleration over one
+// knot interval, (knot_prev - 2 knot + knot_next) / dt^2, is zero-mean with
+// sigma accel_sigma_mps2 per axis. It bridges coverage gaps and one-radar
+// stretches. Parameter blocks: knot_prev[kDim], knot[kDim], knot_next[kDim].
+// Residual: kDim.
+template <int kDim>
+class MotionPriorError {
+ public:
+  MotionPriorError(double knot_interval_s, double accel_sigma_mps2)
+      : scale_(1.0 / (knot_interval_s * knot_interval_s * accel_sigma_mps2)) {}
+
+  template <typename T>
+  bool operator()(const T* const knot_prev, const T* const knot,
+                  const T* const knot_next, T* residual) const {
+    for (int k = 0; k < kDim; ++k) {
+      residual[k] =
+          (knot_prev[k] - T(2.0) * knot[k] + knot_next[k]) * T(scale_);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double knot_interval_s,
+                                     double accel_sigma_mps2) {
+    return new ceres::AutoDiffCostFunction<MotionPriorError, kDim, kDim, kDim,
+                                           kDim>(
+        new MotionPriorError(knot_interval_s, accel_sigma_mps2));
+  }
+
+ private:
+  const double scale_;  // 1 / (dt^2 sigma_a)
+};
+
+// Gaussian prior on a scalar nuisance (range bias, clock offset):
+// residual = (x - mean) / sigma. Parameter block: x[1].
+class ScalarPriorError {
+ public:
+  ScalarPriorError(double mean, double sigma) : mean_(mean), sigma_(sigma) {}
+
+  template <typename T>
+  bool operator()(const T* const x, T* residual) const {
+    residual[0] = (x[0] - T(mean_)) / T(sigma_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double mean, double sigma) {
+    return new ceres::AutoDiffCostFunction<ScalarPriorError, 1, 1>(
+        new ScalarPriorError(mean, sigma));
+  }
+
+ private:
+  const double mean_;
+  const double sigma_;
+};
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_COST_FUNCTIONS_H_

@@ -1,0 +1,83 @@
+// The paper's estimator (Nowak, Naus, Maksimiuk 2019, Section 2), implemented
+// as written: the baseline every other result is compared with.
+//   1. Common epochs: the scan times of the slowest radar, kept where every
+//   radar has a
+//      measurement before and after within max_gap_s.
+//   2. Every radar's azimuth (unwrapped) and range are interpolated linearly to
+//   each
+//      epoch (Eq. 25).
+//   3. Slant range becomes horizontal range by Eq. (5) with the measured
+//   elevation (3D)
+//      or an assumed one (2D), or, as a study switch, from the known drone
+//      height.
+//   4. First approximation from one radar's uncorrected reading (Eq. 14, with
+//   the
+//      sin/cos of Eq. 1).
+//   5. Gauss-Newton on the linearised system (Eqs. 15-21), unknowns (dx, dy,
+//   delta_1..n),
+//      unweighted least squares (Eq. 20), until |dx| and |dy| <= 1 m (Eq. 22).
+//   6. The per-epoch deltas are averaged (Eq. 12, as a circular mean); the
+//   correction
+//      is c = -delta (Eq. 23).
+#ifndef RADARCAL_ESTIMATORS_EPOCH_AVERAGE_H_
+#define RADARCAL_ESTIMATORS_EPOCH_AVERAGE_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+
+namespace radarcal {
+
+enum class BaselineHeightModel {
+  kAssumedElevation,  // 2D radars: E = assumed_elevation_deg in Eq. (5) (the
+                      // paper)
+  kKnownHeight,       // 2D radars: E from the known drone height (study switch)
+};
+
+struct EpochAverageOptions {
+  double max_gap_s = 2.5;  // longest bracket t1 - t0 allowed in Eq. (25)
+  double assumed_elevation_deg = 5.0;  // half the paper's 10 deg elevation beam
+  BaselineHeightModel height_model = BaselineHeightModel::kAssumedElevation;
+  double target_height_m =
+      kNaN;                     // ENU up of the drone; required by kKnownHeight
+  int approximation_radar = 0;  // index of the radar giving Eq. (14)'s start
+  double convergence_m = 1.0;   // Eq. (22) threshold on |dx| and |dy|
+  int max_iterations = 20;      // epochs that hit it are dropped and counted
+
+  bool Check(std::string* why) const;
+};
+
+// One epoch's solution (epoch_deltas.csv).
+struct EpochSolution {
+  double time_s = 0.0;
+  Eigen::Vector2d position_en_m = Eigen::Vector2d::Zero();
+  std::vector<double> delta_rad;  // per radar: azimuth error at this epoch
+  int iterations = 0;
+};
+
+struct EpochAverageResult {
+  Calibration calibration;
+  std::vector<EpochSolution> epochs;  // the epochs kept, in time order
+};
+
+// Solves one epoch (steps 4-5): `horizontal_m` and `azimuth_rad` are every
+// radar's interpolated readings, `antennas` their positions. Returns false when
+// the iteration cap is hit or the normal matrix is singular.
+bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
+                const std::vector<double>& horizontal_m,
+                const std::vector<double>& azimuth_rad,
+                const EpochAverageOptions& options, EpochSolution* solution);
+
+EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
+                                         const EpochAverageOptions& options);
+
+// Tidy CSV of the per-epoch deltas:
+// time_s,radar_id,delta_deg,east_m,north_m,iterations.
+std::string EpochDeltasToCsv(const Network& network,
+                             const std::vector<EpochSolution>& epochs);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_EPOCH_AVERAGE_H_

@@ -1,0 +1,30 @@
+// Noise sigmas for whitening. When network.json gives a radar's sigmas they are
+// used; otherwise they are estimated from that radar's own time series,
+// independently of any fit: each sample is compared with the straight line
+// through its two neighbours,
+//   e_i = (x_i - ((1 - w) x_{i-1} + w x_{i+1})) / sqrt(1 + (1 - w)^2 + w^2),
+// which has the noise's sigma when the path is locally straight, and a robust
+// scale (MAD, then the RMS within 3 MAD-sigmas) discards turns and clutter.
+#ifndef RADARCAL_ESTIMATORS_NOISE_H_
+#define RADARCAL_ESTIMATORS_NOISE_H_
+
+#include <vector>
+
+#include "radarcal/core/types.h"
+#include "radarcal/estimators/batch_problem.h"
+
+namespace radarcal {
+
+// Robust standard deviation of zero-mean values: 1.4826 MAD, refined by the RMS
+// of the values within 3 of those sigmas (corrected for the truncation). NaN
+// when empty.
+double RobustSigma(std::vector<double> values);
+
+// Sigmas for every radar of the log's network, indexed like network.radars.
+// Estimated sigmas are floored (1 mm, 1e-4 deg) so noise-free data still whiten
+// finitely.
+std::vector<NoiseSigmas> NoiseSigmasFor(const FlightLog& log);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_NOISE_H_

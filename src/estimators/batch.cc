@@ -1,0 +1,300 @@
+// Batch calibration: initialise without the compass, solve robustly, classify
+// outliers, and take each bias's sigma from the Schur complement of the
+// information.
+#include "radarcal/estimators/batch.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/estimators/information.h"
+#include "radarcal/estimators/initialization.h"
+#include "radarcal/estimators/noise.h"
+#include "radarcal/estimators/radar_series.h"
+
+namespace radarcal {
+namespace {
+
+// Assumed drone height above the mean antenna height when 2D radars give no
+// height and none is known: the flights this tool is for are low (the paper's
+// is 20 m).
+constexpr double kDefaultHeightAboveRadarsM = 20.0;
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(LossKind kind, double scale) {
+  switch (kind) {
+    case LossKind::kNone:
+      return nullptr;
+    case LossKind::kHuber:
+      return std::make_unique<ceres::HuberLoss>(scale);
+    case LossKind::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(scale);
+  }
+  return nullptr;
+}
+
+std::string FormatDeg(double angle_rad) {
+  std::ostringstream out;
+  out.precision(3);
+  out << RadToDeg(angle_rad) << " deg";
+  return out.str();
+}
+
+BatchResult Failed(const FlightLog& log, const std::string& message) {
+  BatchResult result;
+  result.calibration.estimator = "batch";
+  result.calibration.status = CalibrationStatus::kFailed;
+  result.calibration.message = message;
+  for (const RadarSite& radar : log.network.radars) {
+    RadarCalibration r;
+    r.id = radar.id;
+    result.calibration.radars.push_back(r);
+  }
+  return result;
+}
+
+}  // namespace
+
+bool ParseLossKind(const std::string& name, LossKind* kind) {
+  if (name == "none")
+    *kind = LossKind::kNone;
+  else if (name == "huber")
+    *kind = LossKind::kHuber;
+  else if (name == "cauchy")
+    *kind = LossKind::kCauchy;
+  else
+    return false;
+  return true;
+}
+
+const char* LossKindName(LossKind kind) {
+  switch (kind) {
+    case LossKind::kNone:
+      return "none";
+    case LossKind::kHuber:
+      return "huber";
+    case LossKind::kCauchy:
+      return "cauchy";
+  }
+  return "none";
+}
+
+BatchOptions::BatchOptions() {
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  solver.max_num_iterations = 100;
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-12;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+}
+
+bool BatchOptions::Check(std::string* why) const {
+  if (!model.Check(why)) return false;
+  if (!(loss_scale > 0.0)) {
+    *why = "loss_scale must be > 0";
+    return false;
+  }
+  if (!(warn_sigma_deg > 0.0)) {
+    *why = "warn_sigma_deg must be > 0";
+    return false;
+  }
+  return solver.IsValid(why);
+}
+
+BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) return Failed(log, "invalid options: " + why);
+  if (log.RadarsSeen() < 2)
+    return Failed(log, "fewer than 2 radars have measurements");
+
+  const int num_radars = static_cast<int>(log.network.radars.size());
+  const BatchModel& model = options.model;
+  const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
+  const std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log);
+  const KnotGrid grid =
+      KnotGrid::Covering(log.measurements.front().time_s,
+                         log.measurements.back().time_s, model.knot_interval_s);
+  const int knot_dim = log.HasElevation() ? 3 : 2;
+
+  double mean_antenna_up = 0.0;
+  for (const RadarSite& radar : log.network.radars)
+    mean_antenna_up += radar.position_enu_m.z();
+  mean_antenna_up /= num_radars;
+  const double height_guess = model.target_height_m.value_or(
+      mean_antenna_up + kDefaultHeightAboveRadarsM);
+
+  InitialGuess guess;
+  if (!InitializeBatch(log, series, grid, height_guess, &guess, &why)) {
+    return Failed(log, "initialisation failed: " + why);
+  }
+  BatchParameters parameters(grid.count, knot_dim, num_radars);
+  for (int k = 0; k < grid.count; ++k) {
+    for (int c = 0; c < knot_dim; ++c)
+      parameters.knot(k)[c] = guess.knots[k][c];
+  }
+  *parameters.height() = knot_dim == 2 ? height_guess : guess.height_m;
+  for (int r = 0; r < num_radars; ++r)
+    *parameters.azimuth_bias(r) = guess.azimuth_bias_rad[r];
+
+  const std::unique_ptr<ceres::LossFunction> loss =
+      MakeLoss(options.loss, options.loss_scale);
+  ceres::Problem problem(BatchProblemOptions());
+  BatchBlocks blocks;
+  BuildBatchProblem(log, model, sigmas, grid, loss.get(), &parameters, &problem,
+                    &blocks);
+
+  BatchResult result;
+  ceres::Solve(options.solver, &problem, &result.summary);
+  VLOG(1) << result.summary.FullReport();
+  Calibration& c = result.calibration;
+  c.estimator = "batch";
+  c.iterations = static_cast<int>(result.summary.iterations.size()) - 1;
+  c.solve_time_s = result.summary.total_time_in_seconds;
+  c.termination =
+      ceres::TerminationTypeToString(result.summary.termination_type);
+  c.knots = grid.count;
+  if (result.summary.termination_type != ceres::CONVERGENCE ||
+      !result.summary.IsSolutionUsable()) {
+    BatchResult failed =
+        Failed(log, "solver did not converge: " + result.summary.message);
+    failed.calibration.iterations = c.iterations;
+    failed.calibration.solve_time_s = c.solve_time_s;
+    failed.calibration.termination = c.termination;
+    failed.calibration.knots = c.knots;
+    failed.summary = result.summary;
+    return failed;
+  }
+
+  // Residuals without the loss, robust weights, outliers.
+  std::vector<int> used(num_radars, 0), outliers(num_radars, 0);
+  std::vector<ceres::ResidualBlockId> inliers = blocks.priors;
+  result.residuals.reserve(log.measurements.size());
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    const Measurement& m = log.measurements[i];
+    double whitened[3] = {0.0, 0.0, 0.0};
+    problem.EvaluateResidualBlock(blocks.measurements[i], false, nullptr,
+                                  whitened, nullptr);
+    const double norm2 = whitened[0] * whitened[0] + whitened[1] * whitened[1] +
+                         (knot_dim == 3 ? whitened[2] * whitened[2] : 0.0);
+    ResidualRecord record;
+    record.time_s = m.time_s;
+    record.radar = m.radar;
+    record.range_residual_m = -whitened[0] * sigmas[m.radar].range_m;
+    record.azimuth_residual_rad = -whitened[1] * sigmas[m.radar].azimuth_rad;
+    if (m.HasElevation())
+      record.elevation_residual_rad =
+          -whitened[2] * sigmas[m.radar].elevation_rad;
+    if (loss) {
+      double rho[3];
+      loss->Evaluate(norm2, rho);
+      record.robust_weight = rho[1];
+    }
+    record.outlier = std::sqrt(norm2) > options.loss_scale;
+    if (record.outlier) {
+      ++outliers[m.radar];
+    } else {
+      ++used[m.radar];
+      inliers.push_back(blocks.measurements[i]);
+    }
+    result.residuals.push_back(record);
+  }
+
+  // Uncertainty: Schur complement of the inlier information onto the radar
+  // unknowns.
+  std::vector<double*> nuisance, interest;
+  for (double* block : blocks.variable_parameters) {
+    const bool is_knot =
+        block >= parameters.knot(0) && block <= parameters.knot(grid.count - 1);
+    (is_knot ? nuisance : interest).push_back(block);
+  }
+  MarginalInformation marginal;
+  const bool have_uncertainty =
+      options.compute_uncertainty &&
+      MarginalizeOnto(&problem, inliers, nuisance, interest, &marginal);
+  auto sigma_of = [&](const double* block) {
+    if (!have_uncertainty) return kNaN;
+    const auto it = std::find(interest.begin(), interest.end(), block);
+    if (it == interest.end()) return kNaN;
+    const int index = static_cast<int>(it - interest.begin());
+    const double variance = marginal.covariance(index, index);
+    return variance > 0.0 ? std::sqrt(variance) : kNaN;
+  };
+
+  const std::vector<int> counts = log.CountPerRadar();
+  c.status = CalibrationStatus::kConverged;
+  for (int r = 0; r < num_radars; ++r) {
+    const RadarSite& radar = log.network.radars[r];
+    RadarCalibration rc;
+    rc.id = radar.id;
+    rc.measurements_used = used[r];
+    rc.outliers = outliers[r];
+    rc.range_sigma_m = sigmas[r].range_m;
+    rc.azimuth_sigma_rad = sigmas[r].azimuth_rad;
+    rc.sigmas_estimated = sigmas[r].estimated;
+    if (counts[r] == 0) {
+      c.warnings.push_back("radar " + radar.id +
+                           ": no measurements; no correction");
+      c.radars.push_back(rc);
+      continue;
+    }
+    if (!guess.bias_observed[r]) {
+      c.warnings.push_back(
+          "radar " + radar.id +
+          ": never sees the drone together with another radar; its "
+          "correction rests on the motion prior alone");
+    }
+    rc.azimuth_correction_rad =
+        -WrapToPi(*parameters.azimuth_bias(r));  // Eq. (23)
+    rc.azimuth_correction_sigma_rad = sigma_of(parameters.azimuth_bias(r));
+    if (model.estimate_range_bias) {
+      rc.range_bias_m = *parameters.range_bias(r);
+      rc.range_bias_sigma_m = sigma_of(parameters.range_bias(r));
+    }
+    if (model.estimate_time_offset) {
+      rc.time_offset_s = *parameters.time_offset(r);
+      rc.time_offset_sigma_s = sigma_of(parameters.time_offset(r));
+    }
+    if (options.compute_uncertainty) {
+      if (std::isnan(rc.azimuth_correction_sigma_rad)) {
+        c.warnings.push_back(
+            "radar " + radar.id +
+            ": azimuth bias is not observable (singular information)");
+      } else if (rc.azimuth_correction_sigma_rad >
+                 DegToRad(options.warn_sigma_deg)) {
+        c.warnings.push_back("radar " + radar.id +
+                             ": azimuth bias poorly observable (sigma " +
+                             FormatDeg(rc.azimuth_correction_sigma_rad) + ")");
+      }
+    }
+    c.radars.push_back(rc);
+  }
+  if (have_uncertainty && marginal.singular) {
+    c.warnings.push_back(
+        "the information about the radar unknowns is near-singular "
+        "(scaled eigenvalue " +
+        std::to_string(marginal.min_scaled_eigenvalue) +
+        "): some combination is not determined by this flight");
+  }
+  if (knot_dim == 2) {
+    c.target_height_m = *parameters.height();
+    if (!model.target_height_m)
+      c.target_height_sigma_m = sigma_of(parameters.height());
+  }
+  std::ostringstream summary;
+  summary << grid.count << " knots, " << log.measurements.size()
+          << " measurements, " << c.iterations << " iterations";
+  c.message = summary.str();
+
+  result.trajectory.reserve(grid.count);
+  for (int k = 0; k < grid.count; ++k) {
+    result.trajectory.push_back({grid.Time(k), parameters.KnotPosition(k)});
+  }
+  return result;
+}
+
+}  // namespace radarcal

@@ -1,0 +1,231 @@
+// The paper's per-epoch Gauss-Newton and averaging (Section 2, Eqs. 5-25).
+#include "radarcal/estimators/epoch_average.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/estimators/radar_series.h"
+#include "radarcal/io/measurements_io.h"
+
+namespace radarcal {
+
+bool EpochAverageOptions::Check(std::string* why) const {
+  if (!(max_gap_s > 0.0)) {
+    *why = "max_gap_s must be > 0";
+    return false;
+  }
+  if (!(std::abs(assumed_elevation_deg) < 90.0)) {
+    *why = "assumed_elevation_deg must lie in (-90, 90)";
+    return false;
+  }
+  if (height_model == BaselineHeightModel::kKnownHeight &&
+      !std::isfinite(target_height_m)) {
+    *why = "the known_height model needs the drone height (--target_height_m)";
+    return false;
+  }
+  if (!(convergence_m > 0.0) || max_iterations < 1) {
+    *why = "convergence_m must be > 0 and max_iterations >= 1";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Eq. (5): D_m2D = D_m3D cos(E_m). Without a measured elevation, E_m is the
+// assumed elevation, or (known-height switch) the elevation of a drone at the
+// known height.
+double HorizontalRange(double slant_m, double elevation_rad,
+                       double antenna_up_m,
+                       const EpochAverageOptions& options) {
+  if (std::isnan(elevation_rad)) {
+    if (options.height_model == BaselineHeightModel::kKnownHeight) {
+      const double dz = options.target_height_m - antenna_up_m;
+      elevation_rad = std::asin(std::clamp(dz / slant_m, -1.0, 1.0));
+    } else {
+      elevation_rad = DegToRad(options.assumed_elevation_deg);
+    }
+  }
+  return slant_m * std::cos(elevation_rad);
+}
+
+}  // namespace
+
+bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
+                const std::vector<double>& horizontal_m,
+                const std::vector<double>& azimuth_rad,
+                const EpochAverageOptions& options, EpochSolution* solution) {
+  const int n = static_cast<int>(antennas.size());
+  const int i = options.approximation_radar;
+  // Eq. (14), with sin for east and cos for north as in Eq. (1).
+  Eigen::Vector2d p0 =
+      antennas[i] + horizontal_m[i] * Eigen::Vector2d(std::sin(azimuth_rad[i]),
+                                                      std::cos(azimuth_rad[i]));
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, n + 2);
+  Eigen::VectorXd d(2 * n);
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    for (int r = 0; r < n; ++r) {
+      const double dx = p0.x() - antennas[r].x(), dy = p0.y() - antennas[r].y();
+      const double d0 = std::hypot(dx, dy);  // Eq. (16)
+      const double a0 = std::atan2(dx, dy);  // Eq. (17)
+      // Eq. (18)-(19): rows [m_Dx, m_Dy, 0..] and [m_Ax, m_Ay, 0.. 1 ..0].
+      a(2 * r, 0) = dx / d0;              // m_Dx
+      a(2 * r, 1) = dy / d0;              // m_Dy
+      a(2 * r + 1, 0) = dy / (d0 * d0);   // m_Ax
+      a(2 * r + 1, 1) = -dx / (d0 * d0);  // m_Ay
+      a(2 * r + 1, 2 + r) = 1.0;
+      d(2 * r) = horizontal_m[r] - d0;               // D_m2D - D0
+      d(2 * r + 1) = WrapToPi(azimuth_rad[r] - a0);  // A_m - A0, wrapped
+    }
+    // Eq. (20): X = (A^T A)^-1 A^T d.
+    const Eigen::MatrixXd normal = a.transpose() * a;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
+        ldlt.rcond() < 1e-14) {
+      return false;
+    }
+    const Eigen::VectorXd x = ldlt.solve(a.transpose() * d);  // Eq. (21)
+    p0 += x.head<2>();                                        // Eq. (22)
+    solution->delta_rad.assign(x.data() + 2, x.data() + 2 + n);
+    solution->position_en_m = p0;
+    solution->iterations = iteration;
+    if (std::abs(x(0)) <= options.convergence_m &&
+        std::abs(x(1)) <= options.convergence_m) {
+      return true;  // Eq. (22): the deltas of this last iteration are the
+                    // epoch's
+    }
+  }
+  return false;
+}
+
+EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
+                                         const EpochAverageOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(log.network.radars.size());
+  EpochAverageResult result;
+  Calibration& c = result.calibration;
+  c.estimator = "epoch_average";
+  c.status = CalibrationStatus::kFailed;
+  c.termination = "NO_EPOCHS";
+  for (const RadarSite& radar : log.network.radars) {
+    RadarCalibration r;
+    r.id = radar.id;
+    c.radars.push_back(r);
+  }
+  std::string why;
+  if (!options.Check(&why)) {
+    c.message = "invalid options: " + why;
+    return result;
+  }
+  if (options.approximation_radar < 0 || options.approximation_radar >= n) {
+    c.message = "approximation radar index out of range";
+    return result;
+  }
+  const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
+  for (int r = 0; r < n; ++r) {
+    if (series[r].size() < 2) {
+      c.message =
+          "radar " + log.network.radars[r].id +
+          " has fewer than 2 measurements; the paper's method needs every "
+          "radar at every epoch";
+      return result;
+    }
+  }
+  // Step 1: epochs at the slowest radar's scan times.
+  int slowest = 0;
+  for (int r = 1; r < n; ++r) {
+    if (series[r].MedianInterval() > series[slowest].MedianInterval())
+      slowest = r;
+  }
+  std::vector<Eigen::Vector2d> antennas(n);
+  for (int r = 0; r < n; ++r)
+    antennas[r] = log.network.radars[r].position_enu_m.head<2>();
+
+  std::vector<std::set<int>> used(n);
+  int dropped = 0, iterations = 0;
+  std::vector<std::vector<double>> deltas(n);
+  for (double epoch_time : series[slowest].time_s) {
+    std::vector<double> horizontal(n), azimuth(n);
+    std::vector<InterpolatedReading> readings(n);
+    bool complete = true;
+    for (int r = 0; r < n && complete; ++r) {
+      complete = series[r].InterpolateAt(epoch_time, options.max_gap_s,
+                                         &readings[r]);  // Eq. (25)
+      if (!complete) break;
+      horizontal[r] =
+          HorizontalRange(readings[r].range_m, readings[r].elevation_rad,
+                          log.network.radars[r].position_enu_m.z(), options);
+      azimuth[r] = readings[r].azimuth_rad;
+    }
+    if (!complete) continue;
+    EpochSolution solution;
+    solution.time_s = epoch_time;
+    if (!SolveEpoch(antennas, horizontal, azimuth, options, &solution)) {
+      ++dropped;
+      continue;
+    }
+    iterations += solution.iterations;
+    for (int r = 0; r < n; ++r) {
+      deltas[r].push_back(solution.delta_rad[r]);
+      used[r].insert(series[r].rows[readings[r].before]);
+      used[r].insert(series[r].rows[readings[r].after]);
+    }
+    result.epochs.push_back(std::move(solution));
+  }
+  const int m = static_cast<int>(result.epochs.size());
+  c.epochs_used = m;
+  c.epochs_dropped = dropped;
+  c.iterations = iterations;
+  c.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  if (m == 0) {
+    c.message = "no common epochs: no scan time of the slowest radar (" +
+                log.network.radars[slowest].id +
+                ") where every radar has readings " +
+                "before and after within max_gap_s";
+    return result;
+  }
+  for (int r = 0; r < n; ++r) {
+    // Eq. (12) as a circular mean; Eq. (23): c = -delta.
+    const double delta = CircularMean(deltas[r]);
+    double spread2 = 0.0;
+    for (double d : deltas[r]) spread2 += std::pow(WrapToPi(d - delta), 2);
+    RadarCalibration& rc = c.radars[r];
+    rc.azimuth_correction_rad = -delta;
+    // Standard error of the mean, treating epochs as independent.
+    rc.azimuth_correction_sigma_rad =
+        m > 1 ? std::sqrt(spread2 / (m - 1) / m) : kNaN;
+    rc.measurements_used = static_cast<int>(used[r].size());
+  }
+  c.status = CalibrationStatus::kConverged;
+  c.termination = "CONVERGENCE";
+  c.message = std::to_string(m) + " common epochs (radar " +
+              log.network.radars[slowest].id + "'s scans), " +
+              std::to_string(dropped) + " dropped at the iteration cap";
+  if (options.height_model == BaselineHeightModel::kKnownHeight) {
+    c.target_height_m = options.target_height_m;
+  }
+  return result;
+}
+
+std::string EpochDeltasToCsv(const Network& network,
+                             const std::vector<EpochSolution>& epochs) {
+  std::string csv = "time_s,radar_id,delta_deg,east_m,north_m,iterations\n";
+  for (const EpochSolution& e : epochs) {
+    for (size_t r = 0; r < e.delta_rad.size(); ++r) {
+      csv += FormatFixed(e.time_s, 6) + "," + network.radars[r].id + "," +
+             FormatFixed(RadToDeg(e.delta_rad[r]), 6) + "," +
+             FormatFixed(e.position_en_m.x(), 3) + "," +
+             FormatFixed(e.position_en_m.y(), 3) + "," +
+             std::to_string(e.iterations) + "\n";
+    }
+  }
+  return csv;
+}
+
+}  // namespace radarcal

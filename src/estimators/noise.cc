@@ -1,0 +1,86 @@
+// Fit-free noise estimation from each radar's local interpolation residuals.
+#include "radarcal/estimators/noise.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/estimators/radar_series.h"
+
+namespace radarcal {
+namespace {
+
+// Neighbour triples spanning more than this are not locally straight enough.
+constexpr double kMaxTripleSpanS = 5.0;
+constexpr double kMinRangeSigmaM = 1e-3;
+constexpr double kMinAngleSigmaRad = 1e-4 * kPi / 180.0;
+
+// Normalised interpolation residuals of one series component.
+std::vector<double> TripleResiduals(const RadarSeries& s,
+                                    const std::vector<double>& x) {
+  std::vector<double> e;
+  for (int i = 1; i + 1 < s.size(); ++i) {
+    const double span = s.time_s[i + 1] - s.time_s[i - 1];
+    if (span > kMaxTripleSpanS || !std::isfinite(x[i - 1] + x[i] + x[i + 1]))
+      continue;
+    const double w = (s.time_s[i] - s.time_s[i - 1]) / span;
+    const double predicted = (1.0 - w) * x[i - 1] + w * x[i + 1];
+    e.push_back((x[i] - predicted) /
+                std::sqrt(1.0 + (1.0 - w) * (1.0 - w) + w * w));
+  }
+  return e;
+}
+
+}  // namespace
+
+double RobustSigma(std::vector<double> values) {
+  if (values.empty()) return kNaN;
+  std::vector<double> absolute(values.size());
+  std::transform(values.begin(), values.end(), absolute.begin(),
+                 [](double v) { return std::abs(v); });
+  std::nth_element(absolute.begin(), absolute.begin() + absolute.size() / 2,
+                   absolute.end());
+  const double mad_sigma = 1.4826 * absolute[absolute.size() / 2];
+  if (mad_sigma == 0.0) return 0.0;
+  double sum2 = 0.0;
+  int count = 0;
+  for (double v : values) {
+    if (std::abs(v) <= 3.0 * mad_sigma) {
+      sum2 += v * v;
+      ++count;
+    }
+  }
+  // A normal truncated at +-3 sigma has standard deviation 0.98658 sigma.
+  return std::sqrt(sum2 / count) / 0.98658;
+}
+
+std::vector<NoiseSigmas> NoiseSigmasFor(const FlightLog& log) {
+  const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
+  std::vector<NoiseSigmas> sigmas(log.network.radars.size());
+  for (size_t r = 0; r < sigmas.size(); ++r) {
+    const RadarSite& radar = log.network.radars[r];
+    const RadarSeries& s = series[r];
+    NoiseSigmas& n = sigmas[r];
+    auto estimate = [&](const std::vector<double>& x, double fallback,
+                        double floor) {
+      const double sigma = RobustSigma(TripleResiduals(s, x));
+      return std::isfinite(sigma) ? std::max(sigma, floor) : fallback;
+    };
+    n.estimated =
+        std::isnan(radar.range_sigma_m) || std::isnan(radar.azimuth_sigma_rad);
+    n.range_m = std::isnan(radar.range_sigma_m)
+                    ? estimate(s.range_m, 1.0, kMinRangeSigmaM)
+                    : radar.range_sigma_m;
+    n.azimuth_rad =
+        std::isnan(radar.azimuth_sigma_rad)
+            ? estimate(s.azimuth_rad, DegToRad(1.0), kMinAngleSigmaRad)
+            : radar.azimuth_sigma_rad;
+    n.elevation_rad =
+        std::isnan(radar.elevation_sigma_rad)
+            ? estimate(s.elevation_rad, DegToRad(1.0), kMinAngleSigmaRad)
+            : radar.elevation_sigma_rad;
+  }
+  return sigmas;
+}
+
+}  // namespace radarcal
