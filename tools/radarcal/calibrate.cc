@@ -1,0 +1,87 @@
+// radarcal calibrate: every radar's azimuth correction from a flight log, by
+// the batch estimator, the paper's epoch_average, or both; writes
+// calibration.json, trajectory.csv and residuals.csv and prints a per-radar
+// table.
+#include <cstdio>
+
+#include "cli.h"
+#include "commands.h"
+#include "common_flags.h"
+#include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/epoch_average.h"
+#include "radarcal/io/calibration_io.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/measurements_io.h"
+#include "radarcal/io/tables_io.h"
+#include "report.h"
+
+DEFINE_bool(epoch_deltas, false,
+            "calibrate: also write epoch_average's per-epoch deltas "
+            "to epoch_deltas.csv");
+
+namespace radarcal::cli {
+
+int RunCalibrate() {
+  if (FLAGS_network.empty() || FLAGS_measurements.empty() ||
+      FLAGS_output_dir.empty()) {
+    return BadInput(
+        "calibrate: --network, --measurements and --output_dir are required");
+  }
+  const bool run_batch =
+      FLAGS_estimator == "batch" || FLAGS_estimator == "both";
+  const bool run_baseline =
+      FLAGS_estimator == "epoch_average" || FLAGS_estimator == "both";
+  if (!run_batch && !run_baseline) {
+    return BadInput(
+        "calibrate: --estimator must be batch, epoch_average or both, got '" +
+        FLAGS_estimator + "'");
+  }
+  FlightLog log;
+  std::string error;
+  if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
+    return BadInput(error);
+  if (!FilterTrack(FLAGS_track_id, &log, &error)) return BadInput(error);
+  BatchOptions batch_options;
+  EpochAverageOptions baseline_options;
+  if ((run_batch && !BatchOptionsFromFlags(&batch_options, &error)) ||
+      (run_baseline && !EpochAverageOptionsFromFlags(
+                           log.network, kNaN, &baseline_options, &error))) {
+    return BadInput("calibrate: " + error);
+  }
+  if (!EnsureDirectory(FLAGS_output_dir, &error)) return BadInput(error);
+
+  std::vector<Calibration> results;
+  BatchResult batch;
+  EpochAverageResult baseline;
+  if (run_batch) {
+    batch = CalibrateBatch(log, batch_options);
+    results.push_back(batch.calibration);
+  }
+  if (run_baseline) {
+    baseline = CalibrateEpochAverage(log, baseline_options);
+    results.push_back(baseline.calibration);
+  }
+  const std::string& dir = FLAGS_output_dir;
+  bool ok =
+      WriteCalibrations(JoinPath(dir, "calibration.json"), results, &error);
+  if (ok && run_batch && batch.calibration.IsUsable()) {
+    ok = WriteFileAtomically(JoinPath(dir, "trajectory.csv"),
+                             TrajectoryToCsv(batch.trajectory), &error) &&
+         WriteFileAtomically(JoinPath(dir, "residuals.csv"),
+                             ResidualsToCsv(log.network, batch.residuals),
+                             &error);
+  }
+  if (ok && run_baseline && FLAGS_epoch_deltas) {
+    ok = WriteFileAtomically(JoinPath(dir, "epoch_deltas.csv"),
+                             EpochDeltasToCsv(log.network, baseline.epochs),
+                             &error);
+  }
+  if (!ok) return BadInput(error);
+  std::printf("%s", CalibrationTable(log.network, results, nullptr).c_str());
+  for (const Calibration& c : results) {
+    if (!c.IsUsable()) return kExitEstimationFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace radarcal::cli

@@ -1,0 +1,227 @@
+// Command dispatch and flag handling on gflags. Flags are set one by one with
+// SetCommandLineOption, so every usage error (unknown flag, a flag of another
+// command, a malformed value, a stray argument) gets one line and exit code 2,
+// never gflags' own exit(1).
+#include "cli.h"
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "common_flags.h"
+
+namespace radarcal::cli {
+namespace {
+
+// glog's flags apply to every command.
+const std::vector<std::string> kLoggingFlags = {
+    "v",           "logtostderr", "alsologtostderr", "stderrthreshold",
+    "minloglevel", "log_dir",     "vmodule"};
+
+std::vector<std::string> Concat(
+    std::initializer_list<std::vector<std::string>> lists) {
+  std::vector<std::string> all;
+  for (const auto& list : lists)
+    all.insert(all.end(), list.begin(), list.end());
+  return all;
+}
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"demo",
+       "simulate the bundled 4-radar flight, calibrate it with both estimators "
+       "and "
+       "print the corrections next to the truth",
+       "[--problem=F] [--seed=N]",
+       Concat({{"problem", "seed", "output_dir"}, kBatchFlags, kBaselineFlags}),
+       RunDemo},
+      {"simulate",
+       "simulate one calibration flight of a problem file into network.json, "
+       "measurements.csv, truth.json and trajectory_truth.csv",
+       "--problem=F --seed=N --output_dir=D",
+       {"problem", "seed", "output_dir", "write_sigmas"},
+       RunSimulate},
+      {"calibrate",
+       "estimate every radar's azimuth correction from a flight log",
+       "--network=F --measurements=F --output_dir=D "
+       "[--estimator=batch|epoch_average|"
+       "both] [--target_height_m=H] [--track_id=K]",
+       Concat({{"network", "measurements", "output_dir", "estimator",
+                "track_id", "epoch_deltas"},
+               kBatchFlags,
+               kBaselineFlags}),
+       RunCalibrate},
+      {"apply",
+       "write the measurements with corrected azimuths (Eq. 24), all other "
+       "columns "
+       "unchanged",
+       "--calibration=F --measurements=F --output=F [--estimator=batch]",
+       {"calibration", "measurements", "output", "estimator"},
+       RunApply},
+  };
+  return commands;
+}
+
+const Command* FindCommand(const std::string& name) {
+  for (const Command& c : Commands()) {
+    if (name == c.name) return &c;
+  }
+  return nullptr;
+}
+
+void PrintUsage(FILE* out) {
+  std::fprintf(
+      out,
+      "radarcal: north (azimuth) calibration of a radar network from one "
+      "drone flight\n\n"
+      "usage: radarcal <command> [--flags]\n"
+      "       radarcal help <command>   flags of a command, defaults, units\n\n"
+      "commands:\n");
+  for (const Command& c : Commands())
+    std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(
+      out,
+      "\nexit codes: 0 ok, 2 bad input or usage, 3 estimation failed\n"
+      "logging: --v=1 verbose (solver reports), --logtostderr (default on)\n");
+}
+
+void PrintCommandHelp(const Command& command) {
+  std::printf("usage: radarcal %s %s\n\n%s\n\nflags:\n", command.name,
+              command.usage, command.summary);
+  for (const std::string& name : command.flags) {
+    gflags::CommandLineFlagInfo info;
+    CHECK(gflags::GetCommandLineFlagInfo(name.c_str(), &info)) << name;
+    std::printf(
+        "  --%s (%s, default: %s)\n      %s\n", info.name.c_str(),
+        info.type.c_str(),
+        info.default_value.empty() ? "\"\"" : info.default_value.c_str(),
+        info.description.c_str());
+  }
+  std::printf("\n  also: --v=N (verbose logging), --logtostderr\n");
+}
+
+int UsageError(const std::string& message, const Command* command) {
+  std::fprintf(stderr, "radarcal: %s\n", message.c_str());
+  if (command != nullptr) {
+    std::fprintf(stderr, "usage: radarcal %s %s\n(see: radarcal help %s)\n",
+                 command->name, command->usage, command->name);
+  } else {
+    std::fprintf(stderr, "(see: radarcal --help)\n");
+  }
+  return kExitBadInput;
+}
+
+// Applies "--name=value", "--name value", "--flag" and "--noflag" arguments.
+int SetFlags(const Command& command, int argc, char** argv) {
+  std::vector<std::string> accepted = command.flags;
+  accepted.insert(accepted.end(), kLoggingFlags.begin(), kLoggingFlags.end());
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.size() < 2 || arg[0] != '-') {
+      return UsageError(
+          "unexpected argument '" + arg + "' (flags are --name=value)",
+          &command);
+    }
+    arg.erase(0, arg[1] == '-' ? 2 : 1);
+    std::string name = arg, value;
+    const size_t equals = arg.find('=');
+    const bool has_value = equals != std::string::npos;
+    if (has_value) {
+      name = arg.substr(0, equals);
+      value = arg.substr(equals + 1);
+    }
+    if (name == "help" || name == "h") {
+      PrintCommandHelp(command);
+      std::exit(kExitOk);
+    }
+    gflags::CommandLineFlagInfo info;
+    bool negated = false;
+    if (!gflags::GetCommandLineFlagInfo(name.c_str(), &info) && !has_value &&
+        name.rfind("no", 0) == 0 &&
+        gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) &&
+        info.type == "bool") {
+      negated = true;
+      name = name.substr(2);
+    }
+    if (std::find(accepted.begin(), accepted.end(), name) == accepted.end()) {
+      const bool exists = gflags::GetCommandLineFlagInfo(name.c_str(), &info);
+      return UsageError(exists ? "flag --" + name + " does not apply to '" +
+                                     command.name + "'"
+                               : "unknown flag --" + name,
+                        &command);
+    }
+    if (!has_value) {
+      if (info.type == "bool") {
+        value = negated ? "false" : "true";
+      } else if (i + 1 < argc) {
+        value = argv[++i];
+      } else {
+        return UsageError("flag --" + name + " needs a value", &command);
+      }
+    }
+    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+      return UsageError(
+          "bad value '" + value + "' for --" + name + " (" + info.type + ")",
+          &command);
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int BadInput(const std::string& message) {
+  std::fprintf(stderr, "%s\n", message.c_str());
+  return kExitBadInput;
+}
+
+bool FlagWasSet(const char* name) {
+  gflags::CommandLineFlagInfo info;
+  return gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default;
+}
+
+int Main(int argc, char** argv) {
+  FLAGS_logtostderr = true;  // a command-line tool: no log files in /tmp
+  gflags::SetUsageMessage("radarcal <command> [--flags]; see radarcal --help");
+  google::InitGoogleLogging(argv[0]);
+  for (const Command& c : Commands()) {
+    for (const std::string& flag : c.flags) {
+      gflags::CommandLineFlagInfo info;
+      CHECK(gflags::GetCommandLineFlagInfo(flag.c_str(), &info))
+          << "command " << c.name << " lists undefined flag " << flag;
+    }
+  }
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return kExitBadInput;
+  }
+  const std::string first = argv[1];
+  if (first == "--help" || first == "-h" || first == "-help" ||
+      first == "help") {
+    if (first == "help" && argc > 2) {
+      const Command* command = FindCommand(argv[2]);
+      if (command == nullptr) {
+        return UsageError("unknown command '" + std::string(argv[2]) + "'",
+                          nullptr);
+      }
+      PrintCommandHelp(*command);
+      return kExitOk;
+    }
+    PrintUsage(stdout);
+    return kExitOk;
+  }
+  const Command* command = FindCommand(first);
+  if (command == nullptr) {
+    PrintUsage(stderr);
+    return UsageError("unknown command '" + first + "'", nullptr);
+  }
+  if (const int status = SetFlags(*command, argc, argv); status != kExitOk)
+    return status;
+  return command->run();
+}
+
+}  // namespace radarcal::cli

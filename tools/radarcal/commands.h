@@ -1,0 +1,14 @@
+// Entry points of the commands, one file each in tools/radarcal/.
+#ifndef RADARCAL_TOOLS_COMMANDS_H_
+#define RADARCAL_TOOLS_COMMANDS_H_
+
+namespace radarcal::cli {
+
+int RunApply();
+int RunCalibrate();
+int RunDemo();
+int RunSimulate();
+
+}  // namespace radarcal::cli
+
+#endif  // RADARCAL_TOOLS_COMMANDS_H_

@@ -1,0 +1,47 @@
+// Flags shared by several commands, and the estimator options they build. Each
+// command's own flags live at the top of its file.
+#ifndef RADARCAL_TOOLS_COMMON_FLAGS_H_
+#define RADARCAL_TOOLS_COMMON_FLAGS_H_
+
+#include <gflags/gflags.h>
+
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+#include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/epoch_average.h"
+
+DECLARE_string(problem);
+DECLARE_uint64(seed);
+DECLARE_string(output_dir);
+DECLARE_string(network);
+DECLARE_string(measurements);
+DECLARE_string(estimator);
+DECLARE_string(track_id);
+DECLARE_double(target_height_m);
+
+namespace radarcal::cli {
+
+// The batch estimator's flags and the baseline's flags (for command tables).
+extern const std::vector<std::string> kBatchFlags;
+extern const std::vector<std::string> kBaselineFlags;
+
+// Options from the flags; false with a reason on a bad value. `known_height_m`
+// is the drone height a simulated problem knows (NaN for a log);
+// --target_height_m wins.
+bool BatchOptionsFromFlags(BatchOptions* options, std::string* why);
+bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
+                                  EpochAverageOptions* options,
+                                  std::string* why);
+
+// The default problem: the bundled paper 4-radar network.
+std::string DefaultProblemPath();
+
+// Keeps only the rows of one track (no-op for an empty id); fails when nothing
+// is left or fewer than 2 radars remain.
+bool FilterTrack(const std::string& track_id, FlightLog* log, std::string* why);
+
+}  // namespace radarcal::cli
+
+#endif  // RADARCAL_TOOLS_COMMON_FLAGS_H_

@@ -1,0 +1,75 @@
+// Plain-text per-radar tables.
+#include "report.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "radarcal/core/angles.h"
+
+namespace radarcal::cli {
+namespace {
+
+std::string Printf(const char* format, double a, double b = 0.0) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, a, b);
+  return buffer;
+}
+
+std::string Pad(const std::string& s, size_t width) {
+  return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
+}
+
+}  // namespace
+
+std::string CalibrationTable(const Network& network,
+                             const std::vector<Calibration>& results,
+                             const SimulationTruth* truth) {
+  std::string out = Pad("radar", 8);
+  if (truth != nullptr) out += Pad("true corr", 12);
+  for (const Calibration& c : results) {
+    out += "  | " + Pad(c.estimator + " corr +- sigma", 28);
+    if (truth != nullptr) out += Pad("error", 9);
+    out += Pad("used/outl", 12);
+  }
+  out += "\n";
+  for (size_t r = 0; r < network.radars.size(); ++r) {
+    out += Pad(network.radars[r].id, 8);
+    double expected = kNaN;
+    if (truth != nullptr) {
+      expected = -RadToDeg(truth->radars[r].azimuth_bias_rad);
+      out += Pad(Printf("%.4f", expected), 12);
+    }
+    for (const Calibration& c : results) {
+      const RadarCalibration& rc = c.radars[r];
+      const double corr = RadToDeg(rc.azimuth_correction_rad);
+      const double sigma = RadToDeg(rc.azimuth_correction_sigma_rad);
+      std::string cell = "--";
+      if (c.IsUsable() && std::isfinite(corr)) {
+        cell = Printf("%.4f", corr) +
+               (std::isfinite(sigma) ? Printf(" +- %.4f deg", sigma) : " deg");
+      }
+      out += "  | " + Pad(cell, 28);
+      if (truth != nullptr) {
+        out += Pad(
+            c.IsUsable() && std::isfinite(corr)
+                ? Printf("%+.4f", RadToDeg(WrapToPi(DegToRad(corr - expected))))
+                : "--",
+            9);
+      }
+      out += Pad(std::to_string(rc.measurements_used) + "/" +
+                     std::to_string(rc.outliers),
+                 12);
+    }
+    out += "\n";
+  }
+  for (const Calibration& c : results) {
+    out += c.estimator + ": " + CalibrationStatusName(c.status) +
+           (c.message.empty() ? "" : " (" + c.message + ")");
+    if (c.solve_time_s > 0.0) out += Printf(", %.1f ms", 1e3 * c.solve_time_s);
+    out += "\n";
+    for (const std::string& w : c.warnings) out += "  warning: " + w + "\n";
+  }
+  return out;
+}
+
+}  // namespace radarcal::cli
