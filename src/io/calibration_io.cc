@@ -81,7 +81,12 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
   JsonFields f(path, pointer, json);
   f.String("id", &r->id);
   double correction_deg = kNaN, sigma_deg = kNaN;
-  if (usable) {
+  // An explicit null is a radar the estimator gave no correction (calibrate
+  // writes it for a radar without measurements); a missing key is an error.
+  const bool no_correction = json.is_object() &&
+                             json.contains("azimuth_correction_deg") &&
+                             json.at("azimuth_correction_deg").is_null();
+  if (usable && !no_correction) {
     f.Number("azimuth_correction_deg", &correction_deg);
     if (f.ok() && std::abs(correction_deg) > 360.0) {
       f.Fail("azimuth_correction_deg", "must lie in [-360, 360]");

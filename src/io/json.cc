@@ -7,6 +7,61 @@
 #include "radarcal/io/file_util.h"
 
 namespace radarcal {
+namespace {
+
+// Finds where a document fails to parse: parse() reports a number overflow
+// (1e400) as out_of_range, without a position, but the SAX interface passes
+// the position of every error.
+class ErrorLocator : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::json::exception& e) override {
+    position_ = position;
+    what_ = e.what();
+    return false;
+  }
+
+  // Characters read up to and including the offending one.
+  size_t position() const { return position_; }
+  // The reason without nlohmann's "[json.exception...] parse error at ...:".
+  std::string reason() const {
+    std::string what = what_;
+    if (what.rfind("[", 0) == 0 && what.find("] ") != std::string::npos)
+      what.erase(0, what.find("] ") + 2);
+    if (what.rfind("parse error", 0) == 0 &&
+        what.find(": ") != std::string::npos)
+      what.erase(0, what.find(": ") + 2);
+    return what;
+  }
+
+ private:
+  size_t position_ = 0;
+  std::string what_;
+};
+
+// The line of the offending character; at the end of the input, the line of
+// the last non-blank character (where a truncated document stops).
+int ErrorLine(const std::string& content, size_t position) {
+  size_t last = position > 0 ? position - 1 : 0;
+  if (position > content.size()) last = content.find_last_not_of(" \t\r\n");
+  last = std::min(last, content.size());
+  return 1 + static_cast<int>(
+                 std::count(content.begin(), content.begin() + last, '\n'));
+}
+
+}  // namespace
 
 bool ReadJsonFile(const std::string& path, nlohmann::json* json,
                   std::string* error) {
@@ -19,16 +74,11 @@ bool ReadJsonFile(const std::string& path, nlohmann::json* json,
   }
   try {
     *json = nlohmann::json::parse(content);
-  } catch (const nlohmann::json::parse_error& e) {
-    const size_t byte = std::min<size_t>(e.byte, content.size());
-    const int line = 1 + static_cast<int>(std::count(
-                             content.begin(), content.begin() + byte, '\n'));
-    std::string what = e.what();
-    const size_t colon = what.find(": ");
-    *error = InputError(
-        path, line,
-        "invalid JSON: " +
-            (colon == std::string::npos ? what : what.substr(colon + 2)));
+  } catch (const nlohmann::json::exception&) {
+    ErrorLocator locator;
+    nlohmann::json::sax_parse(content, &locator);
+    *error = InputError(path, ErrorLine(content, locator.position()),
+                        "invalid JSON: " + locator.reason());
     return false;
   }
   if (!json->is_object()) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "radarcal/io/json.h"
+#include "radarcal/sim/route.h"
 
 namespace radarcal {
 
@@ -98,11 +99,11 @@ void ReadDistribution(const std::string& path, JsonFields* f,
       }
       ++kinds;
     }
+    g.OnlyKeys({"choice", "uniform", "normal"});
     if (g.ok() && kinds != 1) {
       g.Fail(nullptr,
              "give exactly one of \"choice\", \"uniform\", \"normal\"");
     }
-    g.OnlyKeys({"choice", "uniform", "normal"});
     if (!g.ok()) return f->Absorb(g);
     *d = parsed;
   } else {
@@ -202,6 +203,14 @@ void ReadRoute(JsonFields* f, Route* route) {
   if (!(route->speed_mps > 0.0)) f->Fail("speed_mps", "must be > 0");
   if (f->ok() && route->turn_radius_m < 0.0)
     f->Fail("turn_radius_m", "must be >= 0");
+  // The geometry (coincident waypoints, reversals, arcs that do not fit) is
+  // an error of this file, so report it here with a pointer.
+  FlightPath path;
+  std::string why;
+  if (f->ok() && !FlightPath::FromRoute(*route, &path, &why)) {
+    if (why.rfind("route: ", 0) == 0) why.erase(0, 7);
+    f->Fail("waypoints_enu_m", why);
+  }
 }
 
 }  // namespace

@@ -32,11 +32,11 @@ int RunSimulate() {
   SimulateOptions options;
   options.write_sigmas = FLAGS_write_sigmas;
   if (!Simulate(problem, FLAGS_seed, options, &flight, &error)) {
-    return BadInput(path + ": " + error);
+    return BadInput(InputError(path, 0, error));
   }
   if (flight.log.RadarsSeen() < 2) {
-    return BadInput(path +
-                    ": fewer than 2 radars detect the drone in this flight");
+    return BadInput(InputError(
+        path, 0, "fewer than 2 radars detect the drone in this flight"));
   }
   const std::string& dir = FLAGS_output_dir;
   if (!EnsureDirectory(dir, &error) ||
