@@ -31,14 +31,17 @@ add_library(radarcal
   src/sim/random.cc
   src/sim/route.cc
   src/sim/simulator.cc
+  src/estimators/crlb.cc
   src/estimators/epoch_average.cc
   src/estimators/batch.cc
   src/estimators/batch_problem.cc
   src/estimators/cost_functions.cc
   src/estimators/information.cc
   src/estimators/radar_series.cc
+  src/estimators/robust_loss.cc
   src/estimators/noise.cc
   src/estimators/initialization.cc
+  src/study/simulated_crlb.cc
 )
 target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(radarcal SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
@@ -52,6 +55,7 @@ add_executable(radarcal_cli
   tools/radarcal/common_flags.cc
   tools/radarcal/report.cc
   tools/radarcal/apply.cc
+  tools/radarcal/bench.cc
   tools/radarcal/calibrate.cc
   tools/radarcal/demo.cc
   tools/radarcal/simulate.cc

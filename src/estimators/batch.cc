@@ -1,16 +1,18 @@
-// Batch calibration: initialise without the compass, solve robustly, classify
-// outliers, and take each bias's sigma from the Schur complement of the
-// information.
+// Batch calibration: initialise without the compass, solve robustly, refine
+// estimated azimuth sigmas from the fit, classify outliers, and take each
+// unknown's sigma from the Schur complement of the inlier information.
 #include "radarcal/estimators/batch.h"
 
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/estimators/crlb.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/estimators/noise.h"
@@ -23,17 +25,15 @@ namespace {
 // height and none is known: the flights this tool is for are low (the paper's
 // is 20 m).
 constexpr double kDefaultHeightAboveRadarsM = 20.0;
+// An estimated azimuth sigma is re-estimated from the fit; the problem is
+// solved again when it moves by more than this fraction (clutter inflates the
+// fit-free estimate).
+constexpr double kSigmaRefitThreshold = 0.05;
+constexpr int kMinResidualsForSigma = 20;
 
-std::unique_ptr<ceres::LossFunction> MakeLoss(LossKind kind, double scale) {
-  switch (kind) {
-    case LossKind::kNone:
-      return nullptr;
-    case LossKind::kHuber:
-      return std::make_unique<ceres::HuberLoss>(scale);
-    case LossKind::kCauchy:
-      return std::make_unique<ceres::CauchyLoss>(scale);
-  }
-  return nullptr;
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 std::string FormatDeg(double angle_rad) {
@@ -56,37 +56,89 @@ BatchResult Failed(const FlightLog& log, const std::string& message) {
   return result;
 }
 
-}  // namespace
+// One built problem over `parameters` with its residual block ids.
+struct BuiltProblem {
+  std::unique_ptr<ceres::Problem> problem;
+  BatchBlocks blocks;
+};
 
-bool ParseLossKind(const std::string& name, LossKind* kind) {
-  if (name == "none")
-    *kind = LossKind::kNone;
-  else if (name == "huber")
-    *kind = LossKind::kHuber;
-  else if (name == "cauchy")
-    *kind = LossKind::kCauchy;
-  else
-    return false;
-  return true;
+BuiltProblem Build(const FlightLog& log, const BatchModel& model,
+                   const std::vector<NoiseSigmas>& sigmas, const KnotGrid& grid,
+                   ceres::LossFunction* loss, BatchParameters* parameters) {
+  BuiltProblem built;
+  built.problem = std::make_unique<ceres::Problem>(BatchProblemOptions());
+  BuildBatchProblem(log, model, sigmas, grid, loss, parameters,
+                    built.problem.get(), &built.blocks);
+  return built;
 }
 
-const char* LossKindName(LossKind kind) {
-  switch (kind) {
-    case LossKind::kNone:
-      return "none";
-    case LossKind::kHuber:
-      return "huber";
-    case LossKind::kCauchy:
-      return "cauchy";
+// Per-measurement residuals (measured - model) without the loss, robust weights
+// and outlier flags; `inliers` gets the blocks whose whitened norm is within
+// the scale.
+std::vector<ResidualRecord> ClassifyResiduals(
+    const FlightLog& log, const std::vector<NoiseSigmas>& sigmas,
+    const BuiltProblem& built, const ceres::LossFunction* loss,
+    double loss_scale, std::vector<ceres::ResidualBlockId>* inliers) {
+  std::vector<ResidualRecord> records;
+  records.reserve(log.measurements.size());
+  inliers->clear();
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    const Measurement& m = log.measurements[i];
+    const NoiseSigmas& sigma = sigmas[m.radar];
+    double whitened[3] = {0.0, 0.0, 0.0};
+    built.problem->EvaluateResidualBlock(built.blocks.measurements[i], false,
+                                         nullptr, whitened, nullptr);
+    const double norm2 = whitened[0] * whitened[0] + whitened[1] * whitened[1] +
+                         whitened[2] * whitened[2];
+    ResidualRecord record;
+    record.time_s = m.time_s;
+    record.radar = m.radar;
+    record.range_residual_m = -whitened[0] * sigma.range_m;
+    record.azimuth_residual_rad = -whitened[1] * sigma.azimuth_rad;
+    if (m.HasElevation())
+      record.elevation_residual_rad = -whitened[2] * sigma.elevation_rad;
+    if (loss != nullptr) {
+      double rho[3];
+      loss->Evaluate(norm2, rho);
+      record.robust_weight = rho[1];
+    }
+    record.outlier = std::sqrt(norm2) > loss_scale;
+    if (!record.outlier) inliers->push_back(built.blocks.measurements[i]);
+    records.push_back(record);
   }
-  return "none";
+  return records;
 }
+
+// Estimated azimuth sigmas re-estimated from the inlier azimuth residuals
+// (their fit leverage is negligible: positions come from the ranges). True when
+// any moved by more than kSigmaRefitThreshold.
+bool RefineAzimuthSigmas(const std::vector<ResidualRecord>& residuals,
+                         std::vector<NoiseSigmas>* sigmas) {
+  std::vector<std::vector<double>> per_radar(sigmas->size());
+  for (const ResidualRecord& r : residuals) {
+    if (!r.outlier) per_radar[r.radar].push_back(r.azimuth_residual_rad);
+  }
+  bool changed = false;
+  for (size_t r = 0; r < sigmas->size(); ++r) {
+    NoiseSigmas& sigma = (*sigmas)[r];
+    if (!sigma.estimated || per_radar[r].size() < kMinResidualsForSigma)
+      continue;
+    const double refined = RobustSigma(per_radar[r]);
+    if (!(refined > 0.0)) continue;
+    if (std::abs(refined / sigma.azimuth_rad - 1.0) > kSigmaRefitThreshold)
+      changed = true;
+    sigma.azimuth_rad = refined;
+  }
+  return changed;
+}
+
+}  // namespace
 
 BatchOptions::BatchOptions() {
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   solver.max_num_iterations = 100;
-  solver.function_tolerance = 1e-12;
+  solver.function_tolerance = 1e-8;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-12;
   solver.num_threads = 1;
@@ -107,27 +159,25 @@ bool BatchOptions::Check(std::string* why) const {
 }
 
 BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.Check(&why)) return Failed(log, "invalid options: " + why);
   if (log.RadarsSeen() < 2)
     return Failed(log, "fewer than 2 radars have measurements");
 
+  // 1. Noise, knot grid and a compass-free starting point.
   const int num_radars = static_cast<int>(log.network.radars.size());
   const BatchModel& model = options.model;
   const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
-  const std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log);
-  const KnotGrid grid =
-      KnotGrid::Covering(log.measurements.front().time_s,
-                         log.measurements.back().time_s, model.knot_interval_s);
+  std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log);
+  const KnotGrid grid = BatchGrid(log, model);
   const int knot_dim = log.HasElevation() ? 3 : 2;
-
   double mean_antenna_up = 0.0;
   for (const RadarSite& radar : log.network.radars)
     mean_antenna_up += radar.position_enu_m.z();
   mean_antenna_up /= num_radars;
   const double height_guess = model.target_height_m.value_or(
       mean_antenna_up + kDefaultHeightAboveRadarsM);
-
   InitialGuess guess;
   if (!InitializeBatch(log, series, grid, height_guess, &guess, &why)) {
     return Failed(log, "initialisation failed: " + why);
@@ -140,21 +190,35 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   *parameters.height() = knot_dim == 2 ? height_guess : guess.height_m;
   for (int r = 0; r < num_radars; ++r)
     *parameters.azimuth_bias(r) = guess.azimuth_bias_rad[r];
+  BatchTimings timings;
+  timings.initialization_s = SecondsSince(start);
 
+  // 2. Solve; solve again from there if the fit moves an estimated sigma.
   const std::unique_ptr<ceres::LossFunction> loss =
       MakeLoss(options.loss, options.loss_scale);
-  ceres::Problem problem(BatchProblemOptions());
-  BatchBlocks blocks;
-  BuildBatchProblem(log, model, sigmas, grid, loss.get(), &parameters, &problem,
-                    &blocks);
-
+  BuiltProblem built = Build(log, model, sigmas, grid, loss.get(), &parameters);
+  timings.build_s = SecondsSince(start) - timings.initialization_s;
   BatchResult result;
-  ceres::Solve(options.solver, &problem, &result.summary);
+  ceres::Solve(options.solver, built.problem.get(), &result.summary);
+  int iterations = static_cast<int>(result.summary.iterations.size()) - 1;
+  std::vector<ceres::ResidualBlockId> inliers;
+  result.residuals = ClassifyResiduals(log, sigmas, built, loss.get(),
+                                       options.loss_scale, &inliers);
+  if (result.summary.IsSolutionUsable() &&
+      RefineAzimuthSigmas(result.residuals, &sigmas)) {
+    built = Build(log, model, sigmas, grid, loss.get(), &parameters);
+    ceres::Solve(options.solver, built.problem.get(), &result.summary);
+    iterations += static_cast<int>(result.summary.iterations.size()) - 1;
+    result.residuals = ClassifyResiduals(log, sigmas, built, loss.get(),
+                                         options.loss_scale, &inliers);
+  }
   VLOG(1) << result.summary.FullReport();
+  timings.solve_s =
+      SecondsSince(start) - timings.initialization_s - timings.build_s;
+
   Calibration& c = result.calibration;
   c.estimator = "batch";
-  c.iterations = static_cast<int>(result.summary.iterations.size()) - 1;
-  c.solve_time_s = result.summary.total_time_in_seconds;
+  c.iterations = iterations;
   c.termination =
       ceres::TerminationTypeToString(result.summary.termination_type);
   c.knots = grid.count;
@@ -163,59 +227,29 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
     BatchResult failed =
         Failed(log, "solver did not converge: " + result.summary.message);
     failed.calibration.iterations = c.iterations;
-    failed.calibration.solve_time_s = c.solve_time_s;
     failed.calibration.termination = c.termination;
     failed.calibration.knots = c.knots;
     failed.summary = result.summary;
+    failed.timings = timings;
+    failed.timings.total_s = SecondsSince(start);
+    failed.calibration.solve_time_s = failed.timings.total_s;
     return failed;
   }
 
-  // Residuals without the loss, robust weights, outliers.
-  std::vector<int> used(num_radars, 0), outliers(num_radars, 0);
-  std::vector<ceres::ResidualBlockId> inliers = blocks.priors;
-  result.residuals.reserve(log.measurements.size());
-  for (size_t i = 0; i < log.measurements.size(); ++i) {
-    const Measurement& m = log.measurements[i];
-    double whitened[3] = {0.0, 0.0, 0.0};
-    problem.EvaluateResidualBlock(blocks.measurements[i], false, nullptr,
-                                  whitened, nullptr);
-    const double norm2 = whitened[0] * whitened[0] + whitened[1] * whitened[1] +
-                         (knot_dim == 3 ? whitened[2] * whitened[2] : 0.0);
-    ResidualRecord record;
-    record.time_s = m.time_s;
-    record.radar = m.radar;
-    record.range_residual_m = -whitened[0] * sigmas[m.radar].range_m;
-    record.azimuth_residual_rad = -whitened[1] * sigmas[m.radar].azimuth_rad;
-    if (m.HasElevation())
-      record.elevation_residual_rad =
-          -whitened[2] * sigmas[m.radar].elevation_rad;
-    if (loss) {
-      double rho[3];
-      loss->Evaluate(norm2, rho);
-      record.robust_weight = rho[1];
-    }
-    record.outlier = std::sqrt(norm2) > options.loss_scale;
-    if (record.outlier) {
-      ++outliers[m.radar];
-    } else {
-      ++used[m.radar];
-      inliers.push_back(blocks.measurements[i]);
-    }
-    result.residuals.push_back(record);
-  }
-
-  // Uncertainty: Schur complement of the inlier information onto the radar
-  // unknowns.
+  // 3. Uncertainty: Schur complement of the inlier information onto the radar
+  //    unknowns (and the height), the knots eliminated.
   std::vector<double*> nuisance, interest;
-  for (double* block : blocks.variable_parameters) {
+  for (double* block : built.blocks.variable_parameters) {
     const bool is_knot =
         block >= parameters.knot(0) && block <= parameters.knot(grid.count - 1);
     (is_knot ? nuisance : interest).push_back(block);
   }
+  inliers.insert(inliers.end(), built.blocks.priors.begin(),
+                 built.blocks.priors.end());
   MarginalInformation marginal;
-  const bool have_uncertainty =
-      options.compute_uncertainty &&
-      MarginalizeOnto(&problem, inliers, nuisance, interest, &marginal);
+  const bool have_uncertainty = options.compute_uncertainty &&
+                                MarginalizeOnto(built.problem.get(), inliers,
+                                                nuisance, interest, &marginal);
   auto sigma_of = [&](const double* block) {
     if (!have_uncertainty) return kNaN;
     const auto it = std::find(interest.begin(), interest.end(), block);
@@ -225,6 +259,10 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
     return variance > 0.0 ? std::sqrt(variance) : kNaN;
   };
 
+  // 4. The calibration, radar by radar.
+  std::vector<int> used(num_radars, 0), outliers(num_radars, 0);
+  for (const ResidualRecord& r : result.residuals)
+    ++(r.outlier ? outliers : used)[r.radar];
   const std::vector<int> counts = log.CountPerRadar();
   c.status = CalibrationStatus::kConverged;
   for (int r = 0; r < num_radars; ++r) {
@@ -275,8 +313,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   }
   if (have_uncertainty && marginal.singular) {
     c.warnings.push_back(
-        "the information about the radar unknowns is near-singular "
-        "(scaled eigenvalue " +
+        "the information about the radar unknowns is near-singular (scaled "
+        "eigenvalue " +
         std::to_string(marginal.min_scaled_eigenvalue) +
         "): some combination is not determined by this flight");
   }
@@ -294,6 +332,11 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   for (int k = 0; k < grid.count; ++k) {
     result.trajectory.push_back({grid.Time(k), parameters.KnotPosition(k)});
   }
+  timings.total_s = SecondsSince(start);
+  timings.uncertainty_s = timings.total_s - timings.initialization_s -
+                          timings.build_s - timings.solve_s;
+  result.timings = timings;
+  c.solve_time_s = timings.total_s;
   return result;
 }
 

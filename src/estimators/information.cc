@@ -1,12 +1,24 @@
-// Sparse Schur complement of J^T J onto the blocks of interest.
+// Sparse Schur complement of J^T J onto the blocks of interest. J^T J is
+// accumulated block by block from each residual block's own Jacobians:
+// nuisance-nuisance terms as sparse triplets, the rest densely.
 #include "radarcal/estimators/information.h"
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <cmath>
+#include <unordered_map>
 
 namespace radarcal {
+namespace {
+
+// Where a parameter block's columns sit in H.
+struct Column {
+  int offset;
+  int size;
+};
+
+}  // namespace
 
 bool MarginalizeOnto(ceres::Problem* problem,
                      const std::vector<ceres::ResidualBlockId>& residual_blocks,
@@ -14,37 +26,89 @@ bool MarginalizeOnto(ceres::Problem* problem,
                      const std::vector<double*>& interest,
                      MarginalInformation* result) {
   *result = MarginalInformation();
-  ceres::Problem::EvaluateOptions options;
-  options.residual_blocks = residual_blocks;
-  options.parameter_blocks = nuisance;
-  options.parameter_blocks.insert(options.parameter_blocks.end(),
-                                  interest.begin(), interest.end());
-  options.apply_loss_function = false;
-  ceres::CRSMatrix crs;
-  if (!problem->Evaluate(options, nullptr, nullptr, nullptr, &crs))
-    return false;
+  std::unordered_map<const double*, Column> columns;
+  int num_nuisance = 0, num_interest = 0;
+  for (double* block : nuisance) {
+    const int size = problem->ParameterBlockTangentSize(block);
+    columns[block] = {num_nuisance, size};
+    num_nuisance += size;
+  }
+  for (double* block : interest) {
+    const int size = problem->ParameterBlockTangentSize(block);
+    columns[block] = {num_nuisance + num_interest, size};
+    num_interest += size;
+  }
 
-  int num_nuisance = 0;
-  for (double* block : nuisance)
-    num_nuisance += problem->ParameterBlockTangentSize(block);
-  const int num_interest = crs.num_cols - num_nuisance;
+  std::vector<Eigen::Triplet<double>> h_nn_entries;
+  h_nn_entries.reserve(residual_blocks.size() * 24);
+  Eigen::MatrixXd h_ni = Eigen::MatrixXd::Zero(num_nuisance, num_interest);
+  Eigen::MatrixXd h_ii = Eigen::MatrixXd::Zero(num_interest, num_interest);
 
-  // J in Eigen's sparse format (row-major view of the CRS arrays), H = J^T J.
-  Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> jacobian(
-      crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()),
-      crs.rows.data(), crs.cols.data(), crs.values.data());
-  const Eigen::SparseMatrix<double> j = jacobian;
-  const Eigen::SparseMatrix<double> h = (j.transpose() * j).pruned();
-  const Eigen::SparseMatrix<double> h_nn =
-      h.topLeftCorner(num_nuisance, num_nuisance);
-  const Eigen::MatrixXd h_ni = h.topRightCorner(num_nuisance, num_interest);
-  const Eigen::MatrixXd h_ii = h.bottomRightCorner(num_interest, num_interest);
+  // Scratch space reused for every residual block (row-major Jacobians).
+  std::vector<double*> blocks;
+  std::vector<std::vector<double>> jacobians;
+  std::vector<double*> jacobian_pointers;
+  std::vector<const Column*> block_columns;
+  std::vector<double> residuals;
+  for (ceres::ResidualBlockId id : residual_blocks) {
+    problem->GetParameterBlocksForResidualBlock(id, &blocks);
+    const int rows =
+        problem->GetCostFunctionForResidualBlock(id)->num_residuals();
+    residuals.resize(rows);
+    if (jacobians.size() < blocks.size()) jacobians.resize(blocks.size());
+    jacobian_pointers.assign(blocks.size(), nullptr);
+    block_columns.assign(blocks.size(), nullptr);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      const auto it = columns.find(blocks[b]);
+      if (it == columns.end()) continue;  // held fixed
+      jacobians[b].resize(rows * it->second.size);
+      jacobian_pointers[b] = jacobians[b].data();
+      block_columns[b] = &it->second;
+    }
+    if (!problem->EvaluateResidualBlock(id, false, nullptr, residuals.data(),
+                                        jacobian_pointers.data())) {
+      return false;
+    }
+    for (size_t a = 0; a < blocks.size(); ++a) {
+      if (block_columns[a] == nullptr) continue;
+      const Column& ca = *block_columns[a];
+      const double* ja = jacobian_pointers[a];
+      for (size_t b = 0; b < blocks.size(); ++b) {
+        if (block_columns[b] == nullptr) continue;
+        const Column& cb = *block_columns[b];
+        const double* jb = jacobian_pointers[b];
+        for (int i = 0; i < ca.size; ++i) {
+          for (int j = 0; j < cb.size; ++j) {
+            double h = 0.0;  // (J_a^T J_b)(i, j)
+            for (int r = 0; r < rows; ++r)
+              h += ja[r * ca.size + i] * jb[r * cb.size + j];
+            const int row = ca.offset + i, col = cb.offset + j;
+            if (row < num_nuisance && col < num_nuisance) {
+              h_nn_entries.emplace_back(row, col, h);
+            } else if (row < num_nuisance) {
+              h_ni(row, col - num_nuisance) += h;
+            } else if (col >= num_nuisance) {
+              h_ii(row - num_nuisance, col - num_nuisance) += h;
+            }
+          }
+        }
+      }
+    }
+  }
 
   Eigen::MatrixXd s = h_ii;
   if (num_nuisance > 0) {
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h_nn);
-    if (ldlt.info() != Eigen::Success) {
+    Eigen::SparseMatrix<double> h_nn(num_nuisance, num_nuisance);
+    h_nn.setFromTriplets(h_nn_entries.begin(), h_nn_entries.end());
+    // Knots are in time order, so H_nn is banded and factors without fill-in as
+    // is.
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                          Eigen::NaturalOrdering<int>>
+        ldlt(h_nn);
+    if (ldlt.info() != Eigen::Success ||
+        (ldlt.vectorD().array() <= 0.0).any()) {
       result->singular = true;
+      result->information = s;
       result->covariance =
           Eigen::MatrixXd::Constant(num_interest, num_interest, std::nan(""));
       return true;
@@ -56,12 +120,13 @@ bool MarginalizeOnto(ceres::Problem* problem,
 
   // Conditioning in correlation scale: D^-1/2 S D^-1/2 has unit diagonal.
   const Eigen::VectorXd d = s.diagonal();
-  bool positive_diagonal = (d.array() > 0.0).all();
+  const bool positive_diagonal = (d.array() > 0.0).all();
   if (positive_diagonal) {
     const Eigen::VectorXd inv_sqrt = d.array().rsqrt();
     const Eigen::MatrixXd scaled =
         inv_sqrt.asDiagonal() * s * inv_sqrt.asDiagonal();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(
+        scaled, Eigen::EigenvaluesOnly);
     result->min_scaled_eigenvalue = eigen.eigenvalues()(0);
   }
   result->singular =

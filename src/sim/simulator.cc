@@ -62,6 +62,7 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
   Network& network = flight->log.network;
   network.origin = problem.origin;
   std::vector<Measurement>& measurements = flight->log.measurements;
+  std::vector<std::pair<Measurement, bool>> rows;  // detection, is clutter
 
   for (size_t i = 0; i < problem.radars.size(); ++i) {
     const ProblemRadar& radar = problem.radars[i];
@@ -107,19 +108,23 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
         m.elevation_rad = std::atan2(relative.z(), horizontal_m) +
                           t.elevation_sigma_rad * d.elevation_noise;
       }
-      if (d.clutter < faults.clutter_rate) {
+      const bool clutter = d.clutter < faults.clutter_rate;
+      if (clutter) {
         m.range_m += faults.clutter_range_m * d.clutter_range;
         azimuth_rad += DegToRad(faults.clutter_azimuth_deg) * d.clutter_azimuth;
       }
       m.range_m = std::max(m.range_m, 0.1);  // a radar never reports range <= 0
       m.azimuth_rad = WrapToTwoPi(azimuth_rad);
-      measurements.push_back(m);
+      rows.emplace_back(m, clutter);
     }
   }
-  std::stable_sort(measurements.begin(), measurements.end(),
-                   [](const Measurement& a, const Measurement& b) {
-                     return a.time_s < b.time_s;
-                   });
+  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+    return a.first.time_s < b.first.time_s;
+  });
+  for (const auto& [m, clutter] : rows) {
+    measurements.push_back(m);
+    flight->clutter.push_back(clutter);
+  }
   return true;
 }
 

@@ -62,6 +62,11 @@ const std::vector<Command>& Commands() {
        "--calibration=F --measurements=F --output=F [--estimator=batch]",
        {"calibration", "measurements", "output", "estimator"},
        RunApply},
+      {"bench",
+       "time the batch solver on simulated flights (linear solvers, "
+       "derivatives, scale)",
+       "[--suite=paper|solvers|derivatives|scale|all] [--repetitions=N]",
+       Concat({{"suite", "repetitions", "seed"}, kBatchFlags}), RunBench},
   };
   return commands;
 }
@@ -196,6 +201,7 @@ int Main(int argc, char** argv) {
     }
   }
   if (argc < 2) {
+    std::fprintf(stderr, "radarcal: missing command\n\n");
     PrintUsage(stderr);
     return kExitBadInput;
   }
@@ -216,8 +222,10 @@ int Main(int argc, char** argv) {
   }
   const Command* command = FindCommand(first);
   if (command == nullptr) {
+    // The reason first: it is the line a script or a test reads.
+    std::fprintf(stderr, "radarcal: unknown command '%s'\n\n", first.c_str());
     PrintUsage(stderr);
-    return UsageError("unknown command '" + first + "'", nullptr);
+    return kExitBadInput;
   }
   if (const int status = SetFlags(*command, argc, argv); status != kExitOk)
     return status;

@@ -5,6 +5,7 @@
 namespace radarcal::cli {
 
 int RunApply();
+int RunBench();
 int RunCalibrate();
 int RunDemo();
 int RunSimulate();

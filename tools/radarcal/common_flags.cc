@@ -30,7 +30,9 @@ DEFINE_double(knot_interval_s, 1.0, "batch: trajectory knot spacing, seconds");
 DEFINE_double(accel_sigma_mps2, 2.0,
               "batch: motion prior, sigma of the drone's "
               "acceleration averaged over one knot interval, m/s^2");
-DEFINE_string(loss, "cauchy", "batch: robust loss none | huber | cauchy");
+DEFINE_string(loss, "quad_log",
+              "batch: robust loss none | huber | cauchy | quad_log "
+              "(quadratic within the scale, Cauchy-like log tail beyond)");
 DEFINE_double(loss_scale, 3.0,
               "batch: loss scale in sigmas of the whitened residual; "
               "beyond it a measurement counts as an outlier");
@@ -126,7 +128,8 @@ bool BatchOptionsFromFlags(BatchOptions* options, std::string* why) {
   model.time_offset_prior_sigma_s = FLAGS_time_offset_prior_sigma_s;
   model.analytic_derivatives = FLAGS_analytic_derivatives;
   if (!ParseLossKind(FLAGS_loss, &options->loss)) {
-    *why = "--loss must be none, huber or cauchy, got '" + FLAGS_loss + "'";
+    *why = "--loss must be none, huber, cauchy or quad_log, got '" +
+           FLAGS_loss + "'";
     return false;
   }
   options->loss_scale = FLAGS_loss_scale;

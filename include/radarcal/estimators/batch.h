@@ -13,14 +13,9 @@
 
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/robust_loss.h"
 
 namespace radarcal {
-
-enum class LossKind { kNone, kHuber, kCauchy };
-
-// "none", "huber", "cauchy" <-> LossKind.
-bool ParseLossKind(const std::string& name, LossKind* kind);
-const char* LossKindName(LossKind kind);
 
 // How the batch problem is solved (what is estimated lives in `model`).
 struct BatchOptions {
@@ -42,8 +37,18 @@ struct BatchOptions {
   bool Check(std::string* why) const;
 };
 
+// Wall time of each stage of one calibration (seconds).
+struct BatchTimings {
+  double initialization_s = 0.0;  // noise sigmas, knot grid, multilateration
+  double build_s = 0.0;           // Ceres problem construction
+  double solve_s = 0.0;           // ceres::Solve
+  double uncertainty_s = 0.0;  // residual classification and Schur complement
+  double total_s = 0.0;
+};
+
 struct BatchResult {
   Calibration calibration;
+  BatchTimings timings;
   std::vector<TrajectorySample> trajectory;  // one per knot
   std::vector<ResidualRecord> residuals;  // one per measurement, in log order
   ceres::Solver::Summary summary;

@@ -32,6 +32,8 @@ struct SimulatedFlight {
   FlightLog log;
   SimulationTruth truth;
   FlightPath path;
+  std::vector<bool>
+      clutter;  // per row of log.measurements: replaced by an outlier
 };
 
 // Simulates one flight of `problem` from `seed`. Fails only when the route is

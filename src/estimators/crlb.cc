@@ -1,0 +1,82 @@
+// Fisher information of the batch model at a given state, reduced onto the
+// biases.
+#include "radarcal/estimators/crlb.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "radarcal/estimators/information.h"
+
+namespace radarcal {
+
+KnotGrid BatchGrid(const FlightLog& log, const BatchModel& model) {
+  return KnotGrid::Covering(log.measurements.front().time_s,
+                            log.measurements.back().time_s,
+                            model.knot_interval_s);
+}
+
+CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
+                       const std::vector<NoiseSigmas>& sigmas,
+                       const BatchState& state) {
+  const int num_radars = static_cast<int>(log.network.radars.size());
+  CrlbResult result;
+  result.azimuth_bias_sigma_rad.assign(num_radars, kNaN);
+  result.range_bias_sigma_m.assign(num_radars, kNaN);
+  result.time_offset_sigma_s.assign(num_radars, kNaN);
+  if (log.measurements.empty()) return result;
+
+  const KnotGrid grid = BatchGrid(log, model);
+  const int knot_dim = log.HasElevation() ? 3 : 2;
+  BatchParameters parameters(grid.count, knot_dim, num_radars);
+  for (int k = 0; k < grid.count; ++k) {
+    for (int c = 0; c < knot_dim; ++c)
+      parameters.knot(k)[c] = state.knot_positions[k][c];
+  }
+  *parameters.height() = state.height_m;
+  for (int r = 0; r < num_radars; ++r) {
+    *parameters.azimuth_bias(r) = state.azimuth_bias_rad[r];
+    *parameters.range_bias(r) = state.range_bias_m[r];
+    *parameters.time_offset(r) = state.time_offset_s[r];
+  }
+  ceres::Problem problem(BatchProblemOptions());
+  BatchBlocks blocks;
+  BuildBatchProblem(log, model, sigmas, grid, nullptr, &parameters, &problem,
+                    &blocks);
+
+  std::vector<double*> nuisance, interest;
+  for (double* block : blocks.variable_parameters) {
+    const bool is_knot =
+        block >= parameters.knot(0) && block <= parameters.knot(grid.count - 1);
+    (is_knot ? nuisance : interest).push_back(block);
+  }
+  std::vector<ceres::ResidualBlockId> residual_blocks = blocks.measurements;
+  residual_blocks.insert(residual_blocks.end(), blocks.priors.begin(),
+                         blocks.priors.end());
+  MarginalInformation marginal;
+  if (!MarginalizeOnto(&problem, residual_blocks, nuisance, interest,
+                       &marginal)) {
+    result.singular = true;
+    return result;
+  }
+  result.singular = marginal.singular;
+  result.min_scaled_eigenvalue = marginal.min_scaled_eigenvalue;
+  auto sigma_of = [&](const double* block) {
+    const auto it = std::find(interest.begin(), interest.end(), block);
+    if (it == interest.end()) return kNaN;
+    const int i = static_cast<int>(it - interest.begin());
+    return marginal.covariance(i, i) > 0.0
+               ? std::sqrt(marginal.covariance(i, i))
+               : kNaN;
+  };
+  for (int r = 0; r < num_radars; ++r) {
+    result.azimuth_bias_sigma_rad[r] = sigma_of(parameters.azimuth_bias(r));
+    if (model.estimate_range_bias)
+      result.range_bias_sigma_m[r] = sigma_of(parameters.range_bias(r));
+    if (model.estimate_time_offset) {
+      result.time_offset_sigma_s[r] = sigma_of(parameters.time_offset(r));
+    }
+  }
+  return result;
+}
+
+}  // namespace radarcal

@@ -1,0 +1,326 @@
+// radarcal bench: measured figures for the batch solver, printed as medians
+// over repeated solves of simulated flights, and as ratios within one run (the
+// machine is shared and noisy, so compare rows of one run, not runs). Suites:
+//   paper        the paper 4-radar flight: batch and epoch_average wall time
+//   solvers      each Ceres linear solver on the same flights
+//   derivatives  hand-written vs autodiff Jacobians
+//   scale        32 radars x 1 h at 2 Hz (and 30 min, for the cost of doubling
+//   the
+//                flight), each in a child process so its peak RSS is its own
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "cli.h"
+#include "commands.h"
+#include "common_flags.h"
+#include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/epoch_average.h"
+#include "radarcal/sim/simulator.h"
+
+DEFINE_string(suite, "all",
+              "bench: paper | solvers | derivatives | scale | all");
+DEFINE_int32(repetitions, 15,
+             "bench: flights (seeds) per configuration; medians are "
+             "quoted");
+
+namespace radarcal::cli {
+namespace {
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+std::vector<SimulatedFlight> PaperFlights(int count, std::string* error) {
+  Problem problem;
+  std::vector<SimulatedFlight> flights;
+  if (!ReadProblem(DefaultProblemPath(), &problem, error)) return flights;
+  for (int i = 0; i < count; ++i) {
+    SimulatedFlight flight;
+    if (!Simulate(problem, FLAGS_seed + i, SimulateOptions(), &flight, error))
+      return {};
+    flights.push_back(std::move(flight));
+  }
+  return flights;
+}
+
+struct Timing {
+  double median_ms, min_ms, max_ms, median_iterations, failures;
+};
+
+// Times `options` on every flight (after one warm-up solve).
+Timing TimeBatch(const std::vector<SimulatedFlight>& flights,
+                 const BatchOptions& options) {
+  std::vector<double> ms, iterations;
+  double failures = 0;
+  CalibrateBatch(flights.front().log, options);
+  for (const SimulatedFlight& flight : flights) {
+    const BatchResult result = CalibrateBatch(flight.log, options);
+    ms.push_back(1e3 * result.timings.total_s);
+    iterations.push_back(result.calibration.iterations);
+    failures += !result.calibration.IsUsable();
+  }
+  return {Median(ms), *std::min_element(ms.begin(), ms.end()),
+          *std::max_element(ms.begin(), ms.end()), Median(iterations),
+          failures};
+}
+
+void PrintTimingHeader() {
+  std::printf("  %-34s %9s %8s %8s %6s %6s %6s\n", "configuration", "median_ms",
+              "min_ms", "max_ms", "ratio", "iters", "failed");
+}
+
+void PrintTiming(const char* name, const Timing& t, double reference_ms) {
+  std::printf("  %-34s %9.2f %8.2f %8.2f %6.2f %6.0f %6.0f\n", name,
+              t.median_ms, t.min_ms, t.max_ms, t.median_ms / reference_ms,
+              t.median_iterations, t.failures);
+}
+
+int BenchPaper(const BatchOptions& base) {
+  std::string error;
+  const std::vector<SimulatedFlight> flights =
+      PaperFlights(FLAGS_repetitions, &error);
+  if (flights.empty()) return BadInput(error);
+  size_t measurements = 0;
+  for (const auto& f : flights) measurements += f.log.measurements.size();
+  std::printf(
+      "paper: %zu flights of problems/paper_4radar.json, %.0f measurements "
+      "each on "
+      "average, 1 thread\n",
+      flights.size(), static_cast<double>(measurements) / flights.size());
+  std::vector<double> init, build, solve, uncertainty, total, baseline;
+  for (const SimulatedFlight& flight : flights) {
+    const BatchResult r = CalibrateBatch(flight.log, base);
+    init.push_back(1e3 * r.timings.initialization_s);
+    build.push_back(1e3 * r.timings.build_s);
+    solve.push_back(1e3 * r.timings.solve_s);
+    uncertainty.push_back(1e3 * r.timings.uncertainty_s);
+    total.push_back(1e3 * r.timings.total_s);
+    EpochAverageOptions baseline_options;
+    const auto start = std::chrono::steady_clock::now();
+    CalibrateEpochAverage(flight.log, baseline_options);
+    baseline.push_back(1e3 * std::chrono::duration<double>(
+                                 std::chrono::steady_clock::now() - start)
+                                 .count());
+  }
+  std::printf(
+      "  batch median total %.2f ms (init %.2f, build %.2f, solve %.2f, "
+      "uncertainty %.2f); epoch_average median %.2f ms\n",
+      Median(total), Median(init), Median(build), Median(solve),
+      Median(uncertainty), Median(baseline));
+  return kExitOk;
+}
+
+int BenchSolvers(const BatchOptions& base) {
+  std::string error;
+  const std::vector<SimulatedFlight> flights =
+      PaperFlights(FLAGS_repetitions, &error);
+  if (flights.empty()) return BadInput(error);
+  std::printf(
+      "solvers: linear solvers on %zu paper 4-radar flights (whole calibration "
+      "wall time; ratio to the default)\n",
+      flights.size());
+  PrintTimingHeader();
+  struct Candidate {
+    const char* name;
+    std::function<void(ceres::Solver::Options*)> set;
+  };
+  const std::vector<Candidate> candidates = {
+      {"SPARSE_NORMAL_CHOLESKY suitesparse", [](ceres::Solver::Options*) {}},
+      {"SPARSE_NORMAL_CHOLESKY eigen",
+       [](ceres::Solver::Options* o) {
+         o->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+       }},
+      {"SPARSE_SCHUR suitesparse",
+       [](ceres::Solver::Options* o) {
+         o->linear_solver_type = ceres::SPARSE_SCHUR;
+       }},
+      {"ITERATIVE_SCHUR jacobi",
+       [](ceres::Solver::Options* o) {
+         o->linear_solver_type = ceres::ITERATIVE_SCHUR;
+         o->preconditioner_type = ceres::JACOBI;
+       }},
+      {"CGNR jacobi",
+       [](ceres::Solver::Options* o) {
+         o->linear_solver_type = ceres::CGNR;
+         o->preconditioner_type = ceres::JACOBI;
+       }},
+      {"DENSE_NORMAL_CHOLESKY",
+       [](ceres::Solver::Options* o) {
+         o->linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+       }},
+  };
+  double reference = 0.0;
+  for (const Candidate& c : candidates) {
+    BatchOptions options = base;
+    c.set(&options.solver);
+    const Timing t = TimeBatch(flights, options);
+    if (reference == 0.0) reference = t.median_ms;
+    PrintTiming(c.name, t, reference);
+  }
+  return kExitOk;
+}
+
+int BenchDerivatives(const BatchOptions& base) {
+  std::string error;
+  const std::vector<SimulatedFlight> flights =
+      PaperFlights(FLAGS_repetitions, &error);
+  if (flights.empty()) return BadInput(error);
+  std::printf(
+      "derivatives: Jacobians of the 2D range/azimuth residual on %zu paper "
+      "flights\n",
+      flights.size());
+  PrintTimingHeader();
+  BatchOptions analytic = base, autodiff = base;
+  analytic.model.analytic_derivatives = true;
+  autodiff.model.analytic_derivatives = false;
+  const Timing a = TimeBatch(flights, analytic);
+  PrintTiming("analytic (SizedCostFunction)", a, a.median_ms);
+  PrintTiming("autodiff (AutoDiffCostFunction)", TimeBatch(flights, autodiff),
+              a.median_ms);
+  return kExitOk;
+}
+
+// 32 radars on an 8 x 4 grid (1.5 km spacing) all seeing a drone that mows the
+// area for `duration_s` at 10 m/s; every radar scans at 2 Hz.
+Problem ScaleProblem(double duration_s) {
+  Problem problem;
+  problem.name = "scale_32radar";
+  for (int i = 0; i < 32; ++i) {
+    ProblemRadar radar;
+    radar.id = "S" + std::to_string(i + 1);
+    radar.position_enu_m =
+        Eigen::Vector3d(1500.0 * (i % 8), 1500.0 * (i / 8), 2.0);
+    radar.sensor.scan_rate_hz = Distribution::Fixed(2.0);
+    radar.sensor.azimuth_bias_deg = {Distribution::Kind::kUniform,
+                                     {-15.0, 15.0}};
+    problem.radars.push_back(radar);
+  }
+  Route& route = problem.route;
+  const double length = 10.0 * duration_s;
+  double covered = 0.0;
+  double north = 250.0;
+  bool eastward = true;
+  route.waypoints_enu_m.emplace_back(250.0, north);
+  while (covered < length) {
+    const Eigen::Vector2d last = route.waypoints_enu_m.back();
+    Eigen::Vector2d next = eastward ? Eigen::Vector2d(10250.0, north)
+                                    : Eigen::Vector2d(250.0, north);
+    if (route.waypoints_enu_m.size() % 2 == 0) {
+      north += 500.0;
+      if (north > 4250.0) north = 250.0;
+      next = Eigen::Vector2d(last.x(), north);
+      eastward = !eastward;
+    }
+    const double leg = (next - last).norm();
+    if (covered + leg > length)
+      next = last + (next - last) * (length - covered) / leg;
+    covered += (next - last).norm();
+    route.waypoints_enu_m.push_back(next);
+  }
+  return problem;
+}
+
+struct ScaleFigures {
+  double seconds = 0.0;
+  double peak_rss_mb = 0.0;
+  double measurements = 0.0;
+  double knots = 0.0;
+  int usable = 0;
+};
+
+// Simulates and calibrates in a child process; returns its time and peak RSS.
+ScaleFigures RunScaleCase(double duration_s, const BatchOptions& options) {
+  int fds[2];
+  ScaleFigures figures;
+  if (pipe(fds) != 0) return figures;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    SimulatedFlight flight;
+    std::string error;
+    Simulate(ScaleProblem(duration_s), 1, SimulateOptions(), &flight, &error);
+    const BatchResult r = CalibrateBatch(flight.log, options);
+    ScaleFigures out;
+    out.seconds = r.timings.total_s;
+    out.measurements = static_cast<double>(flight.log.measurements.size());
+    out.knots = r.calibration.knots;
+    out.usable = r.calibration.IsUsable();
+    const ssize_t written = write(fds[1], &out, sizeof(out));
+    _exit(written == sizeof(out) ? 0 : 1);
+  }
+  close(fds[1]);
+  const ssize_t got = read(fds[0], &figures, sizeof(figures));
+  close(fds[0]);
+  int status = 0;
+  struct rusage usage;
+  wait4(pid, &status, 0, &usage);
+  if (got != sizeof(figures)) return ScaleFigures();
+  figures.peak_rss_mb = usage.ru_maxrss / 1024.0;
+  return figures;
+}
+
+int BenchScale(const BatchOptions& base) {
+  std::printf(
+      "scale: 32 radars x 2 Hz, whole calibration (init + build + solve + "
+      "uncertainty), 1 thread; peak RSS of a process that simulates and "
+      "calibrates\n");
+  std::printf("  %-12s %12s %8s %10s %12s %8s\n", "flight", "measurements",
+              "knots", "seconds", "peak_rss_MB", "usable");
+  const int repetitions = std::max(1, std::min(FLAGS_repetitions, 3));
+  std::vector<double> medians;
+  for (double duration : {1800.0, 3600.0}) {
+    std::vector<double> seconds, rss;
+    ScaleFigures last;
+    for (int i = 0; i < repetitions; ++i) {
+      last = RunScaleCase(duration, base);
+      seconds.push_back(last.seconds);
+      rss.push_back(last.peak_rss_mb);
+    }
+    medians.push_back(Median(seconds));
+    std::printf("  %-12s %12.0f %8.0f %10.2f %12.0f %8s\n",
+                duration == 1800.0 ? "30 min" : "60 min", last.measurements,
+                last.knots, Median(seconds),
+                *std::max_element(rss.begin(), rss.end()),
+                last.usable ? "yes" : "NO");
+  }
+  std::printf(
+      "  doubling the flight costs %.2fx the time (median of %d each)\n",
+      medians[1] / medians[0], repetitions);
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunBench() {
+  BatchOptions options;
+  std::string error;
+  if (!BatchOptionsFromFlags(&options, &error))
+    return BadInput("bench: " + error);
+  const std::string& suite = FLAGS_suite;
+  if (suite != "all" && suite != "paper" && suite != "solvers" &&
+      suite != "derivatives" && suite != "scale") {
+    return BadInput(
+        "bench: --suite must be paper, solvers, derivatives, scale or all");
+  }
+  if (FLAGS_repetitions < 1)
+    return BadInput("bench: --repetitions must be >= 1");
+  int status = kExitOk;
+  if (suite == "all" || suite == "paper") status |= BenchPaper(options);
+  if (suite == "all" || suite == "solvers") status |= BenchSolvers(options);
+  if (suite == "all" || suite == "derivatives")
+    status |= BenchDerivatives(options);
+  if (suite == "all" || suite == "scale") status |= BenchScale(options);
+  return status;
+}
+
+}  // namespace radarcal::cli
