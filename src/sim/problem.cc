@@ -12,15 +12,20 @@
 namespace radarcal {
 
 double Distribution::Draw(Rng* rng) const {
+  // Every draw consumes exactly two uniforms whatever its kind, so two problems
+  // that differ in one distribution still pair run by run on the same seed.
+  const double u1 = rng->Uniform(), u2 = rng->Uniform();
   switch (kind) {
     case Kind::kFixed:
       return values[0];
     case Kind::kChoice:
-      return values[rng->Index(static_cast<int>(values.size()))];
+      return values[std::min(static_cast<size_t>(u1 * values.size()),
+                             values.size() - 1)];
     case Kind::kUniform:
-      return rng->Uniform(values[0], values[1]);
-    case Kind::kNormal:
-      return values[0] + values[1] * rng->Normal();
+      return values[0] + (values[1] - values[0]) * u1;
+    case Kind::kNormal:  // Box-Muller; 1 - u1 lies in (0, 1]
+      return values[0] + values[1] * std::sqrt(-2.0 * std::log(1.0 - u1)) *
+                             std::cos(2.0 * 3.14159265358979323846 * u2);
   }
   return values[0];
 }

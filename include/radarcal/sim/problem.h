@@ -24,6 +24,8 @@ struct Distribution {
       0.0};  // fixed: {v}; choice: options; uniform: {lo, hi}
 
   static Distribution Fixed(double value) { return {Kind::kFixed, {value}}; }
+  // One draw; always consumes two uniforms of `rng` (runs pair across
+  // problems).
   double Draw(Rng* rng) const;
   // Smallest and largest value a draw can take (normal: mean -+ 5 sigma).
   double Min() const;
