@@ -21,15 +21,16 @@
 namespace radarcal {
 namespace {
 
-// Assumed drone height above the mean antenna height when 2D radars give no
-// height and none is known: the flights this tool is for are low (the paper's
-// is 20 m).
-constexpr double kDefaultHeightAboveRadarsM = 20.0;
 // An estimated azimuth sigma is re-estimated from the fit; the problem is
 // solved again when it moves by more than this fraction (clutter inflates the
 // fit-free estimate).
 constexpr double kSigmaRefitThreshold = 0.05;
 constexpr int kMinResidualsForSigma = 20;
+// A radar whose inlier range residuals have a median beyond this share of its
+// range sigma (and 0.5 m) is reported: a range bias or clock offset the model
+// lacks.
+constexpr double kRangeOffsetWarningSigmas = 0.5;
+constexpr double kRangeOffsetWarningM = 0.5;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -132,6 +133,23 @@ bool RefineAzimuthSigmas(const std::vector<ResidualRecord>& residuals,
   return changed;
 }
 
+// Median inlier range residual of each radar (NaN without residuals).
+std::vector<double> MedianRangeResiduals(
+    const std::vector<ResidualRecord>& residuals, int num_radars) {
+  std::vector<std::vector<double>> per_radar(num_radars);
+  for (const ResidualRecord& r : residuals) {
+    if (!r.outlier) per_radar[r.radar].push_back(r.range_residual_m);
+  }
+  std::vector<double> medians(num_radars, kNaN);
+  for (int r = 0; r < num_radars; ++r) {
+    std::vector<double>& v = per_radar[r];
+    if (v.empty()) continue;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    medians[r] = v[v.size() / 2];
+  }
+  return medians;
+}
+
 }  // namespace
 
 BatchOptions::BatchOptions() {
@@ -172,12 +190,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log);
   const KnotGrid grid = BatchGrid(log, model);
   const int knot_dim = log.HasElevation() ? 3 : 2;
-  double mean_antenna_up = 0.0;
-  for (const RadarSite& radar : log.network.radars)
-    mean_antenna_up += radar.position_enu_m.z();
-  mean_antenna_up /= num_radars;
-  const double height_guess = model.target_height_m.value_or(
-      mean_antenna_up + kDefaultHeightAboveRadarsM);
+  const double height_guess =
+      model.target_height_m.value_or(HeightPriorMean(log.network, model));
   InitialGuess guess;
   if (!InitializeBatch(log, series, grid, height_guess, &guess, &why)) {
     return Failed(log, "initialisation failed: " + why);
@@ -264,6 +278,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   for (const ResidualRecord& r : result.residuals)
     ++(r.outlier ? outliers : used)[r.radar];
   const std::vector<int> counts = log.CountPerRadar();
+  const std::vector<double> range_offsets =
+      MedianRangeResiduals(result.residuals, num_radars);
   c.status = CalibrationStatus::kConverged;
   for (int r = 0; r < num_radars; ++r) {
     const RadarSite& radar = log.network.radars[r];
@@ -296,6 +312,19 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
     if (model.estimate_time_offset) {
       rc.time_offset_s = *parameters.time_offset(r);
       rc.time_offset_sigma_s = sigma_of(parameters.time_offset(r));
+    }
+    if (!model.estimate_range_bias &&
+        std::abs(range_offsets[r]) >
+            std::max(kRangeOffsetWarningM,
+                     kRangeOffsetWarningSigmas * sigmas[r].range_m)) {
+      std::ostringstream warning;
+      warning.precision(2);
+      warning
+          << "radar " << radar.id << ": range residuals are offset (median "
+          << range_offsets[r]
+          << " m): a range bias or clock offset? try --estimate_range_bias or "
+             "--estimate_time_offset";
+      c.warnings.push_back(warning.str());
     }
     if (options.compute_uncertainty) {
       if (std::isnan(rc.azimuth_correction_sigma_rad)) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "radarcal/estimators/cost_functions.h"
 
@@ -41,6 +42,23 @@ KnotGrid KnotGrid::Covering(double first_s, double last_s, double interval_s) {
 int KnotGrid::Bracket(double time_s) const {
   const int a = static_cast<int>(std::floor((time_s - start_s) / interval_s));
   return std::clamp(a, 0, count - 2);
+}
+
+double MeanAntennaHeight(const Network& network) {
+  double sum = 0.0;
+  for (const RadarSite& radar : network.radars) sum += radar.position_enu_m.z();
+  return network.radars.empty() ? 0.0 : sum / network.radars.size();
+}
+
+double MaxAntennaHeight(const Network& network) {
+  double highest = -std::numeric_limits<double>::infinity();
+  for (const RadarSite& radar : network.radars)
+    highest = std::max(highest, radar.position_enu_m.z());
+  return highest;
+}
+
+double HeightPriorMean(const Network& network, const BatchModel& model) {
+  return MeanAntennaHeight(network) + model.height_above_antennas_m;
 }
 
 BatchParameters::BatchParameters(int num_knots, int knot_dim, int num_radars)
@@ -86,8 +104,15 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   }
   if (dim == 2) {
     problem->AddParameterBlock(parameters->height(), 1);
-    if (model.target_height_m)
+    if (model.target_height_m) {
       problem->SetParameterBlockConstant(parameters->height());
+    } else {
+      // 2D ranges see (h - antenna up)^2 only: above and below an antenna look
+      // alike. The drone is taken to fly above every antenna (give
+      // --target_height_m if not).
+      problem->SetParameterLowerBound(parameters->height(), 0,
+                                      MaxAntennaHeight(log.network) + 1.0);
+    }
   }
 
   blocks->measurements.reserve(log.measurements.size());
@@ -127,6 +152,12 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
     blocks->priors.push_back(problem->AddResidualBlock(
         prior, nullptr, parameters->knot(k - 1), parameters->knot(k),
         parameters->knot(k + 1)));
+  }
+  if (dim == 2 && !model.target_height_m) {
+    blocks->priors.push_back(problem->AddResidualBlock(
+        ScalarPriorError::Create(HeightPriorMean(log.network, model),
+                                 model.height_prior_sigma_m),
+        nullptr, parameters->height()));
   }
   for (int r = 0; r < num_radars; ++r) {
     if (counts[r] == 0) continue;

@@ -36,6 +36,13 @@ DEFINE_string(loss, "quad_log",
 DEFINE_double(loss_scale, 3.0,
               "batch: loss scale in sigmas of the whitened residual; "
               "beyond it a measurement counts as an outlier");
+DEFINE_double(
+    height_above_antennas_m, 20.0,
+    "batch: prior mean of an unknown drone "
+    "height (2D radars, no --target_height_m), metres above the mean antenna");
+DEFINE_double(height_prior_sigma_m, 30.0,
+              "batch: prior sigma of an unknown drone "
+              "height, metres");
 DEFINE_bool(estimate_range_bias, false,
             "batch: estimate a constant range bias per radar");
 DEFINE_double(range_bias_prior_sigma_m, 10.0,
@@ -122,6 +129,8 @@ bool BatchOptionsFromFlags(BatchOptions* options, std::string* why) {
   model.knot_interval_s = FLAGS_knot_interval_s;
   model.accel_sigma_mps2 = FLAGS_accel_sigma_mps2;
   if (FlagSet("target_height_m")) model.target_height_m = FLAGS_target_height_m;
+  model.height_above_antennas_m = FLAGS_height_above_antennas_m;
+  model.height_prior_sigma_m = FLAGS_height_prior_sigma_m;
   model.estimate_range_bias = FLAGS_estimate_range_bias;
   model.range_bias_prior_sigma_m = FLAGS_range_bias_prior_sigma_m;
   model.estimate_time_offset = FLAGS_estimate_time_offset;

@@ -25,6 +25,13 @@ struct BatchModel {
   // estimated constant. Ignored when radars measure elevation (knots are then
   // 3D).
   std::optional<double> target_height_m;
+  // An estimated height gets a weak Gaussian prior: mean this far above the
+  // mean antenna height, sigma height_prior_sigma_m. Two 2D radars (or
+  // unmodelled range biases) leave the height nearly unobservable; without the
+  // prior the solver wanders along that valley or sinks to the antenna height,
+  // where d(range)/dh = 0.
+  double height_above_antennas_m = 20.0;
+  double height_prior_sigma_m = 30.0;
   bool estimate_range_bias = false;
   double range_bias_prior_sigma_m = 10.0;
   bool estimate_time_offset = false;
@@ -58,6 +65,13 @@ struct KnotGrid {
   // 2].
   int Bracket(double time_s) const;
 };
+
+// Mean and largest of the network's antenna heights (ENU up).
+double MeanAntennaHeight(const Network& network);
+double MaxAntennaHeight(const Network& network);
+
+// The prior mean (and initial value) of an unknown drone height for `network`.
+double HeightPriorMean(const Network& network, const BatchModel& model);
 
 // All unknowns in one contiguous vector. Memory layout:
 //   [knot 0 | knot 1 | ... | knot K-1]   K blocks of D = knot_dim doubles

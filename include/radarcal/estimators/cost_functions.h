@@ -175,7 +175,7 @@ class MotionPriorError {
   const double scale_;  // 1 / (dt^2 sigma_a)
 };
 
-// Gaussian prior on a scalar nuisance (range bias, clock offset):
+// Gaussian prior on a scalar nuisance (range bias, clock offset, drone height):
 // residual = (x - mean) / sigma. Parameter block: x[1].
 class ScalarPriorError {
  public:
