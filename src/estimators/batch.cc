@@ -21,9 +21,9 @@
 namespace radarcal {
 namespace {
 
-// An estimated azimuth sigma is re-estimated from the fit; the problem is
-// solved again when it moves by more than this fraction (clutter inflates the
-// fit-free estimate).
+// An estimated azimuth sigma is re-estimated from the fit; the residuals are
+// rebuilt with it when it moves by more than this fraction (clutter inflates
+// the fit-free estimate).
 constexpr double kSigmaRefitThreshold = 0.05;
 constexpr int kMinResidualsForSigma = 20;
 // A radar whose inlier range residuals have a median beyond this share of its
@@ -31,6 +31,14 @@ constexpr int kMinResidualsForSigma = 20;
 // lacks.
 constexpr double kRangeOffsetWarningSigmas = 0.5;
 constexpr double kRangeOffsetWarningM = 0.5;
+// Iteration steps below these count as converged: 1e-5 rad (6e-4 deg) is ~1.5%
+// of the paper network's bound and, with the ~5x per-iteration contraction of
+// the robust steps, leaves an error below 0.5% of it; noise-free data converge
+// quadratically.
+constexpr double kBiasToleranceRad = 1e-5;
+constexpr double kRangeBiasToleranceM = 1e-3;
+constexpr double kTimeOffsetToleranceS = 1e-4;
+constexpr double kHeightToleranceM = 1e-2;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -133,6 +141,37 @@ bool RefineAzimuthSigmas(const std::vector<ResidualRecord>& residuals,
   return changed;
 }
 
+// Ends a solve once an iteration moves none of the reported unknowns by more
+// than its tolerance. Later iterations only polish knots next to outliers,
+// which the robust loss refines by slowly converging reweighted steps. Needs
+// Solver::Options::update_state_every_iteration.
+class ReportedUnknownsConverged : public ceres::IterationCallback {
+ public:
+  // Each watched value with the change below which it counts as converged.
+  void Watch(const double* value, double tolerance) {
+    watched_.push_back({value, tolerance, *value});
+  }
+
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary& summary) override {
+    bool converged = summary.iteration > 0 && summary.step_is_successful;
+    for (Watched& w : watched_) {
+      if (std::abs(*w.value - w.last) > w.tolerance) converged = false;
+      w.last = *w.value;
+    }
+    return converged ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                     : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  struct Watched {
+    const double* value;
+    double tolerance;
+    double last;
+  };
+  std::vector<Watched> watched_;
+};
+
 // Median inlier range residual of each radar (NaN without residuals).
 std::vector<double> MedianRangeResiduals(
     const std::vector<ResidualRecord>& residuals, int num_radars) {
@@ -213,16 +252,35 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   BuiltProblem built = Build(log, model, sigmas, grid, loss.get(), &parameters);
   timings.build_s = SecondsSince(start) - timings.initialization_s;
   BatchResult result;
-  ceres::Solve(options.solver, built.problem.get(), &result.summary);
+  ceres::Solver::Options solver = options.solver;
+  ReportedUnknownsConverged converged;
+  if (options.stop_on_reported_unknowns) {
+    const std::vector<int> counts = log.CountPerRadar();
+    for (int r = 0; r < num_radars; ++r) {
+      if (counts[r] == 0) continue;
+      converged.Watch(parameters.azimuth_bias(r), kBiasToleranceRad);
+      if (model.estimate_range_bias)
+        converged.Watch(parameters.range_bias(r), kRangeBiasToleranceM);
+      if (model.estimate_time_offset)
+        converged.Watch(parameters.time_offset(r), kTimeOffsetToleranceS);
+    }
+    if (knot_dim == 2 && !model.target_height_m)
+      converged.Watch(parameters.height(), kHeightToleranceM);
+    solver.callbacks.push_back(&converged);
+    solver.update_state_every_iteration = true;
+  }
+  ceres::Solve(solver, built.problem.get(), &result.summary);
   int iterations = static_cast<int>(result.summary.iterations.size()) - 1;
   std::vector<ceres::ResidualBlockId> inliers;
   result.residuals = ClassifyResiduals(log, sigmas, built, loss.get(),
                                        options.loss_scale, &inliers);
+  // Refined sigmas change the estimate only to second order in their change,
+  // but the reported uncertainty and the outlier test to first order: rebuild
+  // the residuals with them (no second solve) before classifying and
+  // marginalising.
   if (result.summary.IsSolutionUsable() &&
       RefineAzimuthSigmas(result.residuals, &sigmas)) {
     built = Build(log, model, sigmas, grid, loss.get(), &parameters);
-    ceres::Solve(options.solver, built.problem.get(), &result.summary);
-    iterations += static_cast<int>(result.summary.iterations.size()) - 1;
     result.residuals = ClassifyResiduals(log, sigmas, built, loss.get(),
                                          options.loss_scale, &inliers);
   }
@@ -236,8 +294,10 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   c.termination =
       ceres::TerminationTypeToString(result.summary.termination_type);
   c.knots = grid.count;
-  if (result.summary.termination_type != ceres::CONVERGENCE ||
-      !result.summary.IsSolutionUsable()) {
+  const bool converged_ok =
+      result.summary.termination_type == ceres::CONVERGENCE ||
+      result.summary.termination_type == ceres::USER_SUCCESS;
+  if (!converged_ok || !result.summary.IsSolutionUsable()) {
     BatchResult failed =
         Failed(log, "solver did not converge: " + result.summary.message);
     failed.calibration.iterations = c.iterations;
@@ -339,6 +399,13 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
       }
     }
     c.radars.push_back(rc);
+  }
+  if (model.estimate_time_offset) {
+    c.warnings.push_back(
+        "clock offsets are relative: an offset common to all radars only "
+        "shifts the drone's track in time and is not observable; only their "
+        "differences are determined, their mean is pulled towards 0 s by the "
+        "prior");
   }
   if (have_uncertainty && marginal.singular) {
     c.warnings.push_back(

@@ -29,8 +29,12 @@ struct BatchOptions {
   double loss_scale =
       3.0;  // in sigmas; beyond it a measurement counts as an outlier
   // Ceres settings; defaults: SPARSE_NORMAL_CHOLESKY on SuiteSparse, LM, 1
-  // thread.
+  // thread, stop at a relative cost change below 1e-8 (see also below).
   ceres::Solver::Options solver;
+  // Also stop once an iteration moves no bias (nor estimated range bias, clock
+  // offset, height) beyond a tolerance far below its uncertainty (see
+  // batch.cc).
+  bool stop_on_reported_unknowns = true;
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
   double warn_sigma_deg = 1.0;      // warn when a bias's sigma exceeds this
 
