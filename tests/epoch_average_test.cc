@@ -188,3 +188,84 @@ TEST(EpochAverage, PaperFourRadarErrorRmsWithinTenthOfADegree) {
 
 }  // namespace
 }  // namespace radarcal
+
+namespace radarcal {
+namespace {
+
+struct VariantResult {
+  double rms_deg = 0.0, worst_deg = 0.0, worse_share = 0.0;
+};
+
+VariantResult RunVariant(const Problem& problem,
+                         const EpochAverageOptions& options, int runs) {
+  VariantResult v;
+  double sum2 = 0.0;
+  int samples = 0, worse = 0;
+  for (int seed = 1; seed <= runs; ++seed) {
+    SimulatedFlight flight;
+    std::string error;
+    EXPECT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
+        << error;
+    const EpochAverageResult result =
+        CalibrateEpochAverage(flight.log, options);
+    EXPECT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+    for (size_t r = 0; r < flight.truth.radars.size(); ++r) {
+      const double bias = flight.truth.radars[r].azimuth_bias_rad;
+      const double after = RadToDeg(
+          WrapToPi(result.calibration.radars[r].azimuth_correction_rad + bias));
+      sum2 += after * after;
+      v.worst_deg = std::max(v.worst_deg, std::abs(after));
+      worse += std::abs(after) > std::abs(RadToDeg(bias));
+      ++samples;
+    }
+  }
+  v.rms_deg = std::sqrt(sum2 / samples);
+  v.worse_share = static_cast<double>(worse) / samples;
+  return v;
+}
+
+// The paper's printed accuracy (sigma 3.1-3.8 deg, worst ~10 deg, radars that
+// get worse) is not what Eqs. (12)-(25) give; it appears only when Gauss-Newton
+// is cut to a single linearised step, most strongly from Eq. (14) as printed.
+// This test keeps that evidence (README, "The paper's method") reproducible.
+TEST(EpochAverage, PaperSymptomsNeedATruncatedGaussNewton) {
+  Problem problem;
+  std::string error;
+  ASSERT_TRUE(ReadProblem(
+      std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json",
+      &problem, &error))
+      << error;
+  const int runs = 60;
+  EpochAverageOptions faithful;
+  EpochAverageOptions printed = faithful;
+  printed.eq14_as_printed = true;
+  EpochAverageOptions one_step = faithful;
+  one_step.max_iterations = 1;
+  one_step.keep_capped_epochs = true;
+  EpochAverageOptions printed_one_step = one_step;
+  printed_one_step.eq14_as_printed = true;
+  const VariantResult a = RunVariant(problem, faithful, runs);
+  const VariantResult b = RunVariant(problem, printed, runs);
+  const VariantResult c = RunVariant(problem, one_step, runs);
+  const VariantResult d = RunVariant(problem, printed_one_step, runs);
+  for (const auto& [name, v] :
+       std::vector<std::pair<const char*, VariantResult>>{
+           {"as written (Eq. 1 start, iterate to 1 m)", a},
+           {"Eq. 14 as printed, iterate to 1 m", b},
+           {"one linearised step", c},
+           {"Eq. 14 as printed, one step", d}}) {
+    std::printf(
+        "%-42s RMS %6.3f deg, worst %6.2f deg, worse than before %5.1f%%\n",
+        name, v.rms_deg, v.worst_deg, 100.0 * v.worse_share);
+  }
+  EXPECT_LT(a.rms_deg, 0.1);
+  EXPECT_LT(b.rms_deg, 0.1);  // the start does not matter once iterated
+  EXPECT_GT(c.rms_deg, 0.3);
+  EXPECT_GT(d.rms_deg, 2.0);  // degrees, as printed in the paper
+  EXPECT_GT(d.worst_deg, 6.0);
+  EXPECT_GT(d.worse_share, 0.05);
+  EXPECT_EQ(a.worse_share, 0.0);
+}
+
+}  // namespace
+}  // namespace radarcal

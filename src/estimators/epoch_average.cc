@@ -61,10 +61,14 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
                 const EpochAverageOptions& options, EpochSolution* solution) {
   const int n = static_cast<int>(antennas.size());
   const int i = options.approximation_radar;
-  // Eq. (14), with sin for east and cos for north as in Eq. (1).
+  // Eq. (14), with sin for east and cos for north as in Eq. (1); the printed
+  // Eq. (14) swaps them (a study switch).
+  const double east = std::sin(azimuth_rad[i]),
+               north = std::cos(azimuth_rad[i]);
   Eigen::Vector2d p0 =
-      antennas[i] + horizontal_m[i] * Eigen::Vector2d(std::sin(azimuth_rad[i]),
-                                                      std::cos(azimuth_rad[i]));
+      antennas[i] + horizontal_m[i] * (options.eq14_as_printed
+                                           ? Eigen::Vector2d(north, east)
+                                           : Eigen::Vector2d(east, north));
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, n + 2);
   Eigen::VectorXd d(2 * n);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
@@ -99,7 +103,7 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
                     // epoch's
     }
   }
-  return false;
+  return options.keep_capped_epochs;
 }
 
 EpochAverageResult CalibrateEpochAverage(const FlightLog& log,

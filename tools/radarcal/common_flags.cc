@@ -76,6 +76,14 @@ DEFINE_string(
 DEFINE_string(approximation_radar, "",
               "epoch_average: id of the radar whose reading "
               "starts Gauss-Newton (Eq. 14); default: the first radar");
+DEFINE_bool(
+    baseline_eq14_as_printed, false,
+    "epoch_average study switch: start "
+    "Gauss-Newton from Eq. (14) as printed (cos for east, sin for north)");
+DEFINE_bool(
+    baseline_keep_capped_epochs, false,
+    "epoch_average study switch: keep "
+    "epochs that hit --max_gn_iterations (1: a single linearised step)");
 DEFINE_int32(max_gn_iterations, 20,
              "epoch_average: Gauss-Newton iteration cap per "
              "epoch; epochs that hit it are dropped");
@@ -95,9 +103,13 @@ const std::vector<std::string> kBatchFlags = {"target_height_m",
                                               "max_iterations",
                                               "analytic_derivatives",
                                               "solver_threads"};
-const std::vector<std::string> kBaselineFlags = {
-    "max_gap_s", "assumed_elevation_deg", "baseline_height_model",
-    "approximation_radar", "max_gn_iterations"};
+const std::vector<std::string> kBaselineFlags = {"max_gap_s",
+                                                 "assumed_elevation_deg",
+                                                 "baseline_height_model",
+                                                 "approximation_radar",
+                                                 "max_gn_iterations",
+                                                 "baseline_eq14_as_printed",
+                                                 "baseline_keep_capped_epochs"};
 
 namespace {
 
@@ -166,6 +178,8 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
   options->max_gap_s = FLAGS_max_gap_s;
   options->assumed_elevation_deg = FLAGS_assumed_elevation_deg;
   options->max_iterations = FLAGS_max_gn_iterations;
+  options->eq14_as_printed = FLAGS_baseline_eq14_as_printed;
+  options->keep_capped_epochs = FLAGS_baseline_keep_capped_epochs;
   if (FLAGS_baseline_height_model == "assumed_elevation") {
     options->height_model = BaselineHeightModel::kAssumedElevation;
   } else if (FLAGS_baseline_height_model == "known_height") {

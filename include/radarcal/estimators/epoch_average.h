@@ -46,6 +46,14 @@ struct EpochAverageOptions {
   double convergence_m = 1.0;   // Eq. (22) threshold on |dx| and |dy|
   int max_iterations = 20;      // epochs that hit it are dropped and counted
 
+  // Study switches for the paper-discrepancy analysis (README); off by default.
+  // Start from Eq. (14) as printed (east = D cos A, north = D sin A), not Eq.
+  // (1).
+  bool eq14_as_printed = false;
+  // Keep an epoch that hits max_iterations with its last deltas; with
+  // max_iterations = 1 this is a single linearised step.
+  bool keep_capped_epochs = false;
+
   bool Check(std::string* why) const;
 };
 
