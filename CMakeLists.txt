@@ -41,7 +41,10 @@ add_library(radarcal
   src/estimators/robust_loss.cc
   src/estimators/noise.cc
   src/estimators/initialization.cc
+  src/study/records.cc
   src/study/simulated_crlb.cc
+  src/study/statistics.cc
+  src/study/study.cc
 )
 target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(radarcal SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
@@ -58,7 +61,9 @@ add_executable(radarcal_cli
   tools/radarcal/bench.cc
   tools/radarcal/calibrate.cc
   tools/radarcal/demo.cc
+  tools/radarcal/merge.cc
   tools/radarcal/simulate.cc
+  tools/radarcal/study.cc
 )
 set_target_properties(radarcal_cli PROPERTIES
   OUTPUT_NAME radarcal RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

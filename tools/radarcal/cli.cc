@@ -62,6 +62,21 @@ const std::vector<Command>& Commands() {
        "--calibration=F --measurements=F --output=F [--estimator=batch]",
        {"calibration", "measurements", "output", "estimator"},
        RunApply},
+      {"study",
+       "Monte Carlo study of both estimators on many simulated flights (paper, "
+       "Sec. 4)",
+       "--problem=F --runs=N --seed=S --threads=T --output_dir=D [--resume] "
+       "[--shard=k/N]",
+       Concat({{"problem", "runs", "seed", "threads", "output_dir", "resume",
+                "shard", "progress", "with_crlb"},
+               kBatchFlags,
+               kBaselineFlags}),
+       RunStudy},
+      {"merge",
+       "combine study shards into one study folder",
+       "--inputs=D1,D2,... --output_dir=D",
+       {"inputs", "output_dir"},
+       RunMerge},
       {"bench",
        "time the batch solver on simulated flights (linear solvers, "
        "derivatives, scale)",

@@ -8,7 +8,9 @@ int RunApply();
 int RunBench();
 int RunCalibrate();
 int RunDemo();
+int RunMerge();
 int RunSimulate();
+int RunStudy();
 
 }  // namespace radarcal::cli
 

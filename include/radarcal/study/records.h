@@ -1,0 +1,56 @@
+// One Monte Carlo run's outcome, and its serialisations: a JSON line in
+// records.jsonl (the checkpoint, one complete line per run), and the tidy rows
+// of runs.csv and timings.csv. Everything but the wall times is a deterministic
+// function of (problem, study seed, run index, options), so runs.csv is
+// byte-identical whatever the threads, shards or resumes; the wall times live
+// in timings.csv.
+#ifndef RADARCAL_STUDY_RECORDS_H_
+#define RADARCAL_STUDY_RECORDS_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+
+namespace radarcal {
+
+// One estimator's result on one run.
+struct EstimatorOutcome {
+  std::string estimator;
+  bool converged = false;
+  int iterations = 0;
+  double solve_ms = 0.0;  // wall time (not deterministic)
+  std::vector<double>
+      error_after_rad;  // per radar: estimated - true bias; NaN if failed
+  std::vector<double> sigma_rad;  // per radar: reported 1-sigma; NaN if none
+};
+
+struct RunRecord {
+  long run = 0;  // index within the study
+  std::uint64_t seed =
+      0;  // the flight's seed: radarcal simulate --seed reproduces it
+  std::vector<RadarTruth> truth;
+  std::vector<double> crlb_rad;  // per radar (NaN when not computed)
+  std::vector<EstimatorOutcome> outcomes;
+};
+
+// One JSON object on one line (no newline). Doubles round-trip exactly.
+std::string RecordToJsonLine(const RunRecord& record);
+
+// Parses a line; false for a malformed or incomplete line (a torn checkpoint
+// tail).
+bool RecordFromJsonLine(const std::string& line, RunRecord* record);
+
+// improvement_pct: the paper's measure, (|before| - |after|) / |before| * 100.
+double ImprovementPercent(double before_rad, double after_rad);
+
+// runs.csv: one row per run x radar x estimator, sorted as given.
+std::string RunsCsv(const std::vector<RunRecord>& records);
+
+// timings.csv: run, estimator, solve_ms, iterations.
+std::string TimingsCsv(const std::vector<RunRecord>& records);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_STUDY_RECORDS_H_

@@ -1,0 +1,147 @@
+// Run records: JSON lines for the checkpoint, tidy CSV for notebooks.
+#include "radarcal/study/records.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/io/measurements_io.h"
+
+namespace radarcal {
+namespace {
+
+nlohmann::ordered_json Number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v)
+                          : nlohmann::ordered_json(nullptr);
+}
+
+double NumberFrom(const nlohmann::json& j) {
+  return j.is_number() ? j.get<double>() : kNaN;
+}
+
+std::string Cell(double value, int decimals) {
+  return std::isfinite(value) ? FormatFixed(value, decimals) : std::string();
+}
+
+}  // namespace
+
+std::string RecordToJsonLine(const RunRecord& record) {
+  nlohmann::ordered_json j;
+  j["run"] = record.run;
+  j["seed"] = record.seed;
+  j["radars"] = nlohmann::ordered_json::array();
+  for (size_t r = 0; r < record.truth.size(); ++r) {
+    const RadarTruth& t = record.truth[r];
+    j["radars"].push_back({{"id", t.id},
+                           {"bias_rad", t.azimuth_bias_rad},
+                           {"range_sigma_m", t.range_sigma_m},
+                           {"azimuth_sigma_rad", t.azimuth_sigma_rad},
+                           {"scan_rate_hz", t.scan_rate_hz},
+                           {"crlb_rad", Number(record.crlb_rad[r])}});
+  }
+  j["outcomes"] = nlohmann::ordered_json::array();
+  for (const EstimatorOutcome& o : record.outcomes) {
+    nlohmann::ordered_json e;
+    e["estimator"] = o.estimator;
+    e["converged"] = o.converged;
+    e["iterations"] = o.iterations;
+    e["solve_ms"] = o.solve_ms;
+    e["error_rad"] = nlohmann::ordered_json::array();
+    e["sigma_rad"] = nlohmann::ordered_json::array();
+    for (double v : o.error_after_rad) e["error_rad"].push_back(Number(v));
+    for (double v : o.sigma_rad) e["sigma_rad"].push_back(Number(v));
+    j["outcomes"].push_back(e);
+  }
+  return j.dump();
+}
+
+bool RecordFromJsonLine(const std::string& line, RunRecord* record) {
+  nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return false;
+  try {
+    RunRecord r;
+    r.run = j.at("run").get<long>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    for (const nlohmann::json& radar : j.at("radars")) {
+      RadarTruth t;
+      t.id = radar.at("id").get<std::string>();
+      t.azimuth_bias_rad = radar.at("bias_rad").get<double>();
+      t.range_sigma_m = radar.at("range_sigma_m").get<double>();
+      t.azimuth_sigma_rad = radar.at("azimuth_sigma_rad").get<double>();
+      t.scan_rate_hz = radar.at("scan_rate_hz").get<double>();
+      r.truth.push_back(t);
+      r.crlb_rad.push_back(NumberFrom(radar.at("crlb_rad")));
+    }
+    for (const nlohmann::json& e : j.at("outcomes")) {
+      EstimatorOutcome o;
+      o.estimator = e.at("estimator").get<std::string>();
+      o.converged = e.at("converged").get<bool>();
+      o.iterations = e.at("iterations").get<int>();
+      o.solve_ms = e.at("solve_ms").get<double>();
+      for (const nlohmann::json& v : e.at("error_rad"))
+        o.error_after_rad.push_back(NumberFrom(v));
+      for (const nlohmann::json& v : e.at("sigma_rad"))
+        o.sigma_rad.push_back(NumberFrom(v));
+      if (o.error_after_rad.size() != r.truth.size() ||
+          o.sigma_rad.size() != r.truth.size()) {
+        return false;
+      }
+      r.outcomes.push_back(std::move(o));
+    }
+    if (r.truth.empty() || r.outcomes.empty()) return false;
+    *record = std::move(r);
+    return true;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
+double ImprovementPercent(double before_rad, double after_rad) {
+  const double before = std::abs(before_rad);
+  if (!(before > 0.0) || !std::isfinite(after_rad)) return kNaN;
+  return (before - std::abs(after_rad)) / before * 100.0;
+}
+
+std::string RunsCsv(const std::vector<RunRecord>& records) {
+  std::string csv =
+      "run,seed,radar_id,estimator,range_sigma_m,azimuth_sigma_deg,scan_rate_"
+      "hz,"
+      "bias_before_deg,error_after_deg,sigma_deg,improvement_pct,crlb_deg,"
+      "status,"
+      "iterations\n";
+  for (const RunRecord& record : records) {
+    for (const EstimatorOutcome& o : record.outcomes) {
+      for (size_t r = 0; r < record.truth.size(); ++r) {
+        const RadarTruth& t = record.truth[r];
+        const double after = o.converged ? o.error_after_rad[r] : kNaN;
+        csv += std::to_string(record.run) + "," + std::to_string(record.seed) +
+               "," + t.id + "," + o.estimator + "," +
+               FormatFixed(t.range_sigma_m, 3) + "," +
+               FormatFixed(RadToDeg(t.azimuth_sigma_rad), 3) + "," +
+               FormatFixed(t.scan_rate_hz, 3) + "," +
+               FormatFixed(RadToDeg(t.azimuth_bias_rad), 6) + "," +
+               Cell(RadToDeg(after), 6) + "," +
+               Cell(o.converged ? RadToDeg(o.sigma_rad[r]) : kNaN, 6) + "," +
+               Cell(ImprovementPercent(t.azimuth_bias_rad, after), 3) + "," +
+               Cell(RadToDeg(record.crlb_rad[r]), 6) + "," +
+               (o.converged ? "converged" : "failed") + "," +
+               std::to_string(o.iterations) + "\n";
+      }
+    }
+  }
+  return csv;
+}
+
+std::string TimingsCsv(const std::vector<RunRecord>& records) {
+  std::string csv = "run,estimator,solve_ms,iterations,status\n";
+  for (const RunRecord& record : records) {
+    for (const EstimatorOutcome& o : record.outcomes) {
+      csv += std::to_string(record.run) + "," + o.estimator + "," +
+             FormatFixed(o.solve_ms, 3) + "," + std::to_string(o.iterations) +
+             "," + (o.converged ? "converged" : "failed") + "\n";
+    }
+  }
+  return csv;
+}
+
+}  // namespace radarcal

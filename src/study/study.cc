@@ -1,0 +1,419 @@
+// The study runner: deterministic runs, an append-only checkpoint, shards and
+// merge.
+#include "radarcal/study/study.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/json.h"
+#include "radarcal/sim/simulator.h"
+#include "radarcal/study/simulated_crlb.h"
+#include "radarcal/study/statistics.h"
+
+namespace radarcal {
+namespace {
+
+constexpr const char* kConfigFile = "study.json";
+constexpr const char* kRecordsFile = "records.jsonl";
+
+// FNV-1a, 64 bit: a stable fingerprint of the problem file's text.
+std::string Fingerprint(const std::string& text) {
+  std::uint64_t hash = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ULL;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof(buffer), "%016" PRIx64, hash);
+  return buffer;
+}
+
+nlohmann::ordered_json OptionalNumber(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
+  EstimatorOutcome o;
+  o.estimator = c.estimator;
+  o.converged = c.IsUsable();
+  o.iterations = c.iterations;
+  o.solve_ms = 1e3 * c.solve_time_s;
+  for (size_t r = 0; r < truth.radars.size(); ++r) {
+    const RadarCalibration& rc = c.radars[r];
+    // The estimated bias is -correction (Eq. 23); the error is estimate -
+    // truth.
+    const double error =
+        WrapToPi(-rc.azimuth_correction_rad - truth.radars[r].azimuth_bias_rad);
+    o.error_after_rad.push_back(
+        o.converged && std::isfinite(rc.azimuth_correction_rad) ? error : kNaN);
+    o.sigma_rad.push_back(o.converged ? rc.azimuth_correction_sigma_rad : kNaN);
+  }
+  return o;
+}
+
+std::string MeanAndMedianJson(const std::vector<RunRecord>& records) {
+  nlohmann::ordered_json j;
+  j["note"] =
+      "wall times of this machine and run; not part of the reproducible "
+      "outputs";
+  j["estimators"] = nlohmann::ordered_json::array();
+  if (!records.empty()) {
+    for (size_t e = 0; e < records.front().outcomes.size(); ++e) {
+      std::vector<double> ms;
+      for (const RunRecord& r : records) ms.push_back(r.outcomes[e].solve_ms);
+      double sum = 0.0;
+      for (double v : ms) sum += v;
+      std::sort(ms.begin(), ms.end());
+      j["estimators"].push_back(
+          {{"estimator", records.front().outcomes[e].estimator},
+           {"runs", ms.size()},
+           {"mean_solve_ms", sum / ms.size()},
+           {"median_solve_ms", ms[ms.size() / 2]},
+           {"max_solve_ms", ms.back()}});
+    }
+  }
+  return j.dump(2) + "\n";
+}
+
+bool WriteOutputs(const std::string& dir, const std::string& problem,
+                  const std::vector<RunRecord>& records,
+                  const nlohmann::json& paper, std::string* error) {
+  const StudySummary summary = Summarize(problem, records);
+  return WriteFileAtomically(JoinPath(dir, "runs.csv"), RunsCsv(records),
+                             error) &&
+         WriteFileAtomically(JoinPath(dir, "timings.csv"), TimingsCsv(records),
+                             error) &&
+         WriteFileAtomically(JoinPath(dir, "timings.json"),
+                             MeanAndMedianJson(records), error) &&
+         WriteFileAtomically(JoinPath(dir, "summary.json"),
+                             SummaryToJson(summary, paper), error) &&
+         WriteFileAtomically(JoinPath(dir, "summary.md"),
+                             SummaryToMarkdown(summary, paper), error) &&
+         WriteFileAtomically(JoinPath(dir, "histograms.csv"),
+                             HistogramsCsv(records), error);
+}
+
+std::string RecordsText(const std::vector<RunRecord>& records) {
+  std::string text;
+  for (const RunRecord& r : records) text += RecordToJsonLine(r) + "\n";
+  return text;
+}
+
+// study.json without its shard, for comparing shards.
+std::string WithoutShard(const std::string& config_text) {
+  nlohmann::ordered_json j =
+      nlohmann::ordered_json::parse(config_text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return config_text;
+  j.erase("shard");
+  return j.dump();
+}
+
+}  // namespace
+
+bool StudyOptions::Check(std::string* why) const {
+  auto fail = [why](const std::string& reason) {
+    *why = reason;
+    return false;
+  };
+  if (runs < 1) return fail("runs must be >= 1");
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+    return fail("shard must be k/N with 0 <= k < N");
+  }
+  if (shard_count > runs) return fail("more shards than runs");
+  if (threads < 1 || threads > 256) return fail("threads must lie in [1, 256]");
+  if (!batch.Check(why)) return false;
+  return baseline.Check(why);
+}
+
+void ShardRange(long runs, int index, int count, long* first, long* last) {
+  *first = runs * index / count;
+  *last = runs * (index + 1) / count;
+}
+
+RunRecord RunOneFlight(const Problem& problem, const StudyOptions& options,
+                       long run) {
+  RunRecord record;
+  record.run = run;
+  record.seed = DeriveSeed(options.seed, static_cast<std::uint64_t>(run));
+  SimulatedFlight flight;
+  std::string error;
+  const bool simulated =
+      Simulate(problem, record.seed, SimulateOptions(), &flight, &error);
+  record.truth = flight.truth.radars;
+  record.crlb_rad.assign(problem.radars.size(), kNaN);
+  if (simulated && options.with_crlb) {
+    record.crlb_rad =
+        CrlbAtTruth(flight, options.batch.model).azimuth_bias_sigma_rad;
+  }
+  record.outcomes.push_back(Outcome(
+      CalibrateBatch(flight.log, options.batch).calibration, flight.truth));
+  record.outcomes.push_back(
+      Outcome(CalibrateEpochAverage(flight.log, options.baseline).calibration,
+              flight.truth));
+  return record;
+}
+
+std::string StudyConfigJson(const std::string& problem_text,
+                            const Problem& problem,
+                            const StudyOptions& options) {
+  const BatchModel& m = options.batch.model;
+  const EpochAverageOptions& b = options.baseline;
+  nlohmann::ordered_json j;
+  j["format_version"] = 1;
+  j["problem"] = problem.name;
+  j["problem_fnv1a64"] = Fingerprint(problem_text);
+  j["runs"] = options.runs;
+  j["seed"] = options.seed;
+  j["shard"] = std::to_string(options.shard_index) + "/" +
+               std::to_string(options.shard_count);
+  j["with_crlb"] = options.with_crlb;
+  j["batch"] = {{"knot_interval_s", m.knot_interval_s},
+                {"accel_sigma_mps2", m.accel_sigma_mps2},
+                {"target_height_m", OptionalNumber(m.target_height_m)},
+                {"height_above_antennas_m", m.height_above_antennas_m},
+                {"height_prior_sigma_m", m.height_prior_sigma_m},
+                {"estimate_range_bias", m.estimate_range_bias},
+                {"range_bias_prior_sigma_m", m.range_bias_prior_sigma_m},
+                {"estimate_time_offset", m.estimate_time_offset},
+                {"time_offset_prior_sigma_s", m.time_offset_prior_sigma_s},
+                {"analytic_derivatives", m.analytic_derivatives},
+                {"loss", LossKindName(options.batch.loss)},
+                {"loss_scale", options.batch.loss_scale},
+                {"linear_solver", ceres::LinearSolverTypeToString(
+                                      options.batch.solver.linear_solver_type)},
+                {"max_iterations", options.batch.solver.max_num_iterations}};
+  j["epoch_average"] = {
+      {"max_gap_s", b.max_gap_s},
+      {"assumed_elevation_deg", b.assumed_elevation_deg},
+      {"height_model", b.height_model == BaselineHeightModel::kKnownHeight
+                           ? "known_height"
+                           : "assumed_elevation"},
+      {"target_height_m", std::isfinite(b.target_height_m)
+                              ? nlohmann::ordered_json(b.target_height_m)
+                              : nlohmann::ordered_json(nullptr)},
+      {"approximation_radar", b.approximation_radar},
+      {"convergence_m", b.convergence_m},
+      {"max_iterations", b.max_iterations},
+      {"eq14_as_printed", b.eq14_as_printed},
+      {"keep_capped_epochs", b.keep_capped_epochs}};
+  return j.dump(2) + "\n";
+}
+
+bool ReadRecords(const std::string& path, std::vector<RunRecord>* records,
+                 int* skipped, std::string* error) {
+  std::string content;
+  if (!ReadFileToString(path, &content, error)) return false;
+  records->clear();
+  *skipped = 0;
+  std::set<long> seen;
+  size_t start = 0;
+  while (start < content.size()) {
+    size_t end = content.find('\n', start);
+    const bool complete = end != std::string::npos;
+    if (!complete) end = content.size();
+    const std::string line = content.substr(start, end - start);
+    start = end + 1;
+    RunRecord record;
+    if (!complete || !RecordFromJsonLine(line, &record)) {
+      if (!line.empty()) ++*skipped;
+      continue;
+    }
+    if (seen.insert(record.run).second) records->push_back(std::move(record));
+  }
+  std::sort(
+      records->begin(), records->end(),
+      [](const RunRecord& a, const RunRecord& b) { return a.run < b.run; });
+  return true;
+}
+
+bool RunStudy(const Problem& problem, const std::string& problem_text,
+              const StudyOptions& options,
+              const nlohmann::json& paper_reference,
+              const std::string& output_dir, bool resume,
+              const StudyProgress& progress, std::string* error) {
+  if (!options.Check(error)) return false;
+  if (!EnsureDirectory(output_dir, error)) return false;
+  const std::string config = StudyConfigJson(problem_text, problem, options);
+  const std::string config_path = JoinPath(output_dir, kConfigFile);
+  const std::string records_path = JoinPath(output_dir, kRecordsFile);
+  std::error_code ec;
+  std::vector<RunRecord> records;
+  if (!resume) {
+    if (std::filesystem::exists(config_path, ec) ||
+        std::filesystem::exists(records_path, ec)) {
+      *error = output_dir +
+               ": already holds a study; pass --resume to continue it, or "
+               "choose another "
+               "folder";
+      return false;
+    }
+    if (!WriteFileAtomically(config_path, config, error) ||
+        !WriteFileAtomically(records_path, "", error)) {
+      return false;
+    }
+  } else {
+    std::string existing;
+    if (!std::filesystem::exists(config_path, ec)) {
+      *error = output_dir + ": no study to resume (no " + kConfigFile + ")";
+      return false;
+    }
+    if (!ReadFileToString(config_path, &existing, error)) return false;
+    if (existing != config) {
+      *error = config_path +
+               ":0: --resume with different settings than the study in this "
+               "folder (problem, "
+               "runs, seed, shard and estimator options must match)";
+      return false;
+    }
+    int skipped = 0;
+    if (std::filesystem::exists(records_path, ec) &&
+        !ReadRecords(records_path, &records, &skipped, error)) {
+      return false;
+    }
+    // Rewrite the checkpoint without a torn tail before appending to it.
+    if (!WriteFileAtomically(records_path, RecordsText(records), error))
+      return false;
+  }
+
+  long first = 0, last = 0;
+  ShardRange(options.runs, options.shard_index, options.shard_count, &first,
+             &last);
+  std::vector<char> done(last - first, 0);
+  for (const RunRecord& r : records) {
+    if (r.run < first || r.run >= last) {
+      *error = records_path + ":0: holds run " + std::to_string(r.run) +
+               ", outside this shard's runs [" + std::to_string(first) + ", " +
+               std::to_string(last) + ")";
+      return false;
+    }
+    done[r.run - first] = 1;
+  }
+  std::FILE* checkpoint = std::fopen(records_path.c_str(), "ab");
+  if (checkpoint == nullptr) {
+    *error = records_path + ": cannot append";
+    return false;
+  }
+  std::atomic<long> next(first);
+  std::mutex mutex;
+  long completed = static_cast<long>(records.size());
+  bool write_failed = false;
+  if (progress) progress(completed, last - first);
+  auto worker = [&]() {
+    for (long run = next++; run < last; run = next++) {
+      if (done[run - first]) continue;
+      const std::string line =
+          RecordToJsonLine(RunOneFlight(problem, options, run)) + "\n";
+      std::lock_guard<std::mutex> lock(mutex);
+      if (std::fputs(line.c_str(), checkpoint) < 0 ||
+          std::fflush(checkpoint) != 0) {
+        write_failed = true;
+      }
+      ++completed;
+      if (progress) progress(completed, last - first);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < options.threads; ++t) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (std::fclose(checkpoint) != 0 || write_failed) {
+    *error = records_path + ": write failed";
+    return false;
+  }
+
+  int skipped = 0;
+  if (!ReadRecords(records_path, &records, &skipped, error)) return false;
+  if (static_cast<long>(records.size()) != last - first) {
+    *error = records_path + ":0: has " + std::to_string(records.size()) +
+             " of " + std::to_string(last - first) + " runs after the study";
+    return false;
+  }
+  // The checkpoint in run order, then every output from the parsed records.
+  return WriteFileAtomically(records_path, RecordsText(records), error) &&
+         WriteOutputs(output_dir, problem.name, records, paper_reference,
+                      error);
+}
+
+bool MergeStudies(const std::vector<std::string>& inputs,
+                  const nlohmann::json& paper_reference,
+                  const std::string& output_dir, std::string* error) {
+  if (inputs.empty()) {
+    *error = "merge: no inputs";
+    return false;
+  }
+  std::string reference_config, first_config;
+  std::vector<RunRecord> all;
+  std::set<long> seen;
+  for (const std::string& input : inputs) {
+    std::string config;
+    if (!ReadFileToString(JoinPath(input, kConfigFile), &config, error))
+      return false;
+    if (reference_config.empty()) {
+      reference_config = WithoutShard(config);
+      first_config = config;
+    } else if (WithoutShard(config) != reference_config) {
+      *error = JoinPath(input, kConfigFile) +
+               ":0: settings differ from those of " +
+               JoinPath(inputs[0], kConfigFile) +
+               " (problem, runs, seed and options must match)";
+      return false;
+    }
+    std::vector<RunRecord> records;
+    int skipped = 0;
+    if (!ReadRecords(JoinPath(input, kRecordsFile), &records, &skipped, error))
+      return false;
+    for (RunRecord& r : records) {
+      if (!seen.insert(r.run).second) {
+        *error = JoinPath(input, kRecordsFile) + ":0: run " +
+                 std::to_string(r.run) + " is also in another input";
+        return false;
+      }
+      all.push_back(std::move(r));
+    }
+  }
+  nlohmann::ordered_json config =
+      nlohmann::ordered_json::parse(first_config, nullptr, false);
+  if (config.is_discarded() || !config.contains("runs") ||
+      !config["runs"].is_number_integer()) {
+    *error = JoinPath(inputs[0], kConfigFile) + ":0: not a radarcal study.json";
+    return false;
+  }
+  const long runs = config["runs"].get<long>();
+  if (static_cast<long>(all.size()) != runs) {
+    *error = "merge: the inputs hold " + std::to_string(all.size()) +
+             " of the study's " + std::to_string(runs) +
+             " runs (a shard is missing or unfinished)";
+    return false;
+  }
+  std::sort(all.begin(), all.end(), [](const RunRecord& a, const RunRecord& b) {
+    return a.run < b.run;
+  });
+  config["shard"] = "0/1";
+  return EnsureDirectory(output_dir, error) &&
+         WriteFileAtomically(JoinPath(output_dir, kConfigFile),
+                             config.dump(2) + "\n", error) &&
+         WriteFileAtomically(JoinPath(output_dir, kRecordsFile),
+                             RecordsText(all), error) &&
+         WriteOutputs(output_dir, config.value("problem", std::string()), all,
+                      paper_reference, error);
+}
+
+nlohmann::json PaperReferenceFor(const std::string& path,
+                                 const std::string& problem_name,
+                                 std::string* error) {
+  nlohmann::json json;
+  if (!ReadJsonFile(path, &json, error)) return nullptr;
+  if (!json.contains(problem_name)) return nullptr;
+  return json.at(problem_name);
+}
+
+}  // namespace radarcal

@@ -1,0 +1,40 @@
+// radarcal merge: study shards combined into one folder, byte-identical to the
+// study run in one piece.
+#include <cstdio>
+#include <sstream>
+
+#include "cli.h"
+#include "commands.h"
+#include "common_flags.h"
+#include "radarcal/io/json.h"
+#include "radarcal/study/study.h"
+
+DEFINE_string(inputs, "", "merge: comma-separated study folders (the shards)");
+
+namespace radarcal::cli {
+
+int RunMerge() {
+  if (FLAGS_inputs.empty() || FLAGS_output_dir.empty()) {
+    return BadInput("merge: --inputs and --output_dir are required");
+  }
+  std::vector<std::string> inputs;
+  std::stringstream list(FLAGS_inputs);
+  for (std::string item; std::getline(list, item, ',');) {
+    if (!item.empty()) inputs.push_back(item);
+  }
+  std::string error;
+  nlohmann::json config;
+  if (inputs.empty()) return BadInput("merge: --inputs lists no folder");
+  if (!ReadJsonFile(inputs[0] + "/study.json", &config, &error))
+    return BadInput(error);
+  const nlohmann::json paper = PaperReferenceFor(
+      std::string(RADARCAL_SOURCE_DIR) + "/data/paper_reference.json",
+      config.value("problem", std::string()), &error);
+  if (!MergeStudies(inputs, paper, FLAGS_output_dir, &error))
+    return BadInput(error);
+  std::printf("merged %zu shards -> %s\n", inputs.size(),
+              FLAGS_output_dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace radarcal::cli

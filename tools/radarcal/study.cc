@@ -1,0 +1,149 @@
+// radarcal study: the Monte Carlo comparison of both estimators on one problem
+// (the paper's Section 4), resumable, shardable, independent of --threads.
+#include "radarcal/study/study.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "cli.h"
+#include "commands.h"
+#include "common_flags.h"
+#include "radarcal/io/file_util.h"
+
+DEFINE_int64(runs, 1000,
+             "study: simulated flights (the paper: 95000 per network)");
+DEFINE_int32(threads, 0,
+             "study: worker threads (0: one per core); results do not "
+             "depend on it");
+DEFINE_bool(resume, false,
+            "study: continue the study in --output_dir (after a kill)");
+DEFINE_string(
+    shard, "",
+    "study: run only shard k of N, as k/N with 0 <= k < N (e.g. "
+    "$SLURM_ARRAY_TASK_ID/8); combine the folders with radarcal merge");
+DEFINE_string(progress, "auto",
+              "study: auto (a bar on a terminal, lines otherwise) | "
+              "bar | lines | none");
+DEFINE_bool(with_crlb, true,
+            "study: compute each run's Cramer-Rao bound (crlb_deg)");
+
+namespace radarcal::cli {
+namespace {
+
+bool ParseShard(const std::string& text, int* index, int* count) {
+  if (text.empty()) {
+    *index = 0;
+    *count = 1;
+    return true;
+  }
+  int k = 0, n = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &extra) != 2) return false;
+  *index = k;
+  *count = n;
+  return n >= 1 && k >= 0 && k < n;
+}
+
+// Progress on stderr: a redrawn bar on a terminal, else a line every 10 s.
+class ProgressReporter {
+ public:
+  explicit ProgressReporter(const std::string& mode)
+      : bar_(mode == "bar" || (mode == "auto" && isatty(2))),
+        silent_(mode == "none"),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void operator()(long done, long total) {
+    if (silent_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+            .count();
+    if (first_done_ < 0)
+      first_done_ = done;  // runs already there when resuming
+    const bool finished = done == total;
+    if (!bar_ && !finished && elapsed - last_print_ < 10.0) return;
+    last_print_ = elapsed;
+    const double rate = elapsed > 0.0 ? (done - first_done_) / elapsed : 0.0;
+    const double eta = rate > 0.0 ? (total - done) / rate : 0.0;
+    const int width = 30;
+    const int filled =
+        total > 0 ? static_cast<int>(width * done / total) : width;
+    if (bar_) {
+      std::fprintf(
+          stderr, "\r[%-*s] %ld/%ld runs  %.1f runs/s  ETA %02d:%02d:%02d%s",
+          width, std::string(filled, '#').c_str(), done, total, rate,
+          static_cast<int>(eta / 3600), static_cast<int>(eta / 60) % 60,
+          static_cast<int>(eta) % 60, finished ? "\n" : "");
+    } else {
+      std::fprintf(stderr, "study: %ld/%ld runs, %.1f runs/s, ETA %.0f s\n",
+                   done, total, rate, eta);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  const bool bar_;
+  const bool silent_;
+  const std::chrono::steady_clock::time_point start_;
+  long first_done_ = -1;
+  double last_print_ = -1e9;
+};
+
+}  // namespace
+
+int RunStudy() {
+  if (FLAGS_output_dir.empty())
+    return BadInput("study: --output_dir is required");
+  if (FLAGS_progress != "auto" && FLAGS_progress != "bar" &&
+      FLAGS_progress != "lines" && FLAGS_progress != "none") {
+    return BadInput("study: --progress must be auto, bar, lines or none");
+  }
+  const std::string path =
+      FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
+  std::string problem_text, error;
+  Problem problem;
+  if (!ReadFileToString(path, &problem_text, &error) ||
+      !ReadProblem(path, &problem, &error)) {
+    return BadInput(error);
+  }
+  StudyOptions options;
+  options.runs = FLAGS_runs;
+  options.seed = FLAGS_seed;
+  options.with_crlb = FLAGS_with_crlb;
+  options.threads =
+      FLAGS_threads > 0
+          ? FLAGS_threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (!ParseShard(FLAGS_shard, &options.shard_index, &options.shard_count)) {
+    return BadInput("study: --shard must be k/N with 0 <= k < N, got '" +
+                    FLAGS_shard + "'");
+  }
+  Network ids;
+  for (const ProblemRadar& radar : problem.radars)
+    ids.radars.push_back({radar.id});
+  if (!BatchOptionsFromFlags(&options.batch, &error) ||
+      !EpochAverageOptionsFromFlags(ids, problem.route.height_m,
+                                    &options.baseline, &error)) {
+    return BadInput("study: " + error);
+  }
+  if (!options.Check(&error)) return BadInput("study: " + error);
+  const nlohmann::json paper = PaperReferenceFor(
+      std::string(RADARCAL_SOURCE_DIR) + "/data/paper_reference.json",
+      problem.name, &error);
+  ProgressReporter reporter(FLAGS_progress);
+  if (!RunStudy(
+          problem, problem_text, options, paper, FLAGS_output_dir, FLAGS_resume,
+          [&](long done, long total) { reporter(done, total); }, &error)) {
+    return BadInput(error);
+  }
+  std::printf(
+      "study %s: %ld runs%s -> %s (summary.md, runs.csv)\n",
+      problem.name.c_str(), FLAGS_runs,
+      options.shard_count > 1 ? (" (shard " + FLAGS_shard + ")").c_str() : "",
+      FLAGS_output_dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace radarcal::cli
