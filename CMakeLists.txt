@@ -60,6 +60,7 @@ add_executable(radarcal_cli
   tools/radarcal/apply.cc
   tools/radarcal/bench.cc
   tools/radarcal/calibrate.cc
+  tools/radarcal/crlb.cc
   tools/radarcal/demo.cc
   tools/radarcal/merge.cc
   tools/radarcal/simulate.cc

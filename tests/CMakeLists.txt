@@ -24,3 +24,14 @@ radarcal_test(cost_functions_test)
 radarcal_test(batch_test)
 radarcal_test(crlb_test)
 radarcal_test(study_test)
+radarcal_test(cli_test)
+
+# The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
+add_test(NAME plot_study_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_smoke.sh $<TARGET_FILE:radarcal_cli>
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME plot_routes_smoke
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot_routes.py
+          --output_dir ${CMAKE_CURRENT_BINARY_DIR}/routes
+          ${PROJECT_SOURCE_DIR}/problems/paper_3radar.json
+          ${PROJECT_SOURCE_DIR}/problems/paper_4radar.json)

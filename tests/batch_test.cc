@@ -15,6 +15,7 @@
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/sim/simulator.h"
 #include "radarcal/study/simulated_crlb.h"
+#include "test_util.h"
 
 namespace radarcal {
 namespace {
@@ -43,13 +44,7 @@ Problem NoiseFreeProblem(const std::vector<double>& bias_deg) {
   return problem;
 }
 
-SimulatedFlight SimulateOrDie(const Problem& problem, std::uint64_t seed) {
-  SimulatedFlight flight;
-  std::string error;
-  EXPECT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
-      << error;
-  return flight;
-}
+using testing::SimulateOrFail;
 
 double ErrorDeg(const Calibration& c, const SimulationTruth& truth, int r) {
   return RadToDeg(WrapToPi(c.radars[r].azimuth_correction_rad +
@@ -63,7 +58,8 @@ TEST(Batch, NoiseFreeFlightIsExactForBiasesAnywhere) {
                                                   {180.0, 45.0, -45.0, 135.0},
                                                   {-100.0, 170.0, -60.0, 0.5}};
   for (const std::vector<double>& bias_deg : cases) {
-    const SimulatedFlight flight = SimulateOrDie(NoiseFreeProblem(bias_deg), 1);
+    const SimulatedFlight flight =
+        SimulateOrFail(NoiseFreeProblem(bias_deg), 1);
     BatchOptions options;
     options.model.target_height_m = 20.0;
     const BatchResult result = CalibrateBatch(flight.log, options);
@@ -79,7 +75,7 @@ TEST(Batch, NoiseFreeFlightIsExactForBiasesAnywhere) {
 TEST(Batch, NoiseFreeHeightEstimateAndThreeDimensionalRadars) {
   Problem problem = NoiseFreeProblem({-30.0, 12.0, 170.0, -175.0});
   // Height unknown: it is estimated with the rest.
-  SimulatedFlight flight = SimulateOrDie(problem, 2);
+  SimulatedFlight flight = SimulateOrFail(problem, 2);
   BatchResult result = CalibrateBatch(flight.log, BatchOptions());
   ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
   EXPECT_NEAR(result.calibration.target_height_m, 20.0, 1e-3);
@@ -88,7 +84,7 @@ TEST(Batch, NoiseFreeHeightEstimateAndThreeDimensionalRadars) {
   // 3D radars: 3D knots from range, azimuth and elevation.
   for (ProblemRadar& radar : problem.radars)
     radar.sensor.measures_elevation = true;
-  flight = SimulateOrDie(problem, 2);
+  flight = SimulateOrFail(problem, 2);
   result = CalibrateBatch(flight.log, BatchOptions());
   ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
   for (int r = 0; r < 4; ++r)
@@ -104,7 +100,7 @@ TEST(Batch, NoiseFreeRangeBiasAndClockOffsetAreRecovered) {
     problem.radars[r].sensor.range_bias_m = Distribution::Fixed(range_bias[r]);
     problem.radars[r].sensor.time_offset_s = Distribution::Fixed(offset[r]);
   }
-  const SimulatedFlight flight = SimulateOrDie(problem, 3);
+  const SimulatedFlight flight = SimulateOrFail(problem, 3);
   BatchOptions options;
   options.model.target_height_m = 20.0;
   options.model.estimate_range_bias = true;
@@ -152,12 +148,8 @@ TEST(Batch, FailsCleanlyWhenNoTwoRadarsOverlap) {
 }
 
 TEST(Batch, WarnsAboutARadarThatNeverSeesTheDroneWithOthers) {
-  Problem problem;
-  std::string error;
-  ASSERT_TRUE(ReadProblem(
-      std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json",
-      &problem, &error));
-  SimulatedFlight flight = SimulateOrDie(problem, 4);
+  const Problem problem = testing::LoadProblem("paper_4radar");
+  SimulatedFlight flight = SimulateOrFail(problem, 4);
   // Keep radar R4 only in the last 100 s and the others only before that.
   const double cut = flight.truth.flight_duration_s - 100.0;
   std::vector<Measurement> kept;
@@ -172,6 +164,70 @@ TEST(Batch, WarnsAboutARadarThatNeverSeesTheDroneWithOthers) {
     warned |= w.find("radar R4") != std::string::npos;
   }
   EXPECT_TRUE(warned);
+}
+
+Problem ThreeRadarProblem(const std::vector<Eigen::Vector3d>& antennas,
+                          const std::vector<Eigen::Vector2d>& route) {
+  Problem problem;
+  problem.name = "geometry";
+  for (size_t i = 0; i < antennas.size(); ++i) {
+    ProblemRadar radar;
+    radar.id = "C" + std::to_string(i + 1);
+    radar.position_enu_m = antennas[i];
+    radar.sensor.scan_rate_hz = Distribution::Fixed(1.0);
+    radar.sensor.azimuth_bias_deg = Distribution::Fixed(4.0 * (i + 1));
+    problem.radars.push_back(radar);
+  }
+  problem.route.waypoints_enu_m = route;
+  return problem;
+}
+
+int ObservabilityWarnings(const Calibration& c) {
+  int warnings = 0;
+  for (const std::string& w : c.warnings) {
+    warnings += w.find("observable") != std::string::npos ||
+                w.find("near-singular") != std::string::npos;
+  }
+  return warnings;
+}
+
+// Radars on one line, the drone flying along it: ranges cannot tell the side,
+// but the changing ranges and the motion prior still separate the biases, so
+// the reported sigma rises to the (larger) bound and no false alarm is raised.
+TEST(Batch, RouteAlongTheRadarLineIsWeakButObservable) {
+  const SimulatedFlight flight =
+      SimulateOrFail(ThreeRadarProblem({{-1500, 0, 2}, {0, 0, 2}, {1500, 0, 2}},
+                                       {{-1200, 0}, {1200, 0}}),
+                     6);
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  const CrlbResult bound = CrlbAtTruth(flight, BatchOptions().model);
+  for (int r = 0; r < 3; ++r) {
+    const double sigma =
+        result.calibration.radars[r].azimuth_correction_sigma_rad;
+    EXPECT_NEAR(sigma / bound.azimuth_bias_sigma_rad[r], 1.0, 0.15) << r;
+    EXPECT_GT(RadToDeg(sigma), 0.05) << r;
+    EXPECT_LT(std::abs(ErrorDeg(result.calibration, flight.truth, r)),
+              4.0 * RadToDeg(sigma));
+  }
+  EXPECT_EQ(ObservabilityWarnings(result.calibration), 0);
+}
+
+// Radars a few metres apart: ranges fix only the distance, and a rotation of
+// the whole track trades against all biases. Each radar is named in a warning.
+TEST(Batch, WarnsWhenTheRadarsAreNearlyColocated) {
+  const SimulatedFlight flight =
+      SimulateOrFail(ThreeRadarProblem({{0, 0, 2}, {3, 0, 2}, {6, 0, 2}},
+                                       {{-1200, 600}, {1200, 900}}),
+                     6);
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  EXPECT_EQ(ObservabilityWarnings(result.calibration), 3);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_GT(
+        RadToDeg(result.calibration.radars[r].azimuth_correction_sigma_rad),
+        1.0);
+  }
 }
 
 TEST(Multilaterate, UniqueFixWithThreeRadarsMirrorPairWithTwo) {
@@ -201,18 +257,13 @@ struct MonteCarlo {
 };
 
 MonteCarlo RunMonteCarlo(const std::string& problem_name, int runs) {
-  Problem problem;
-  std::string error;
-  EXPECT_TRUE(ReadProblem(
-      std::string(RADARCAL_SOURCE_DIR) + "/problems/" + problem_name + ".json",
-      &problem, &error))
-      << error;
+  const Problem problem = testing::LoadProblem(problem_name);
   const int n = static_cast<int>(problem.radars.size());
   MonteCarlo mc{std::vector<double>(n), std::vector<double>(n),
                 std::vector<double>(n)};
   const BatchOptions options;
   for (int seed = 1; seed <= runs; ++seed) {
-    const SimulatedFlight flight = SimulateOrDie(problem, seed);
+    const SimulatedFlight flight = SimulateOrFail(problem, seed);
     const BatchResult batch = CalibrateBatch(flight.log, options);
     const EpochAverageResult baseline =
         CalibrateEpochAverage(flight.log, EpochAverageOptions());

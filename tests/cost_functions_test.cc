@@ -93,8 +93,9 @@ void ExpectGradientsCorrect(ceres::CostFunction* cost,
                             std::vector<std::vector<double>> parameters) {
   std::vector<const double*> pointers;
   for (const auto& p : parameters) pointers.push_back(p.data());
-  // The checker differentiates by Ridders extrapolation from a relative initial step
-  // (default 1e-2 of the value); keep it small so no probe crosses the +-180 wrap.
+  // The checker differentiates by Ridders extrapolation from a relative initial
+  // step (default 1e-2 of the value); keep it small so no probe crosses the
+  // +-180 wrap.
   ceres::NumericDiffOptions numeric;
   numeric.ridders_relative_initial_step_size = 1e-5;
   const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;

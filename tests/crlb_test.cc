@@ -14,6 +14,7 @@
 #include "radarcal/estimators/information.h"
 #include "radarcal/sim/simulator.h"
 #include "radarcal/study/simulated_crlb.h"
+#include "test_util.h"
 
 namespace radarcal {
 namespace {
@@ -43,16 +44,10 @@ Problem FixedSensorProblem(double range_sigma_m) {
   return problem;
 }
 
-SimulatedFlight SimulateOrDie(const Problem& problem, std::uint64_t seed) {
-  SimulatedFlight flight;
-  std::string error;
-  EXPECT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
-      << error;
-  return flight;
-}
+using testing::SimulateOrFail;
 
 TEST(Crlb, KnownTrackGivesSigmaOverRootN) {
-  const SimulatedFlight flight = SimulateOrDie(FixedSensorProblem(1e-5), 1);
+  const SimulatedFlight flight = SimulateOrFail(FixedSensorProblem(1e-5), 1);
   BatchModel model;
   model.target_height_m = 20.0;
   const CrlbResult bound = CrlbAtTruth(flight, model);
@@ -67,7 +62,7 @@ TEST(Crlb, KnownTrackGivesSigmaOverRootN) {
 TEST(Crlb, SchurComplementEqualsDenseInverse) {
   Problem problem = FixedSensorProblem(1.0);
   problem.route.waypoints_enu_m = {{-300.0, -200.0}, {-100.0, -100.0}};  // 22 s
-  const SimulatedFlight flight = SimulateOrDie(problem, 2);
+  const SimulatedFlight flight = SimulateOrFail(problem, 2);
   BatchModel model;
   model.estimate_range_bias = true;
   const KnotGrid grid = BatchGrid(flight.log, model);
@@ -121,7 +116,7 @@ TEST(Crlb, MatchesTheEmpiricalSpreadOfTheBatchEstimate) {
   const int runs = 200;
   std::vector<double> sum2(4, 0.0), bound2(4, 0.0);
   for (int seed = 1; seed <= runs; ++seed) {
-    const SimulatedFlight flight = SimulateOrDie(problem, seed);
+    const SimulatedFlight flight = SimulateOrFail(problem, seed);
     const BatchResult result = CalibrateBatch(flight.log, options);
     ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
     const CrlbResult bound = CrlbAtTruth(flight, options.model);

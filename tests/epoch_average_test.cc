@@ -10,6 +10,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/radar_series.h"
 #include "radarcal/sim/simulator.h"
+#include "test_util.h"
 
 namespace radarcal {
 namespace {
@@ -155,18 +156,11 @@ TEST(EpochAverage, FailsWithoutCommonEpochs) {
 // assumptions: 2D radars, assumed elevation 5 deg). The bound is a few
 // hundredths of a degree.
 TEST(EpochAverage, PaperFourRadarErrorRmsWithinTenthOfADegree) {
-  Problem problem;
-  std::string error;
-  ASSERT_TRUE(ReadProblem(
-      std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json",
-      &problem, &error))
-      << error;
+  const Problem problem = testing::LoadProblem("paper_4radar");
   std::vector<double> sum2(4, 0.0);
   const int runs = 200;
   for (int seed = 1; seed <= runs; ++seed) {
-    SimulatedFlight flight;
-    ASSERT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
-        << error;
+    const SimulatedFlight flight = testing::SimulateOrFail(problem, seed);
     const EpochAverageResult result =
         CalibrateEpochAverage(flight.log, EpochAverageOptions());
     ASSERT_TRUE(result.calibration.IsUsable())
@@ -202,10 +196,7 @@ VariantResult RunVariant(const Problem& problem,
   double sum2 = 0.0;
   int samples = 0, worse = 0;
   for (int seed = 1; seed <= runs; ++seed) {
-    SimulatedFlight flight;
-    std::string error;
-    EXPECT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
-        << error;
+    const SimulatedFlight flight = testing::SimulateOrFail(problem, seed);
     const EpochAverageResult result =
         CalibrateEpochAverage(flight.log, options);
     EXPECT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
@@ -229,12 +220,7 @@ VariantResult RunVariant(const Problem& problem,
 // is cut to a single linearised step, most strongly from Eq. (14) as printed.
 // This test keeps that evidence (README, "The paper's method") reproducible.
 TEST(EpochAverage, PaperSymptomsNeedATruncatedGaussNewton) {
-  Problem problem;
-  std::string error;
-  ASSERT_TRUE(ReadProblem(
-      std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json",
-      &problem, &error))
-      << error;
+  const Problem problem = testing::LoadProblem("paper_4radar");
   const int runs = 60;
   EpochAverageOptions faithful;
   EpochAverageOptions printed = faithful;

@@ -9,6 +9,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/sim/simulator.h"
+#include "test_util.h"
 
 namespace radarcal {
 namespace {
@@ -38,13 +39,8 @@ Eigen::Vector3d StraightPosition(double t) {
   return {-1500.0 + 10.0 * t, 300.0, 20.0};
 }
 
-SimulatedFlight SimulateOrFail(const Problem& problem, std::uint64_t seed) {
-  SimulatedFlight flight;
-  std::string error;
-  EXPECT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
-      << error;
-  return flight;
-}
+using testing::LoadProblem;
+using testing::SimulateOrFail;
 
 TEST(Simulator, NoiseFreeMatchesAnalyticRangeAndAzimuth) {
   const Problem problem = StraightProblem();
@@ -230,24 +226,14 @@ TEST(Problems, PaperFlightDurations) {
   for (const auto& [name, seconds] :
        std::vector<std::pair<std::string, double>>{{"paper_3radar", 670.0},
                                                    {"paper_4radar", 640.0}}) {
-    Problem problem;
-    std::string error;
-    ASSERT_TRUE(ReadProblem(
-        std::string(RADARCAL_SOURCE_DIR) + "/problems/" + name + ".json",
-        &problem, &error))
-        << error;
+    const Problem problem = LoadProblem(name);
     const SimulatedFlight flight = SimulateOrFail(problem, 1);
     EXPECT_NEAR(flight.truth.flight_duration_s, seconds, 1.0) << name;
   }
 }
 
 TEST(Simulator, SameSeedSameBytesDifferentSeedsDiffer) {
-  Problem problem;
-  std::string error;
-  ASSERT_TRUE(ReadProblem(
-      std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json",
-      &problem, &error))
-      << error;
+  const Problem problem = LoadProblem("paper_4radar");
   const std::string a = MeasurementsToCsv(SimulateOrFail(problem, 42).log);
   const std::string b = MeasurementsToCsv(SimulateOrFail(problem, 42).log);
   const std::string c = MeasurementsToCsv(SimulateOrFail(problem, 43).log);

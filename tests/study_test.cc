@@ -4,12 +4,8 @@
 // --threads, and for shards merged; clear errors for bad folders and settings.
 #include "radarcal/study/study.h"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -21,41 +17,18 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/study/statistics.h"
-
-extern char** environ;
+#include "test_util.h"
 
 namespace radarcal {
 namespace {
 
-const std::string kSource = RADARCAL_SOURCE_DIR;
+using testing::kSourceDir;
+using testing::Slurp;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class StudyTest : public ::testing::Test {
+class StudyTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ =
-        std::filesystem::temp_directory_path() /
-        ("radarcal_study_" +
-         std::string(
-             ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-         "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string Dir(const std::string& name) const {
-    return (dir_ / name).string();
-  }
-
   void Load(const std::string& problem_name) {
-    path_ = kSource + "/problems/" + problem_name + ".json";
+    path_ = kSourceDir + "/problems/" + problem_name + ".json";
     std::string error;
     ASSERT_TRUE(ReadFileToString(path_, &text_, &error)) << error;
     ASSERT_TRUE(ReadProblem(path_, &problem_, &error)) << error;
@@ -69,30 +42,9 @@ class StudyTest : public ::testing::Test {
                     error ? error : &local);
   }
 
-  // Runs the CLI, returns its exit status.
-  int Cli(std::vector<std::string> args, pid_t* pid_out = nullptr) {
-    args.insert(args.begin(), RADARCAL_BINARY);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    pid_t pid = 0;
-    EXPECT_EQ(
-        posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-    if (pid_out != nullptr) {
-      *pid_out = pid;
-      return 0;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  // Runs the CLI with its output discarded; returns its exit status.
+  int Cli(const std::vector<std::string>& args) { return RunCli(args).code; }
 
-  std::filesystem::path dir_;
   std::string path_, text_;
   Problem problem_;
   StudyOptions options_;
@@ -219,7 +171,7 @@ TEST_F(StudyTest, ResumeAfterATornCheckpointLineIsIdentical) {
 }
 
 TEST_F(StudyTest, SigkillThenResumeIsIdentical) {
-  const std::string problem = kSource + "/problems/stress_short_90s.json";
+  const std::string problem = kSourceDir + "/problems/stress_short_90s.json";
   const std::vector<std::string> common = {"study", "--problem=" + problem,
                                            "--runs=300", "--seed=5",
                                            "--progress=none"};
@@ -229,8 +181,9 @@ TEST_F(StudyTest, SigkillThenResumeIsIdentical) {
     return args;
   };
   ASSERT_EQ(Cli(with({"--threads=2", "--output_dir=" + Dir("whole")})), 0);
-  pid_t pid = 0;
-  Cli(with({"--threads=2", "--output_dir=" + Dir("killed")}), &pid);
+  const pid_t pid =
+      testing::SpawnCli(with({"--threads=2", "--output_dir=" + Dir("killed")}),
+                        "/dev/null", "/dev/null");
   // Kill it once some runs are on disk.
   const std::string records = Dir("killed") + "/records.jsonl";
   for (int wait = 0; wait < 2000; ++wait) {
@@ -271,11 +224,11 @@ TEST_F(StudyTest, BadFoldersAndSettingsAreClearErrors) {
   EXPECT_FALSE(Run(options_, Dir("empty"), true, &error));
   EXPECT_NE(error.find("no study to resume"), std::string::npos) << error;
   // Through the command line: exit code 2.
-  EXPECT_EQ(
-      Cli({"study",
-           "--problem=" + kSource + "/tests/data/bad/problem_unknown_key.json",
-           "--runs=3", "--output_dir=" + Dir("cli")}),
-      2);
+  EXPECT_EQ(Cli({"study",
+                 "--problem=" + kSourceDir +
+                     "/tests/data/bad/problem_unknown_key.json",
+                 "--runs=3", "--output_dir=" + Dir("cli")}),
+            2);
   EXPECT_FALSE(std::filesystem::exists(Dir("cli")));
   EXPECT_EQ(
       Cli({"study", "--runs=3", "--shard=3/2", "--output_dir=" + Dir("cli")}),

@@ -349,6 +349,7 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
     rc.outliers = outliers[r];
     rc.range_sigma_m = sigmas[r].range_m;
     rc.azimuth_sigma_rad = sigmas[r].azimuth_rad;
+    if (knot_dim == 3) rc.elevation_sigma_rad = sigmas[r].elevation_rad;
     rc.sigmas_estimated = sigmas[r].estimated;
     if (counts[r] == 0) {
       c.warnings.push_back("radar " + radar.id +

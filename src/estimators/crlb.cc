@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "radarcal/core/angles.h"
+#include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/information.h"
 
 namespace radarcal {
@@ -77,6 +79,54 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
     }
   }
   return result;
+}
+
+CrlbResult CrlbAtEstimate(const FlightLog& log, const BatchModel& model,
+                          const BatchResult& result) {
+  FlightLog inliers;
+  inliers.network = log.network;
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    if (!result.residuals[i].outlier)
+      inliers.measurements.push_back(log.measurements[i]);
+  }
+  const Calibration& c = result.calibration;
+  std::vector<NoiseSigmas> sigmas;
+  BatchState state;
+  for (const RadarCalibration& r : c.radars) {
+    NoiseSigmas s;
+    s.range_m = std::isfinite(r.range_sigma_m) ? r.range_sigma_m : 1.0;
+    s.azimuth_rad = std::isfinite(r.azimuth_sigma_rad) ? r.azimuth_sigma_rad
+                                                       : DegToRad(1.0);
+    s.elevation_rad = std::isfinite(r.elevation_sigma_rad)
+                          ? r.elevation_sigma_rad
+                          : DegToRad(1.0);
+    sigmas.push_back(s);
+    state.azimuth_bias_rad.push_back(std::isfinite(r.azimuth_correction_rad)
+                                         ? -r.azimuth_correction_rad
+                                         : 0.0);
+    state.range_bias_m.push_back(std::isfinite(r.range_bias_m) ? r.range_bias_m
+                                                               : 0.0);
+    state.time_offset_s.push_back(
+        std::isfinite(r.time_offset_s) ? r.time_offset_s : 0.0);
+  }
+  if (inliers.measurements.empty())
+    return ComputeCrlb(inliers, model, sigmas, state);
+  // The inlier rows span the same knot grid unless the first or last row was an
+  // outlier; take each knot of the bound's grid from the estimate at that time.
+  const KnotGrid grid = BatchGrid(inliers, model);
+  const KnotGrid estimate_grid = BatchGrid(log, model);
+  for (int k = 0; k < grid.count; ++k) {
+    const double t = grid.Time(k);
+    const int a = estimate_grid.Bracket(t);
+    const double w = (t - estimate_grid.Time(a)) / estimate_grid.interval_s;
+    state.knot_positions.push_back((1.0 - w) *
+                                       result.trajectory[a].position_enu_m +
+                                   w * result.trajectory[a + 1].position_enu_m);
+  }
+  state.height_m = std::isfinite(c.target_height_m)
+                       ? c.target_height_m
+                       : HeightPriorMean(log.network, model);
+  return ComputeCrlb(inliers, model, sigmas, state);
 }
 
 }  // namespace radarcal

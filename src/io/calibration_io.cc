@@ -13,14 +13,9 @@ namespace {
 
 using OrderedJson = nlohmann::ordered_json;
 
-// A finite number, or null (NaN means "not estimated" or "not valid").
-OrderedJson NumberOrNull(double value) {
-  return std::isfinite(value) ? OrderedJson(value) : OrderedJson(nullptr);
-}
-
 OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
   auto valid = [usable](double value) {
-    return usable ? NumberOrNull(value) : nullptr;
+    return usable ? JsonNumberOrNull(value) : nullptr;
   };
   OrderedJson j;
   j["id"] = r.id;
@@ -38,9 +33,9 @@ OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
     j["time_offset_sigma_s"] = valid(r.time_offset_sigma_s);
   }
   if (!std::isnan(r.range_sigma_m))
-    j["range_sigma_m"] = NumberOrNull(r.range_sigma_m);
+    j["range_sigma_m"] = JsonNumberOrNull(r.range_sigma_m);
   if (!std::isnan(r.azimuth_sigma_rad)) {
-    j["azimuth_sigma_deg"] = NumberOrNull(RadToDeg(r.azimuth_sigma_rad));
+    j["azimuth_sigma_deg"] = JsonNumberOrNull(RadToDeg(r.azimuth_sigma_rad));
   }
   if (!std::isnan(r.range_sigma_m) || !std::isnan(r.azimuth_sigma_rad)) {
     j["sigmas_estimated"] = r.sigmas_estimated;
@@ -66,9 +61,9 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   if (c.epochs_dropped >= 0) j["epochs_dropped"] = c.epochs_dropped;
   if (c.knots >= 0) j["knots"] = c.knots;
   if (!std::isnan(c.target_height_m)) {
-    j["target_height_m"] = NumberOrNull(c.target_height_m);
+    j["target_height_m"] = JsonNumberOrNull(c.target_height_m);
     if (!std::isnan(c.target_height_sigma_m)) {
-      j["target_height_sigma_m"] = NumberOrNull(c.target_height_sigma_m);
+      j["target_height_sigma_m"] = JsonNumberOrNull(c.target_height_sigma_m);
     }
   }
   j["warnings"] = c.warnings;

@@ -88,6 +88,11 @@ bool ReadJsonFile(const std::string& path, nlohmann::json* json,
   return true;
 }
 
+nlohmann::ordered_json JsonNumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value)
+                              : nlohmann::ordered_json(nullptr);
+}
+
 std::string JsonError(const std::string& path, const std::string& pointer,
                       const std::string& reason) {
   return path + ":" + (pointer.empty() ? "/" : pointer) + ": " + reason;

@@ -5,15 +5,11 @@
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
 
 namespace radarcal {
 namespace {
-
-nlohmann::ordered_json Number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v)
-                          : nlohmann::ordered_json(nullptr);
-}
 
 double NumberFrom(const nlohmann::json& j) {
   return j.is_number() ? j.get<double>() : kNaN;
@@ -37,7 +33,7 @@ std::string RecordToJsonLine(const RunRecord& record) {
                            {"range_sigma_m", t.range_sigma_m},
                            {"azimuth_sigma_rad", t.azimuth_sigma_rad},
                            {"scan_rate_hz", t.scan_rate_hz},
-                           {"crlb_rad", Number(record.crlb_rad[r])}});
+                           {"crlb_rad", JsonNumberOrNull(record.crlb_rad[r])}});
   }
   j["outcomes"] = nlohmann::ordered_json::array();
   for (const EstimatorOutcome& o : record.outcomes) {
@@ -48,8 +44,9 @@ std::string RecordToJsonLine(const RunRecord& record) {
     e["solve_ms"] = o.solve_ms;
     e["error_rad"] = nlohmann::ordered_json::array();
     e["sigma_rad"] = nlohmann::ordered_json::array();
-    for (double v : o.error_after_rad) e["error_rad"].push_back(Number(v));
-    for (double v : o.sigma_rad) e["sigma_rad"].push_back(Number(v));
+    for (double v : o.error_after_rad)
+      e["error_rad"].push_back(JsonNumberOrNull(v));
+    for (double v : o.sigma_rad) e["sigma_rad"].push_back(JsonNumberOrNull(v));
     j["outcomes"].push_back(e);
   }
   return j.dump();

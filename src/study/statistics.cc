@@ -7,6 +7,7 @@
 #include <map>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
 
 namespace radarcal {
@@ -71,24 +72,20 @@ struct Accumulator {
 };
 
 nlohmann::ordered_json RadarToJson(const RadarSummary& s) {
-  auto number = [](double v) {
-    return std::isfinite(v) ? nlohmann::ordered_json(v)
-                            : nlohmann::ordered_json(nullptr);
-  };
   return {{"id", s.id},
           {"runs", s.runs},
           {"failed", s.failed},
-          {"mean_deg", number(s.mean_deg)},
-          {"std_deg", number(s.std_deg)},
-          {"rms_deg", number(s.rms_deg)},
-          {"best_abs_deg", number(s.min_abs_deg)},
-          {"worst_abs_deg", number(s.max_abs_deg)},
-          {"share_above_6deg_before", number(s.share_above_6_before)},
-          {"share_above_6deg_after", number(s.share_above_6_after)},
-          {"share_worse", number(s.share_worse)},
-          {"rms_crlb_deg", number(s.rms_crlb_deg)},
-          {"efficiency", number(s.efficiency)},
-          {"nees", number(s.nees)}};
+          {"mean_deg", JsonNumberOrNull(s.mean_deg)},
+          {"std_deg", JsonNumberOrNull(s.std_deg)},
+          {"rms_deg", JsonNumberOrNull(s.rms_deg)},
+          {"best_abs_deg", JsonNumberOrNull(s.min_abs_deg)},
+          {"worst_abs_deg", JsonNumberOrNull(s.max_abs_deg)},
+          {"share_above_6deg_before", JsonNumberOrNull(s.share_above_6_before)},
+          {"share_above_6deg_after", JsonNumberOrNull(s.share_above_6_after)},
+          {"share_worse", JsonNumberOrNull(s.share_worse)},
+          {"rms_crlb_deg", JsonNumberOrNull(s.rms_crlb_deg)},
+          {"efficiency", JsonNumberOrNull(s.efficiency)},
+          {"nees", JsonNumberOrNull(s.nees)}};
 }
 
 std::string Format(const char* format, double v) {

@@ -77,6 +77,15 @@ const std::vector<Command>& Commands() {
        "--inputs=D1,D2,... --output_dir=D",
        {"inputs", "output_dir"},
        RunMerge},
+      {"crlb",
+       "Cramer-Rao lower bound of each radar's bias for a problem or a logged "
+       "flight",
+       "--problem=F --seed=N [--output_dir=D] | --network=F --measurements=F "
+       "[--target_height_m=H] [--output_dir=D]",
+       Concat({{"problem", "seed", "output_dir", "network", "measurements",
+                "track_id"},
+               kBatchFlags}),
+       RunCrlb},
       {"bench",
        "time the batch solver on simulated flights (linear solvers, "
        "derivatives, scale)",

@@ -7,6 +7,7 @@ namespace radarcal::cli {
 int RunApply();
 int RunBench();
 int RunCalibrate();
+int RunCrlb();
 int RunDemo();
 int RunMerge();
 int RunSimulate();

@@ -4,6 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "radarcal/io/calibration_io.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/measurements_io.h"
+#include "radarcal/io/network_io.h"
+#include "radarcal/io/tables_io.h"
+
 DEFINE_string(problem, "",
               "problem file (problems/*.json); default: the bundled "
               "problems/paper_4radar.json");
@@ -211,6 +217,19 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
 
 std::string DefaultProblemPath() {
   return std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json";
+}
+
+bool WriteSimulatedFlight(const std::string& dir, const SimulatedFlight& flight,
+                          std::string* error) {
+  return EnsureDirectory(dir, error) &&
+         WriteNetwork(JoinPath(dir, "network.json"), flight.log.network,
+                      error) &&
+         WriteMeasurements(JoinPath(dir, "measurements.csv"), flight.log,
+                           error) &&
+         WriteTruth(JoinPath(dir, "truth.json"), flight.truth, error) &&
+         WriteFileAtomically(JoinPath(dir, "trajectory_truth.csv"),
+                             TrajectoryToCsv(SampleTruePath(flight.path, 1.0)),
+                             error);
 }
 
 bool FilterTrack(const std::string& track_id, FlightLog* log,

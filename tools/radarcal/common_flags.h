@@ -11,6 +11,7 @@
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
+#include "radarcal/sim/simulator.h"
 
 DECLARE_string(problem);
 DECLARE_uint64(seed);
@@ -37,6 +38,11 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
 
 // The default problem: the bundled paper 4-radar network.
 std::string DefaultProblemPath();
+
+// Writes a simulated flight as simulate does: network.json, measurements.csv,
+// truth.json and trajectory_truth.csv, creating `dir` if needed.
+bool WriteSimulatedFlight(const std::string& dir, const SimulatedFlight& flight,
+                          std::string* error);
 
 // Keeps only the rows of one track (no-op for an empty id); fails when nothing
 // is left or fewer than 2 radars remain.

@@ -13,6 +13,7 @@
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
 #include "radarcal/sim/simulator.h"
+#include "radarcal/study/simulated_crlb.h"
 #include "report.h"
 
 namespace radarcal::cli {
@@ -45,17 +46,14 @@ int RunDemo() {
   const std::vector<Calibration> results = {
       CalibrateBatch(flight.log, batch_options).calibration,
       CalibrateEpochAverage(flight.log, baseline_options).calibration};
+  const std::vector<double> bound =
+      CrlbAtTruth(flight, batch_options.model).azimuth_bias_sigma_rad;
   std::printf(
-      "%s",
-      CalibrationTable(flight.log.network, results, &flight.truth).c_str());
+      "%s", CalibrationTable(flight.log.network, results, &flight.truth, &bound)
+                .c_str());
   if (!FLAGS_output_dir.empty()) {
     const std::string& dir = FLAGS_output_dir;
-    if (!EnsureDirectory(dir, &error) ||
-        !WriteNetwork(JoinPath(dir, "network.json"), flight.log.network,
-                      &error) ||
-        !WriteMeasurements(JoinPath(dir, "measurements.csv"), flight.log,
-                           &error) ||
-        !WriteTruth(JoinPath(dir, "truth.json"), flight.truth, &error) ||
+    if (!WriteSimulatedFlight(dir, flight, &error) ||
         !WriteCalibrations(JoinPath(dir, "calibration.json"), results,
                            &error)) {
       return BadInput(error);

@@ -23,9 +23,11 @@ std::string Pad(const std::string& s, size_t width) {
 
 std::string CalibrationTable(const Network& network,
                              const std::vector<Calibration>& results,
-                             const SimulationTruth* truth) {
+                             const SimulationTruth* truth,
+                             const std::vector<double>* crlb_rad) {
   std::string out = Pad("radar", 8);
   if (truth != nullptr) out += Pad("true corr", 12);
+  if (crlb_rad != nullptr) out += Pad("CRLB", 9);
   for (const Calibration& c : results) {
     out += "  | " + Pad(c.estimator + " corr +- sigma", 28);
     if (truth != nullptr) out += Pad("error", 9);
@@ -38,6 +40,9 @@ std::string CalibrationTable(const Network& network,
     if (truth != nullptr) {
       expected = -RadToDeg(truth->radars[r].azimuth_bias_rad);
       out += Pad(Printf("%.4f", expected), 12);
+    }
+    if (crlb_rad != nullptr) {
+      out += Pad(Printf("%.4f", RadToDeg((*crlb_rad)[r])), 9);
     }
     for (const Calibration& c : results) {
       const RadarCalibration& rc = c.radars[r];

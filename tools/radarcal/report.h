@@ -14,7 +14,8 @@ namespace radarcal::cli {
 // table.
 std::string CalibrationTable(const Network& network,
                              const std::vector<Calibration>& results,
-                             const SimulationTruth* truth);
+                             const SimulationTruth* truth,
+                             const std::vector<double>* crlb_rad = nullptr);
 
 }  // namespace radarcal::cli
 

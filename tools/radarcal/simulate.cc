@@ -39,17 +39,7 @@ int RunSimulate() {
         path, 0, "fewer than 2 radars detect the drone in this flight"));
   }
   const std::string& dir = FLAGS_output_dir;
-  if (!EnsureDirectory(dir, &error) ||
-      !WriteNetwork(JoinPath(dir, "network.json"), flight.log.network,
-                    &error) ||
-      !WriteMeasurements(JoinPath(dir, "measurements.csv"), flight.log,
-                         &error) ||
-      !WriteTruth(JoinPath(dir, "truth.json"), flight.truth, &error) ||
-      !WriteFileAtomically(JoinPath(dir, "trajectory_truth.csv"),
-                           TrajectoryToCsv(SampleTruePath(flight.path, 1.0)),
-                           &error)) {
-    return BadInput(error);
-  }
+  if (!WriteSimulatedFlight(dir, flight, &error)) return BadInput(error);
   const std::vector<int> counts = flight.log.CountPerRadar();
   std::printf("simulated %s, seed %llu: %.1f s flight, %zu measurements (",
               problem.name.c_str(), static_cast<unsigned long long>(FLAGS_seed),

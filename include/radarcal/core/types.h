@@ -84,10 +84,10 @@ struct RadarCalibration {
   double range_bias_sigma_m = kNaN;
   double time_offset_s = kNaN;  // stamped time = true time + time_offset_s
   double time_offset_sigma_s = kNaN;
-  double range_sigma_m = kNaN;      // noise sigma used for whitening
-  double azimuth_sigma_rad = kNaN;  // noise sigma used for whitening
-  bool sigmas_estimated =
-      false;  // true when the sigmas came from the residuals
+  double range_sigma_m = kNaN;        // noise sigma used for whitening
+  double azimuth_sigma_rad = kNaN;    // noise sigma used for whitening
+  double elevation_sigma_rad = kNaN;  // noise sigma used (3D radars)
+  bool sigmas_estimated = false;      // true when the sigmas came from the data
 };
 
 // What an estimator returns: one entry per radar of the network, in network

@@ -44,6 +44,15 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
                        const BatchState& state);
 
+struct BatchResult;
+
+// The bound for a logged flight, at the batch estimate: its knots, biases,
+// nuisances and noise sigmas, over the rows it did not flag as outliers.
+// `result` must be usable and come from CalibrateBatch(log, ...) with the same
+// model.
+CrlbResult CrlbAtEstimate(const FlightLog& log, const BatchModel& model,
+                          const BatchResult& result);
+
 }  // namespace radarcal
 
 #endif  // RADARCAL_ESTIMATORS_CRLB_H_

@@ -15,6 +15,10 @@ namespace radarcal {
 bool ReadJsonFile(const std::string& path, nlohmann::json* json,
                   std::string* error);
 
+// A finite number as JSON, anything else (NaN: "not estimated", "not valid") as
+// null.
+nlohmann::ordered_json JsonNumberOrNull(double value);
+
 // "path:pointer: reason"; an empty pointer names the document root "/".
 std::string JsonError(const std::string& path, const std::string& pointer,
                       const std::string& reason);

@@ -1,0 +1,192 @@
+// The command line end to end: help, simulate (byte-identical for a seed),
+// calibrate (both estimators, its three output files), apply (Eq. 24, other
+// columns intact), crlb, and exit code 3 when estimation fails.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "radarcal/core/angles.h"
+#include "test_util.h"
+
+namespace radarcal {
+namespace {
+
+using testing::Slurp;
+
+class CliTest : public testing::TempDirTest {
+ protected:
+  testing::CliResult Run(const std::vector<std::string>& args) {
+    return RunCli(args);
+  }
+};
+
+TEST_F(CliTest, HelpListsCommandsAndFlagsWithDefaults) {
+  const testing::CliResult help = Run({"--help"});
+  EXPECT_EQ(help.code, 0);
+  for (const char* command : {"demo", "simulate", "calibrate", "apply", "study",
+                              "merge", "crlb", "bench"}) {
+    EXPECT_NE(help.out.find(command), std::string::npos) << command;
+  }
+  const testing::CliResult calibrate = Run({"help", "calibrate"});
+  EXPECT_EQ(calibrate.code, 0);
+  EXPECT_NE(calibrate.out.find("--estimator (string, default: batch)"),
+            std::string::npos)
+      << calibrate.out;
+  EXPECT_NE(calibrate.out.find("--knot_interval_s (double, default: 1)"),
+            std::string::npos);
+  EXPECT_NE(calibrate.out.find("seconds"), std::string::npos);
+  EXPECT_EQ(Run({"frobnicate"}).code, 2);
+  EXPECT_EQ(Run({}).code, 2);
+}
+
+TEST_F(CliTest, SimulateIsByteIdenticalForASeedAndDiffersAcrossSeeds) {
+  for (const char* name : {"a", "b"}) {
+    ASSERT_EQ(Run({"simulate", "--seed=9", "--output_dir=" + Dir(name)}).code,
+              0);
+  }
+  ASSERT_EQ(Run({"simulate", "--seed=10", "--output_dir=" + Dir("c")}).code, 0);
+  for (const char* file : {"network.json", "measurements.csv", "truth.json",
+                           "trajectory_truth.csv"}) {
+    const std::string a = Slurp(Dir("a") + "/" + file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_EQ(a, Slurp(Dir("b") + "/" + file)) << file;
+  }
+  EXPECT_NE(Slurp(Dir("a") + "/measurements.csv"),
+            Slurp(Dir("c") + "/measurements.csv"));
+  EXPECT_NE(Slurp(Dir("a") + "/truth.json"), Slurp(Dir("c") + "/truth.json"));
+}
+
+TEST_F(CliTest, CalibrateBothThenApplyCorrectsTheAzimuths) {
+  ASSERT_EQ(Run({"simulate", "--seed=3", "--output_dir=" + Dir("sim")}).code,
+            0);
+  const testing::CliResult calibrate =
+      Run({"calibrate", "--network=" + Dir("sim") + "/network.json",
+           "--measurements=" + Dir("sim") + "/measurements.csv",
+           "--output_dir=" + Dir("out"), "--estimator=both", "--epoch_deltas"});
+  ASSERT_EQ(calibrate.code, 0) << calibrate.err;
+  EXPECT_NE(calibrate.out.find("batch corr"), std::string::npos);
+  const nlohmann::json calibration =
+      nlohmann::json::parse(Slurp(Dir("out") + "/calibration.json"));
+  const nlohmann::json truth =
+      nlohmann::json::parse(Slurp(Dir("sim") + "/truth.json"));
+  ASSERT_EQ(calibration["results"].size(), 2u);
+  EXPECT_EQ(calibration["results"][0]["estimator"], "batch");
+  EXPECT_EQ(calibration["results"][1]["estimator"], "epoch_average");
+  for (const nlohmann::json& result : calibration["results"]) {
+    EXPECT_EQ(result["status"], "converged");
+    for (size_t r = 0; r < 4; ++r) {
+      const double correction = result["radars"][r]["azimuth_correction_deg"];
+      const double expected = truth["radars"][r]["expected_correction_deg"];
+      EXPECT_NEAR(correction, expected, 0.25)
+          << result["estimator"] << " radar " << r;
+      EXPECT_GT(
+          result["radars"][r]["azimuth_correction_sigma_deg"].get<double>(),
+          0.0);
+    }
+  }
+  EXPECT_EQ(Slurp(Dir("out") + "/trajectory.csv")
+                .rfind("time_s,east_m,north_m,up_m", 0),
+            0u);
+  EXPECT_EQ(
+      Slurp(Dir("out") + "/residuals.csv")
+          .rfind("time_s,radar_id,range_residual_m,azimuth_residual_deg", 0),
+      0u);
+  EXPECT_EQ(Slurp(Dir("out") + "/epoch_deltas.csv")
+                .rfind("time_s,radar_id,delta_deg", 0),
+            0u);
+
+  const testing::CliResult apply =
+      Run({"apply", "--calibration=" + Dir("out") + "/calibration.json",
+           "--measurements=" + Dir("sim") + "/measurements.csv",
+           "--output=" + Dir("corrected.csv")});
+  ASSERT_EQ(apply.code, 0) << apply.err;
+  // Every row keeps its time, radar and range; its azimuth moves by that
+  // radar's correction (Eq. 24), so the corrected azimuth is the noisy true
+  // azimuth.
+  std::istringstream before(Slurp(Dir("sim") + "/measurements.csv"));
+  std::istringstream after(Slurp(Dir("corrected.csv")));
+  std::string a, b;
+  std::getline(before, a);
+  std::getline(after, b);
+  EXPECT_EQ(a, b);
+  std::map<std::string, double> correction;
+  for (const nlohmann::json& r : calibration["results"][0]["radars"]) {
+    correction[r["id"]] = r["azimuth_correction_deg"];
+  }
+  int rows = 0;
+  while (std::getline(before, a) && std::getline(after, b)) {
+    const size_t cut_a = a.rfind(','), cut_b = b.rfind(',');
+    EXPECT_EQ(a.substr(0, cut_a), b.substr(0, cut_b));
+    const std::string radar = a.substr(
+        a.find(',') + 1, a.find(',', a.find(',') + 1) - a.find(',') - 1);
+    const double delta =
+        std::stod(b.substr(cut_b + 1)) - std::stod(a.substr(cut_a + 1));
+    EXPECT_NEAR(std::remainder(delta - correction[radar], 360.0), 0.0, 2e-9)
+        << a;
+    ++rows;
+  }
+  EXPECT_GT(rows, 2000);
+}
+
+TEST_F(CliTest, CrlbForAProblemAndForALog) {
+  const testing::CliResult problem =
+      Run({"crlb", "--seed=2", "--output_dir=" + Dir("c")});
+  ASSERT_EQ(problem.code, 0) << problem.err;
+  const nlohmann::json bound =
+      nlohmann::json::parse(Slurp(Dir("c") + "/crlb.json"));
+  ASSERT_EQ(bound["radars"].size(), 4u);
+  for (const nlohmann::json& r : bound["radars"]) {
+    EXPECT_GT(r["crlb_deg"].get<double>(), 0.01);
+    EXPECT_LT(r["crlb_deg"].get<double>(), 0.2);
+  }
+  ASSERT_EQ(Run({"simulate", "--seed=2", "--output_dir=" + Dir("sim")}).code,
+            0);
+  const testing::CliResult log =
+      Run({"crlb", "--network=" + Dir("sim") + "/network.json",
+           "--measurements=" + Dir("sim") + "/measurements.csv",
+           "--output_dir=" + Dir("d")});
+  ASSERT_EQ(log.code, 0) << log.err;
+  const nlohmann::json at_estimate =
+      nlohmann::json::parse(Slurp(Dir("d") + "/crlb.json"));
+  for (size_t r = 0; r < 4; ++r) {
+    // The bound at the estimate with estimated sigmas is close to the one at
+    // the truth.
+    EXPECT_NEAR(at_estimate["radars"][r]["crlb_deg"].get<double>() /
+                    bound["radars"][r]["crlb_deg"].get<double>(),
+                1.0, 0.15);
+  }
+}
+
+TEST_F(CliTest, EstimationFailureExitsThreeWithNoNumbers) {
+  std::ofstream(Dir("network.json")) << R"({"radars": [
+      {"id": "A", "east_m": 0, "north_m": 0, "up_m": 2},
+      {"id": "B", "east_m": 1000, "north_m": 0, "up_m": 2}]})";
+  std::ofstream csv(Dir("measurements.csv"));
+  csv << "time_s,radar_id,range_m,azimuth_deg\n";
+  for (int i = 0; i < 20; ++i)
+    csv << i << ",A,800,10\n" << 100 + i << ",B,700,300\n";
+  csv.close();
+  const testing::CliResult result =
+      Run({"calibrate", "--network=" + Dir("network.json"),
+           "--measurements=" + Dir("measurements.csv"),
+           "--output_dir=" + Dir("out")});
+  EXPECT_EQ(result.code, 3) << result.out << result.err;
+  const nlohmann::json calibration =
+      nlohmann::json::parse(Slurp(Dir("out") + "/calibration.json"));
+  EXPECT_EQ(calibration["results"][0]["status"], "failed");
+  EXPECT_TRUE(calibration["results"][0]["radars"][0]["azimuth_correction_deg"]
+                  .is_null());
+  EXPECT_FALSE(std::filesystem::exists(Dir("out") + "/trajectory.csv"));
+}
+
+}  // namespace
+}  // namespace radarcal
