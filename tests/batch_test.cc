@@ -115,7 +115,7 @@ TEST(Batch, NoiseFreeRangeBiasAndClockOffsetAreRecovered) {
     mean_estimate += result.calibration.radars[r].time_offset_s / 4.0;
     mean_truth += offset[r] / 4.0;
   }
-  EXPECT_NEAR(mean_estimate, 0.0, 0.05);
+  EXPECT_NEAR(mean_estimate, 0.0, 1e-3);
   for (int r = 0; r < 4; ++r) {
     const RadarCalibration& rc = result.calibration.radars[r];
     EXPECT_NEAR(ErrorDeg(result.calibration, flight.truth, r), 0.0, 1e-5) << r;

@@ -194,6 +194,17 @@ TEST(MotionPriorError, SecondDifferenceOverIntervalSquaredAndSigma) {
   ExpectGradientsCorrect(scalar.get(), {{4.0}});
 }
 
+TEST(MeanClockOffsetError, MeanOverSigmaWithExactJacobian) {
+  const MeanClockOffsetError error(3, 0.01);
+  const double a = 0.3, b = -0.1, c = 0.4;
+  const double* parameters[3] = {&a, &b, &c};
+  double residual = 0.0;
+  ASSERT_TRUE(error.Evaluate(parameters, &residual, nullptr));
+  EXPECT_NEAR(residual, (0.3 - 0.1 + 0.4) / 3.0 / 0.01, 1e-12);
+  ExpectGradientsCorrect(const_cast<MeanClockOffsetError*>(&error),
+                         {{0.3}, {-0.1}, {0.4}});
+}
+
 TEST(RobustLoss, QuadLogIsQuadraticInsideAndLogarithmicBeyond) {
   const QuadLogLoss loss(3.0);
   double rho[3];

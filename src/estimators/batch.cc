@@ -404,9 +404,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   if (model.estimate_time_offset) {
     c.warnings.push_back(
         "clock offsets are relative: an offset common to all radars only "
-        "shifts the drone's track in time and is not observable; only their "
-        "differences are determined, their mean is pulled towards 0 s by the "
-        "prior");
+        "shifts the drone's track in time and is not observable, so their mean "
+        "is held at 0 s and the track's times carry that common offset");
   }
   if (have_uncertainty && marginal.singular) {
     c.warnings.push_back(

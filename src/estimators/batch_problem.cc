@@ -9,6 +9,13 @@
 #include "radarcal/estimators/cost_functions.h"
 
 namespace radarcal {
+namespace {
+
+// The mean clock offset is held at zero this tightly (only differences are
+// observable; see MeanClockOffsetError).
+constexpr double kMeanClockOffsetSigmaS = 1e-4;
+
+}  // namespace
 
 bool BatchModel::Check(std::string* why) const {
   auto fail = [why](const std::string& reason) {
@@ -158,6 +165,16 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
         ScalarPriorError::Create(HeightPriorMean(log.network, model),
                                  model.height_prior_sigma_m),
         nullptr, parameters->height()));
+  }
+  if (model.estimate_time_offset) {
+    std::vector<double*> offsets;
+    for (int r = 0; r < num_radars; ++r) {
+      if (counts[r] > 0) offsets.push_back(parameters->time_offset(r));
+    }
+    blocks->priors.push_back(problem->AddResidualBlock(
+        new MeanClockOffsetError(static_cast<int>(offsets.size()),
+                                 kMeanClockOffsetSigmaS),
+        nullptr, offsets));
   }
   for (int r = 0; r < num_radars; ++r) {
     if (counts[r] == 0) continue;

@@ -175,6 +175,37 @@ class MotionPriorError {
   const double scale_;  // 1 / (dt^2 sigma_a)
 };
 
+// Holds the mean clock offset of the radars at zero. Only differences between
+// the radars' clocks are observable: an offset common to all of them shifts the
+// whole track in time. Without this the solver creeps along that direction,
+// pinned only by the weak per-radar priors. Parameter blocks: time_offset[1] of
+// each radar. Residual: mean(time_offset) / sigma_s.
+class MeanClockOffsetError : public ceres::CostFunction {
+ public:
+  MeanClockOffsetError(int num_radars, double sigma_s)
+      : scale_(1.0 / (num_radars * sigma_s)) {
+    set_num_residuals(1);
+    for (int r = 0; r < num_radars; ++r)
+      mutable_parameter_block_sizes()->push_back(1);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const int n = static_cast<int>(parameter_block_sizes().size());
+    residuals[0] = 0.0;
+    for (int r = 0; r < n; ++r) residuals[0] += parameters[r][0] * scale_;
+    if (jacobians != nullptr) {
+      for (int r = 0; r < n; ++r) {
+        if (jacobians[r] != nullptr) jacobians[r][0] = scale_;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const double scale_;  // 1 / (n sigma)
+};
+
 // Gaussian prior on a scalar nuisance (range bias, clock offset, drone height):
 // residual = (x - mean) / sigma. Parameter block: x[1].
 class ScalarPriorError {
