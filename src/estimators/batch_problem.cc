@@ -82,6 +82,8 @@ Eigen::Vector3d BatchParameters::KnotPosition(int k) const {
 ceres::Problem::Options BatchProblemOptions() {
   ceres::Problem::Options options;
   options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // Built programmatically from validated data: skip Ceres's per-block checks.
+  options.disable_all_safety_checks = true;
   return options;
 }
 

@@ -52,8 +52,9 @@ bool MarginalizeOnto(ceres::Problem* problem,
   std::vector<double> residuals;
   for (ceres::ResidualBlockId id : residual_blocks) {
     problem->GetParameterBlocksForResidualBlock(id, &blocks);
-    const int rows =
-        problem->GetCostFunctionForResidualBlock(id)->num_residuals();
+    const ceres::CostFunction* cost =
+        problem->GetCostFunctionForResidualBlock(id);
+    const int rows = cost->num_residuals();
     residuals.resize(rows);
     if (jacobians.size() < blocks.size()) jacobians.resize(blocks.size());
     jacobian_pointers.assign(blocks.size(), nullptr);
@@ -65,8 +66,10 @@ bool MarginalizeOnto(ceres::Problem* problem,
       jacobian_pointers[b] = jacobians[b].data();
       block_columns[b] = &it->second;
     }
-    if (!problem->EvaluateResidualBlock(id, false, nullptr, residuals.data(),
-                                        jacobian_pointers.data())) {
+    // The cost function directly: no loss is wanted here and no block has a
+    // manifold, so this is EvaluateResidualBlock without its per-call overhead.
+    if (!cost->Evaluate(blocks.data(), residuals.data(),
+                        jacobian_pointers.data())) {
       return false;
     }
     for (size_t a = 0; a < blocks.size(); ++a) {
@@ -79,15 +82,23 @@ bool MarginalizeOnto(ceres::Problem* problem,
         const double* jb = jacobian_pointers[b];
         for (int i = 0; i < ca.size; ++i) {
           for (int j = 0; j < cb.size; ++j) {
+            const int row = ca.offset + i, col = cb.offset + j;
+            // Kept: the lower triangle of H_nn (all the factorisation reads),
+            // H_ni and H_ii; H_in is H_ni transposed.
+            const bool nuisance_row = row < num_nuisance,
+                       nuisance_col = col < num_nuisance;
+            if ((nuisance_row && nuisance_col && col > row) ||
+                (!nuisance_row && nuisance_col)) {
+              continue;
+            }
             double h = 0.0;  // (J_a^T J_b)(i, j)
             for (int r = 0; r < rows; ++r)
               h += ja[r * ca.size + i] * jb[r * cb.size + j];
-            const int row = ca.offset + i, col = cb.offset + j;
-            if (row < num_nuisance && col < num_nuisance) {
+            if (nuisance_row && nuisance_col) {
               h_nn_entries.emplace_back(row, col, h);
-            } else if (row < num_nuisance) {
+            } else if (nuisance_row) {
               h_ni(row, col - num_nuisance) += h;
-            } else if (col >= num_nuisance) {
+            } else {
               h_ii(row - num_nuisance, col - num_nuisance) += h;
             }
           }
