@@ -30,6 +30,7 @@ ROWS = [
     ("paper_3radar", "default", [], None),
     ("paper_4radar", "default", [], None),
     ("stress_clutter", "default", [], None),
+    ("stress_clutter_azimuth", "default", [], None),
     ("stress_dropouts", "default", [], None),
     ("stress_clock_offset", "--estimate_time_offset", ["--estimate_time_offset"], None),
     ("stress_clock_offset", "none", [], "stress_clock_offset/--estimate_time_offset"),
