@@ -17,14 +17,14 @@ constexpr double kPaperThresholdDeg = 6.0;
 
 // Accumulates one radar's (or the pool's) statistics.
 struct Accumulator {
-  std::vector<double> after_deg;
+  std::vector<double> errors_deg;  // after calibration, one per converged run
   int failed = 0, above_before = 0, above_after = 0, worse = 0, crlb_count = 0,
       nees_count = 0;
   double crlb2 = 0.0, nees = 0.0;
 
   void Add(double before_deg, double after_deg, double sigma_deg,
            double crlb_deg) {
-    this->after_deg.push_back(after_deg);
+    errors_deg.push_back(after_deg);
     above_before += std::abs(before_deg) > kPaperThresholdDeg;
     above_after += std::abs(after_deg) > kPaperThresholdDeg;
     worse += std::abs(after_deg) > std::abs(before_deg);
@@ -42,11 +42,11 @@ struct Accumulator {
     RadarSummary s;
     s.id = id;
     s.failed = failed;
-    s.runs = static_cast<int>(after_deg.size());
+    s.runs = static_cast<int>(errors_deg.size());
     if (s.runs == 0) return s;
     double sum = 0.0, sum2 = 0.0;
-    s.min_abs_deg = std::abs(after_deg[0]);
-    for (double v : after_deg) {
+    s.min_abs_deg = std::abs(errors_deg[0]);
+    for (double v : errors_deg) {
       sum += v;
       sum2 += v * v;
       s.min_abs_deg = std::min(s.min_abs_deg, std::abs(v));

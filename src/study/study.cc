@@ -61,7 +61,8 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
   return o;
 }
 
-std::string MeanAndMedianJson(const std::vector<RunRecord>& records) {
+// timings.json: mean, median and largest wall time per estimator.
+std::string TimingsJson(const std::vector<RunRecord>& records) {
   nlohmann::ordered_json j;
   j["note"] =
       "wall times of this machine and run; not part of the reproducible "
@@ -94,7 +95,7 @@ bool WriteOutputs(const std::string& dir, const std::string& problem,
          WriteFileAtomically(JoinPath(dir, "timings.csv"), TimingsCsv(records),
                              error) &&
          WriteFileAtomically(JoinPath(dir, "timings.json"),
-                             MeanAndMedianJson(records), error) &&
+                             TimingsJson(records), error) &&
          WriteFileAtomically(JoinPath(dir, "summary.json"),
                              SummaryToJson(summary, paper), error) &&
          WriteFileAtomically(JoinPath(dir, "summary.md"),
