@@ -125,8 +125,10 @@ int BenchSolvers(const BatchOptions& base) {
   const std::vector<SimulatedFlight> flights =
       PaperFlights(FLAGS_repetitions, &error);
   if (flights.empty()) return BadInput(error);
-  // Dense solvers are left out: DENSE_NORMAL_CHOLESKY took ~12 s per flight here
-  // (~220x the sparse default), as the 1339 unknowns make a dense 1339^2 system.
+  // Dense solvers are left out: DENSE_NORMAL_CHOLESKY took ~12 s per flight
+  // here
+  // (~220x the sparse default), as the 1339 unknowns make a dense 1339^2
+  // system.
   std::printf(
       "solvers: linear solvers on %zu paper 4-radar flights (whole calibration "
       "wall time; ratio to the default)\n",
