@@ -226,7 +226,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   const int num_radars = static_cast<int>(log.network.radars.size());
   const BatchModel& model = options.model;
   const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
-  std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log);
+  std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log, series);
+  const std::vector<int> counts = log.CountPerRadar();
   const KnotGrid grid = BatchGrid(log, model);
   const int knot_dim = log.HasElevation() ? 3 : 2;
   const double height_guess =
@@ -255,7 +256,6 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   ceres::Solver::Options solver = options.solver;
   ReportedUnknownsConverged converged;
   if (options.stop_on_reported_unknowns) {
-    const std::vector<int> counts = log.CountPerRadar();
     for (int r = 0; r < num_radars; ++r) {
       if (counts[r] == 0) continue;
       converged.Watch(parameters.azimuth_bias(r), kBiasToleranceRad);
@@ -337,7 +337,6 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   std::vector<int> used(num_radars, 0), outliers(num_radars, 0);
   for (const ResidualRecord& r : result.residuals)
     ++(r.outlier ? outliers : used)[r.radar];
-  const std::vector<int> counts = log.CountPerRadar();
   const std::vector<double> range_offsets =
       MedianRangeResiduals(result.residuals, num_radars);
   c.status = CalibrationStatus::kConverged;

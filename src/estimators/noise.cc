@@ -54,8 +54,8 @@ double RobustSigma(std::vector<double> values) {
   return std::sqrt(sum2 / count) / 0.98658;
 }
 
-std::vector<NoiseSigmas> NoiseSigmasFor(const FlightLog& log) {
-  const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
+std::vector<NoiseSigmas> NoiseSigmasFor(
+    const FlightLog& log, const std::vector<RadarSeries>& series) {
   std::vector<NoiseSigmas> sigmas(log.network.radars.size());
   for (size_t r = 0; r < sigmas.size(); ++r) {
     const RadarSite& radar = log.network.radars[r];

@@ -12,6 +12,7 @@
 
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/radar_series.h"
 
 namespace radarcal {
 
@@ -23,7 +24,9 @@ double RobustSigma(std::vector<double> values);
 // Sigmas for every radar of the log's network, indexed like network.radars.
 // Estimated sigmas are floored (1 mm, 1e-4 deg) so noise-free data still whiten
 // finitely.
-std::vector<NoiseSigmas> NoiseSigmasFor(const FlightLog& log);
+// `series` is RadarSeries::FromLog(log).
+std::vector<NoiseSigmas> NoiseSigmasFor(const FlightLog& log,
+                                        const std::vector<RadarSeries>& series);
 
 }  // namespace radarcal
 
