@@ -2,6 +2,7 @@
 #include "radarcal/io/calibration_io.h"
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "radarcal/core/angles.h"
@@ -59,7 +60,18 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   j["solver"] = solver;
   if (c.epochs_used >= 0) j["epochs_used"] = c.epochs_used;
   if (c.epochs_dropped >= 0) j["epochs_dropped"] = c.epochs_dropped;
+  if (c.epochs_singular >= 0) j["epochs_singular"] = c.epochs_singular;
   if (c.knots >= 0) j["knots"] = c.knots;
+  if (!c.segments.empty()) {
+    j["segments"] = OrderedJson::array();
+    for (const TrajectorySegment& s : c.segments) {
+      j["segments"].push_back({{"start_s", s.start_s},
+                               {"end_s", s.end_s},
+                               {"knots", s.knots},
+                               {"measurements", s.measurements}});
+    }
+  }
+  if (c.excluded > 0) j["measurements_excluded"] = c.excluded;
   if (!std::isnan(c.target_height_m)) {
     j["target_height_m"] = JsonNumberOrNull(c.target_height_m);
     if (!std::isnan(c.target_height_sigma_m)) {
@@ -74,7 +86,7 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
                      const nlohmann::json& json, bool usable,
                      RadarCalibration* r, std::string* error) {
   JsonFields f(path, pointer, json);
-  f.String("id", &r->id);
+  f.Id("id", &r->id);
   double correction_deg = kNaN, sigma_deg = kNaN;
   // An explicit null is a radar the estimator gave no correction (calibrate
   // writes it for a radar without measurements); a missing key is an error.
@@ -82,15 +94,19 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
                              json.contains("azimuth_correction_deg") &&
                              json.at("azimuth_correction_deg").is_null();
   if (usable && !no_correction) {
-    f.Number("azimuth_correction_deg", &correction_deg);
-    if (f.ok() && std::abs(correction_deg) > 360.0) {
-      f.Fail("azimuth_correction_deg", "must lie in [-360, 360]");
-    }
+    f.NumberIn("azimuth_correction_deg", -360.0, 360.0, &correction_deg);
   }
-  f.OptionalNumber("azimuth_correction_sigma_deg", &sigma_deg);
+  f.OptionalNumberIn("azimuth_correction_sigma_deg", 0.0, 360.0, &sigma_deg);
   long long used = 0, outliers = 0;
   f.OptionalInteger("measurements_used", &used);
   f.OptionalInteger("outliers", &outliers);
+  for (const auto& [key, count] :
+       {std::pair<const char*, long long>{"measurements_used", used},
+        {"outliers", outliers}}) {
+    if (f.ok() && (count < 0 || count > std::numeric_limits<int>::max())) {
+      f.Fail(key, "must be a count in [0, 2147483647]");
+    }
+  }
   if (!f.ok()) {
     *error = f.error();
     return false;
@@ -138,8 +154,8 @@ bool ReadCalibrations(const std::string& path,
     f.String("estimator", &c.estimator);
     f.String("status", &status);
     if (f.ok() && status != "converged" && status != "failed") {
-      f.Fail("status",
-             "must be \"converged\" or \"failed\", got \"" + status + "\"");
+      f.Fail("status", "must be \"converged\" or \"failed\", got \"" +
+                           Printable(status) + "\"");
     }
     f.OptionalString("message", &c.message);
     const nlohmann::json* radars = f.Array("radars", true);
@@ -222,7 +238,7 @@ bool ReadTruth(const std::string& path, SimulationTruth* truth,
     JsonFields r(path, "/radars/" + std::to_string(i), (*radars)[i]);
     RadarTruth t;
     double bias_deg = 0.0, azimuth_sigma_deg = 0.0, elevation_sigma_deg = kNaN;
-    r.String("id", &t.id);
+    r.Id("id", &t.id);
     r.Number("azimuth_bias_deg", &bias_deg);
     r.OptionalNumber("range_bias_m", &t.range_bias_m);
     r.OptionalNumber("time_offset_s", &t.time_offset_s);

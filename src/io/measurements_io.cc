@@ -5,9 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <set>
+#include <sstream>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/network_io.h"
 
@@ -22,73 +23,79 @@ struct Columns {
       track = -1;
 };
 
-bool FindColumns(const std::string& path, const CsvTable& table, Columns* c,
+bool FindColumns(const std::string& path, const CsvReader& reader, Columns* c,
                  std::string* error) {
   for (const char* name : kRequiredColumns) {
-    if (table.Column(name) < 0) {
+    if (reader.Column(name) < 0) {
       *error = InputError(
-          path, table.header_line,
+          path, reader.header_line(),
           std::string("missing required column '") + name +
               "' (required: time_s, radar_id, range_m, azimuth_deg)");
       return false;
     }
   }
-  c->time = table.Column("time_s");
-  c->radar = table.Column("radar_id");
-  c->range = table.Column("range_m");
-  c->azimuth = table.Column("azimuth_deg");
-  c->elevation = table.Column("elevation_deg");
-  c->track = table.Column("track_id");
+  c->time = reader.Column("time_s");
+  c->radar = reader.Column("radar_id");
+  c->range = reader.Column("range_m");
+  c->azimuth = reader.Column("azimuth_deg");
+  c->elevation = reader.Column("elevation_deg");
+  c->track = reader.Column("track_id");
   return true;
 }
 
-bool ParseRow(const std::string& path, const CsvRow& row, const Columns& c,
+// The field as a message quotes it.
+std::string Quoted(std::string_view field) {
+  return "'" + Printable(std::string(field), 32) + "'";
+}
+
+bool ParseRow(const std::string& path, int line,
+              const std::vector<std::string_view>& fields, const Columns& c,
               const Network& network, Measurement* m, std::string* error) {
-  auto number = [&](int column, const char* name, double* value) {
-    if (ParseFiniteDouble(row.fields[column], value)) return true;
-    *error = InputError(path, row.line,
-                        std::string(name) + " '" + row.fields[column] +
-                            "' is not a finite number");
+  auto fail = [&](const std::string& reason) {
+    *error = InputError(path, line, reason);
     return false;
   };
+  // A finite number within [low, high] (core/limits.h).
+  auto number = [&](int column, const char* name, double low, double high,
+                    double* value) {
+    if (!ParseFiniteDouble(fields[column], value)) {
+      return fail(std::string(name) + " " + Quoted(fields[column]) +
+                  " is not a finite number");
+    }
+    if (*value < low || *value > high) {
+      std::ostringstream range;
+      range << name << " must lie in [" << low << ", " << high << "], got "
+            << Printable(std::string(fields[column]), 32);
+      return fail(range.str());
+    }
+    return true;
+  };
   double azimuth_deg = 0.0;
-  if (!number(c.time, "time_s", &m->time_s) ||
-      !number(c.range, "range_m", &m->range_m) ||
-      !number(c.azimuth, "azimuth_deg", &azimuth_deg)) {
+  if (!number(c.time, "time_s", -limits::kMaxAbsTimeS, limits::kMaxAbsTimeS,
+              &m->time_s) ||
+      !number(c.range, "range_m", -limits::kMaxRangeM, limits::kMaxRangeM,
+              &m->range_m) ||
+      !number(c.azimuth, "azimuth_deg", -360.0, 360.0, &azimuth_deg)) {
     return false;
   }
-  const std::string& id = row.fields[c.radar];
-  m->radar = network.FindRadar(id);
+  const std::string_view id = fields[c.radar];
+  m->radar = network.FindRadar(std::string(id));
   if (m->radar < 0) {
-    *error = InputError(path, row.line,
-                        "unknown radar id '" + id + "' (not in the network)");
-    return false;
+    return fail("unknown radar id " + Quoted(id) + " (not in the network)");
   }
   if (m->range_m <= 0.0) {
-    *error = InputError(path, row.line,
-                        "range_m must be > 0, got " + row.fields[c.range]);
-    return false;
-  }
-  if (std::abs(azimuth_deg) > 360.0) {
-    *error = InputError(
-        path, row.line,
-        "azimuth_deg must lie in [-360, 360], got " + row.fields[c.azimuth]);
-    return false;
+    return fail("range_m must be > 0, got " +
+                Printable(std::string(fields[c.range]), 32));
   }
   m->azimuth_rad = DegToRad(azimuth_deg);
-  if (c.elevation >= 0 && !row.fields[c.elevation].empty()) {
+  if (c.elevation >= 0 && !fields[c.elevation].empty()) {
     double elevation_deg = 0.0;
-    if (!number(c.elevation, "elevation_deg", &elevation_deg)) return false;
-    if (std::abs(elevation_deg) > 90.0) {
-      *error = InputError(path, row.line,
-                          "elevation_deg must lie in [-90, 90], got " +
-                              row.fields[c.elevation]);
+    if (!number(c.elevation, "elevation_deg", -90.0, 90.0, &elevation_deg))
       return false;
-    }
     m->elevation_rad = DegToRad(elevation_deg);
   }
-  if (c.track >= 0) m->track_id = row.fields[c.track];
-  m->line = row.line;
+  if (c.track >= 0) m->track_id = std::string(fields[c.track]);
+  m->line = line;
   return true;
 }
 
@@ -100,40 +107,95 @@ std::string FormatAzimuthDeg(double azimuth_rad) {
   return text;
 }
 
+// Sorts by time, rows of equal time in file order, without a second copy of
+// the rows: the permutation is found on (time, row) keys and applied in place.
+void SortByTime(std::vector<Measurement>* rows) {
+  const auto by_time = [](const Measurement& a, const Measurement& b) {
+    return a.time_s < b.time_s;
+  };
+  if (std::is_sorted(rows->begin(), rows->end(), by_time)) return;
+  std::vector<std::pair<double, size_t>> keys(rows->size());
+  for (size_t i = 0; i < rows->size(); ++i) keys[i] = {(*rows)[i].time_s, i};
+  std::sort(keys.begin(), keys.end());
+  // Row keys[i].second goes to position i: follow each cycle once.
+  std::vector<bool> placed(rows->size(), false);
+  for (size_t start = 0; start < rows->size(); ++start) {
+    if (placed[start]) continue;
+    Measurement held = std::move((*rows)[start]);
+    size_t to = start;
+    while (true) {
+      placed[to] = true;
+      const size_t from = keys[to].second;
+      if (from == start) break;
+      (*rows)[to] = std::move((*rows)[from]);
+      to = from;
+    }
+    (*rows)[to] = std::move(held);
+  }
+}
+
 }  // namespace
 
 bool ReadMeasurements(const std::string& path, const Network& network,
                       std::vector<Measurement>* measurements,
                       std::string* error, int min_radars) {
-  CsvTable table;
-  if (!ReadCsv(path, &table, error)) return false;
+  CsvReader reader;
+  if (!reader.Open(path, error)) return false;
   Columns columns;
-  if (!FindColumns(path, table, &columns, error)) return false;
-  if (table.rows.empty()) {
+  if (!FindColumns(path, reader, &columns, error)) return false;
+  measurements->clear();
+  std::vector<int> rows_per_radar(network.radars.size(), 0);
+  std::vector<std::string_view> fields;
+  int line = 0;
+  // The earliest and latest stamps with their lines, for the span limit.
+  double first_s = 0.0, last_s = 0.0;
+  int first_line = 0, last_line = 0;
+  while (reader.Next(&fields, &line, error)) {
+    Measurement m;
+    if (!ParseRow(path, line, fields, columns, network, &m, error))
+      return false;
+    if (measurements->empty() || m.time_s < first_s) {
+      first_s = m.time_s;
+      first_line = line;
+    }
+    if (measurements->empty() || m.time_s > last_s) {
+      last_s = m.time_s;
+      last_line = line;
+    }
+    if (last_s - first_s > limits::kMaxLogSpanS) {
+      const bool later = line == last_line;
+      std::ostringstream reason;
+      reason.precision(12);
+      reason << "time_s " << m.time_s << " is " << (last_s - first_s)
+             << " s from time_s " << (later ? first_s : last_s) << " (line "
+             << (later ? first_line : last_line)
+             << "); one log may span at most 366 days: check that all rows use "
+                "the same time origin (UNIX seconds or seconds since the "
+                "start, not both), or split the log";
+      *error = InputError(path, line, reason.str());
+      return false;
+    }
+    ++rows_per_radar[m.radar];
+    measurements->push_back(std::move(m));
+  }
+  if (!error->empty()) return false;
+  if (measurements->empty()) {
     *error = InputError(path, 0, "no measurement rows after the header");
     return false;
   }
-  measurements->clear();
-  measurements->reserve(table.rows.size());
-  std::set<int> radars;
-  for (const CsvRow& row : table.rows) {
-    Measurement m;
-    if (!ParseRow(path, row, columns, network, &m, error)) return false;
-    radars.insert(m.radar);
-    measurements->push_back(std::move(m));
-  }
-  if (static_cast<int>(radars.size()) < min_radars) {
+  const int radars = static_cast<int>(
+      std::count_if(rows_per_radar.begin(), rows_per_radar.end(),
+                    [](int count) { return count > 0; }));
+  if (radars < min_radars) {
     *error = InputError(
         path, 0,
-        "the measurements name only " + std::to_string(radars.size()) +
-            " radar ('" + network.radars[*radars.begin()].id +
+        "the measurements name only " + std::to_string(radars) + " radar ('" +
+            network.radars[measurements->front().radar].id +
             "'); calibration needs at least 2 radars seeing the drone");
     return false;
   }
-  std::stable_sort(measurements->begin(), measurements->end(),
-                   [](const Measurement& a, const Measurement& b) {
-                     return a.time_s < b.time_s;
-                   });
+  measurements->shrink_to_fit();
+  SortByTime(measurements);
   return true;
 }
 

@@ -6,32 +6,26 @@
 #include <set>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 
 namespace radarcal {
 namespace {
 
-// Fails unless the sigma is absent or positive.
-void PositiveIfPresent(JsonFields* f, const char* key, double* value) {
+// Fails unless the sigma is absent or in (0, max].
+void SigmaIfPresent(JsonFields* f, const char* key, double max, double* value) {
   f->OptionalNumber(key, value);
-  if (f->ok() && !std::isnan(*value) && *value <= 0.0)
-    f->Fail(key, "must be > 0");
+  if (!f->ok() || std::isnan(*value)) return;
+  if (*value <= 0.0) return f->Fail(key, "must be > 0");
+  f->OptionalNumberIn(key, 0.0, max, value);
 }
 
 bool ReadOrigin(const std::string& path, const nlohmann::json& json,
                 GeodeticPoint* origin, std::string* error) {
   JsonFields f(path, "/origin", json);
   f.OnlyKeys({"lat_deg", "lon_deg", "height_m"});
-  f.Number("lat_deg", &origin->lat_deg);
-  f.Number("lon_deg", &origin->lon_deg);
-  f.Number("height_m", &origin->height_m);
-  if (f.ok() && std::abs(origin->lat_deg) > 90.0) {
-    f.Fail("lat_deg", "latitude must lie in [-90, 90]");
-  }
-  if (f.ok() && std::abs(origin->lon_deg) > 180.0) {
-    f.Fail("lon_deg", "longitude must lie in [-180, 180]");
-  }
+  ReadGeodeticFields(&f, origin);
   if (!f.ok()) *error = f.error();
   return f.ok();
 }
@@ -44,7 +38,7 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
   f.OnlyKeys({"id", "east_m", "north_m", "up_m", "lat_deg", "lon_deg",
               "height_m", "range_sigma_m", "azimuth_sigma_deg",
               "elevation_sigma_deg", "comment"});
-  f.String("id", &radar->id);
+  f.Id("id", &radar->id);
   const int enu_keys = f.Has("east_m") + f.Has("north_m") + f.Has("up_m");
   const int geo_keys = f.Has("lat_deg") + f.Has("lon_deg") + f.Has("height_m");
   if (f.ok()) {
@@ -60,20 +54,15 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
     }
   }
   if (enu_keys > 0) {
-    f.Number("east_m", &radar->position_enu_m.x());
-    f.Number("north_m", &radar->position_enu_m.y());
-    f.Number("up_m", &radar->position_enu_m.z());
+    f.NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+               &radar->position_enu_m.x());
+    f.NumberIn("north_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+               &radar->position_enu_m.y());
+    f.NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+               &radar->position_enu_m.z());
   } else {
     GeodeticPoint point;
-    f.Number("lat_deg", &point.lat_deg);
-    f.Number("lon_deg", &point.lon_deg);
-    f.Number("height_m", &point.height_m);
-    if (f.ok() && std::abs(point.lat_deg) > 90.0) {
-      f.Fail("lat_deg", "latitude must lie in [-90, 90]");
-    }
-    if (f.ok() && std::abs(point.lon_deg) > 180.0) {
-      f.Fail("lon_deg", "longitude must lie in [-180, 180]");
-    }
+    ReadGeodeticFields(&f, &point);
     if (f.ok() && !frame) {
       f.Fail(nullptr,
              "radar '" + radar->id +
@@ -81,11 +70,22 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
                  "it to ENU");
     }
     if (f.ok()) radar->position_enu_m = frame->ToEnu(point);
+    if (f.ok() && radar->position_enu_m.head<2>().lpNorm<Eigen::Infinity>() >
+                      limits::kMaxHorizontalM) {
+      f.Fail(
+          nullptr,
+          "radar '" + radar->id + "' is more than " +
+              std::to_string(static_cast<int>(limits::kMaxHorizontalM / 1000)) +
+              " km from the network origin");
+    }
   }
-  PositiveIfPresent(&f, "range_sigma_m", &radar->range_sigma_m);
+  SigmaIfPresent(&f, "range_sigma_m", limits::kMaxRangeSigmaM,
+                 &radar->range_sigma_m);
   double azimuth_sigma_deg = kNaN, elevation_sigma_deg = kNaN;
-  PositiveIfPresent(&f, "azimuth_sigma_deg", &azimuth_sigma_deg);
-  PositiveIfPresent(&f, "elevation_sigma_deg", &elevation_sigma_deg);
+  SigmaIfPresent(&f, "azimuth_sigma_deg", limits::kMaxAngleSigmaDeg,
+                 &azimuth_sigma_deg);
+  SigmaIfPresent(&f, "elevation_sigma_deg", limits::kMaxAngleSigmaDeg,
+                 &elevation_sigma_deg);
   radar->azimuth_sigma_rad = DegToRad(azimuth_sigma_deg);
   radar->elevation_sigma_rad = DegToRad(elevation_sigma_deg);
   if (!f.ok()) *error = f.error();
@@ -93,6 +93,13 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
 }
 
 }  // namespace
+
+void ReadGeodeticFields(JsonFields* f, GeodeticPoint* point) {
+  f->NumberIn("lat_deg", -90.0, 90.0, &point->lat_deg);
+  f->NumberIn("lon_deg", -180.0, 180.0, &point->lon_deg);
+  f->NumberIn("height_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+              &point->height_m);
+}
 
 bool ReadNetwork(const std::string& path, Network* network,
                  std::string* error) {

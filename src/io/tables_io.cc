@@ -8,6 +8,14 @@
 #include "radarcal/io/measurements_io.h"
 
 namespace radarcal {
+namespace {
+
+// A number, or an empty cell for NaN (not measured, not fitted).
+std::string Cell(double value, int decimals) {
+  return std::isfinite(value) ? FormatFixed(value, decimals) : std::string();
+}
+
+}  // namespace
 
 std::string TrajectoryToCsv(const std::vector<TrajectorySample>& samples) {
   const bool sigmas = std::any_of(
@@ -16,15 +24,12 @@ std::string TrajectoryToCsv(const std::vector<TrajectorySample>& samples) {
   std::string csv = "time_s,east_m,north_m,up_m";
   if (sigmas) csv += ",sigma_east_m,sigma_north_m,sigma_up_m";
   csv += "\n";
-  auto number = [](double v, int decimals) {
-    return std::isfinite(v) ? FormatFixed(v, decimals) : std::string();
-  };
   for (const TrajectorySample& s : samples) {
     csv += FormatFixed(s.time_s, 6);
     for (int k = 0; k < 3; ++k)
       csv += "," + FormatFixed(s.position_enu_m[k], 4);
     if (sigmas) {
-      for (int k = 0; k < 3; ++k) csv += "," + number(s.sigma_enu_m[k], 4);
+      for (int k = 0; k < 3; ++k) csv += "," + Cell(s.sigma_enu_m[k], 4);
     }
     csv += "\n";
   }
@@ -39,8 +44,8 @@ std::string ResidualsToCsv(const Network& network,
       "robust_weight,outlier\n";
   for (const ResidualRecord& r : residuals) {
     csv += FormatFixed(r.time_s, 6) + "," + network.radars[r.radar].id + "," +
-           FormatFixed(r.range_residual_m, 4) + "," +
-           FormatFixed(RadToDeg(r.azimuth_residual_rad), 6) + ",";
+           Cell(r.range_residual_m, 4) + "," +
+           Cell(RadToDeg(r.azimuth_residual_rad), 6) + ",";
     if (std::isfinite(r.elevation_residual_rad)) {
       csv += FormatFixed(RadToDeg(r.elevation_residual_rad), 6);
     }

@@ -6,7 +6,9 @@
 #include <set>
 #include <sstream>
 
+#include "radarcal/core/limits.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/network_io.h"
 #include "radarcal/sim/route.h"
 
 namespace radarcal {
@@ -131,11 +133,12 @@ constexpr std::initializer_list<const char*> kSensorKeys = {
 void ReadSensor(const std::string& path, JsonFields* f, const nlohmann::json& j,
                 SensorModel* s) {
   f->OptionalBool("measures_elevation", &s->measures_elevation);
-  ReadDistribution(path, f, j, "range_sigma_m", 0.0, 1e4, &s->range_sigma_m);
-  ReadDistribution(path, f, j, "azimuth_sigma_deg", 0.0, 90.0,
-                   &s->azimuth_sigma_deg);
-  ReadDistribution(path, f, j, "elevation_sigma_deg", 0.0, 90.0,
-                   &s->elevation_sigma_deg);
+  ReadDistribution(path, f, j, "range_sigma_m", 0.0, limits::kMaxRangeSigmaM,
+                   &s->range_sigma_m);
+  ReadDistribution(path, f, j, "azimuth_sigma_deg", 0.0,
+                   limits::kMaxAngleSigmaDeg, &s->azimuth_sigma_deg);
+  ReadDistribution(path, f, j, "elevation_sigma_deg", 0.0,
+                   limits::kMaxAngleSigmaDeg, &s->elevation_sigma_deg);
   ReadDistribution(path, f, j, "scan_rate_hz", 1e-3, 1e3, &s->scan_rate_hz);
   if (f->ok() && s->scan_rate_hz.Min() <= 0.0)
     f->Fail("scan_rate_hz", "must be > 0");
@@ -150,11 +153,13 @@ void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
   f->OnlyKeys({"detection_range_m", "min_radial_speed_mps",
                "detection_probability", "clutter", "time_offset_s",
                "range_bias_m"});
-  f->OptionalNumber("detection_range_m", &faults->detection_range_m);
+  f->OptionalNumberIn("detection_range_m", 0.0, limits::kMaxRangeM,
+                      &faults->detection_range_m);
   if (f->ok() && faults->detection_range_m < 0.0) {
     f->Fail("detection_range_m", "must be >= 0 (0: unlimited)");
   }
-  f->OptionalNumber("min_radial_speed_mps", &faults->min_radial_speed_mps);
+  f->OptionalNumberIn("min_radial_speed_mps", 0.0, limits::kMaxSpeedMps,
+                      &faults->min_radial_speed_mps);
   if (f->ok() && faults->min_radial_speed_mps < 0.0) {
     f->Fail("min_radial_speed_mps", "must be >= 0 (0: off)");
   }
@@ -167,7 +172,8 @@ void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
     JsonFields c(path, f->pointer() + "/clutter", *clutter);
     c.OnlyKeys({"rate", "range_m", "azimuth_deg"});
     c.Number("rate", &faults->clutter_rate);
-    c.OptionalNumber("range_m", &faults->clutter_range_m);
+    c.OptionalNumberIn("range_m", 0.0, limits::kMaxRangeM,
+                       &faults->clutter_range_m);
     c.OptionalNumber("azimuth_deg", &faults->clutter_azimuth_deg);
     if (c.ok() &&
         !(faults->clutter_rate >= 0.0 && faults->clutter_rate < 1.0)) {
@@ -190,9 +196,11 @@ void ReadRoute(JsonFields* f, Route* route) {
   f->OnlyKeys(
       {"waypoints_enu_m", "speed_mps", "height_m", "turn_radius_m", "comment"});
   const nlohmann::json* points = f->Array("waypoints_enu_m", true);
-  f->Number("speed_mps", &route->speed_mps);
-  f->Number("height_m", &route->height_m);
-  f->OptionalNumber("turn_radius_m", &route->turn_radius_m);
+  f->NumberIn("speed_mps", 0.0, limits::kMaxSpeedMps, &route->speed_mps);
+  f->NumberIn("height_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+              &route->height_m);
+  f->OptionalNumberIn("turn_radius_m", 0.0, limits::kMaxHorizontalM,
+                      &route->turn_radius_m);
   if (!f->ok()) return;
   if (points->size() < 2)
     return f->Fail("waypoints_enu_m", "needs at least 2 waypoints");
@@ -203,7 +211,13 @@ void ReadRoute(JsonFields* f, Route* route) {
       return f->Fail("waypoints_enu_m", "waypoint " + std::to_string(i) +
                                             " must be [east_m, north_m]");
     }
-    route->waypoints_enu_m.emplace_back(p[0].get<double>(), p[1].get<double>());
+    const Eigen::Vector2d point(p[0].get<double>(), p[1].get<double>());
+    if (!(point.lpNorm<Eigen::Infinity>() <= limits::kMaxHorizontalM)) {
+      return f->Fail("waypoints_enu_m",
+                     "waypoint " + std::to_string(i) +
+                         ": east_m and north_m must lie in [-1e+06, 1e+06]");
+    }
+    route->waypoints_enu_m.push_back(point);
   }
   if (!(route->speed_mps > 0.0)) f->Fail("speed_mps", "must be > 0");
   if (f->ok() && route->turn_radius_m < 0.0)
@@ -215,6 +229,11 @@ void ReadRoute(JsonFields* f, Route* route) {
   if (f->ok() && !FlightPath::FromRoute(*route, &path, &why)) {
     if (why.rfind("route: ", 0) == 0) why.erase(0, 7);
     f->Fail("waypoints_enu_m", why);
+  }
+  if (f->ok() && path.duration_s() > limits::kMaxFlightS) {
+    f->Fail(nullptr, "the flight would last " +
+                         std::to_string(path.duration_s()) +
+                         " s; a simulated flight lasts at most 7 days");
   }
 }
 
@@ -238,14 +257,7 @@ bool ReadProblem(const std::string& path, Problem* problem,
     JsonFields o(path, "/origin", *origin);
     GeodeticPoint point;
     o.OnlyKeys({"lat_deg", "lon_deg", "height_m"});
-    o.Number("lat_deg", &point.lat_deg);
-    o.Number("lon_deg", &point.lon_deg);
-    o.Number("height_m", &point.height_m);
-    if (o.ok() &&
-        (std::abs(point.lat_deg) > 90.0 || std::abs(point.lon_deg) > 180.0)) {
-      o.Fail(nullptr,
-             "latitude must lie in [-90, 90] and longitude in [-180, 180]");
-    }
+    ReadGeodeticFields(&o, &point);
     if (!o.ok()) {
       *error = o.error();
       return false;
@@ -294,10 +306,13 @@ bool ReadProblem(const std::string& path, Problem* problem,
     ProblemRadar radar;
     radar.sensor = base;
     r.OnlyKeys({"id", "east_m", "north_m", "up_m", "sensor", "comment"});
-    r.String("id", &radar.id);
-    r.Number("east_m", &radar.position_enu_m.x());
-    r.Number("north_m", &radar.position_enu_m.y());
-    r.Number("up_m", &radar.position_enu_m.z());
+    r.Id("id", &radar.id);
+    r.NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+               &radar.position_enu_m.x());
+    r.NumberIn("north_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+               &radar.position_enu_m.y());
+    r.NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+               &radar.position_enu_m.z());
     if (r.ok() && !ids.insert(radar.id).second) {
       r.Fail("id", "duplicate radar id '" + radar.id + "'");
     }
@@ -315,6 +330,21 @@ bool ReadProblem(const std::string& path, Problem* problem,
       return false;
     }
     problem->radars.push_back(radar);
+  }
+  // The scans a run draws, bounded before any is drawn.
+  FlightPath flight_path;
+  std::string why;
+  FlightPath::FromRoute(problem->route, &flight_path, &why);
+  double scans = 0.0;
+  for (const ProblemRadar& radar : problem->radars) {
+    scans += flight_path.duration_s() * radar.sensor.scan_rate_hz.Max();
+  }
+  if (scans > limits::kMaxSimulatedScans) {
+    *error = JsonError(path, "/radars",
+                       "a run would draw " + std::to_string(scans) +
+                           " scans; at most 5e7 (shorten the route or lower "
+                           "the scan rates)");
+    return false;
   }
   return true;
 }

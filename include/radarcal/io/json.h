@@ -11,13 +11,23 @@
 
 namespace radarcal {
 
-// Reads and parses a JSON file (a UTF-8 BOM is accepted).
+// Reads and parses a JSON file (a UTF-8 BOM is accepted). Refuses files over
+// limits::kMaxJsonBytes, nesting deeper than limits::kMaxJsonDepth and
+// duplicate keys, each with the JSON pointer where it happens.
 bool ReadJsonFile(const std::string& path, nlohmann::json* json,
                   std::string* error);
 
 // A finite number as JSON, anything else (NaN: "not estimated", "not valid") as
 // null.
 nlohmann::ordered_json JsonNumberOrNull(double value);
+
+// A key as one JSON pointer token (RFC 6901: "~" -> "~0", "/" -> "~1"), with
+// control characters escaped and long keys cut, so a message stays one line.
+std::string JsonPointerToken(const std::string& key);
+
+// A value as a message shows it: its type, or a number, or the start of a
+// string; never the whole of a list or an object.
+std::string JsonValueSummary(const nlohmann::json& value);
 
 // "path:pointer: reason"; an empty pointer names the document root "/".
 std::string JsonError(const std::string& path, const std::string& pointer,
@@ -44,9 +54,17 @@ class JsonFields {
   void Number(const char* key, double* value);
   // Optional finite number; `value` is left unchanged when the key is absent.
   void OptionalNumber(const char* key, double* value);
+  // The same, and the number must lie in [low, high] (the plausible range of
+  // the field, core/limits.h).
+  void NumberIn(const char* key, double low, double high, double* value);
+  void OptionalNumberIn(const char* key, double low, double high,
+                        double* value);
   // Required non-empty string.
   void String(const char* key, std::string* value);
   void OptionalString(const char* key, std::string* value);
+  // Required radar id: 1 to 64 characters, no control characters, no comma
+  // (ids are CSV fields), no leading or trailing blank. Safe to print.
+  void Id(const char* key, std::string* value);
   void OptionalBool(const char* key, bool* value);
   void OptionalInteger(const char* key, long long* value);
   // Optional list of finite numbers (a single number is accepted as a

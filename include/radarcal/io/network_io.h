@@ -7,12 +7,17 @@
 #include <string>
 
 #include "radarcal/core/types.h"
+#include "radarcal/io/json.h"
 
 namespace radarcal {
 
 // Reads and validates network.json; geodetic radars are converted to ENU about
 // the origin. Errors name the file and the JSON pointer of the offending value.
 bool ReadNetwork(const std::string& path, Network* network, std::string* error);
+
+// Reads lat_deg, lon_deg and height_m (all required, in [-90, 90],
+// [-180, 180] and +-limits::kMaxAbsHeightM) from the object of `f`.
+void ReadGeodeticFields(JsonFields* f, GeodeticPoint* point);
 
 // The JSON text of a network, radars in ENU, sigmas where known.
 std::string NetworkToJson(const Network& network);
