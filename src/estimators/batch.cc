@@ -12,7 +12,6 @@
 #include <sstream>
 
 #include "radarcal/core/angles.h"
-#include "radarcal/estimators/crlb.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/estimators/noise.h"
@@ -39,6 +38,10 @@ constexpr double kBiasToleranceRad = 1e-5;
 constexpr double kRangeBiasToleranceM = 1e-3;
 constexpr double kTimeOffsetToleranceS = 1e-4;
 constexpr double kHeightToleranceM = 1e-2;
+// A segment of the trajectory with fewer measurements than this cannot fix the
+// drone there on its own (the motion prior does not bridge the gap to it): its
+// rows are left out, with a warning.
+constexpr int kMinSegmentMeasurements = 10;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -189,6 +192,84 @@ std::vector<double> MedianRangeResiduals(
   return medians;
 }
 
+// The rows the fit uses, in time order (a FlightLog is sorted, but a caller's
+// may not be): every row but those isolated in segments with fewer than
+// kMinSegmentMeasurements rows. `kept` gets their indices in `log`; false when
+// no knot grid can hold the rows.
+bool FitRows(const FlightLog& log, const BatchModel& model,
+             std::vector<int>* kept, std::string* why) {
+  const int n = static_cast<int>(log.measurements.size());
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return log.measurements[a].time_s < log.measurements[b].time_s;
+  });
+  std::vector<double> times(n);
+  for (int i = 0; i < n; ++i) times[i] = log.measurements[order[i]].time_s;
+  KnotGrid grid;
+  if (!KnotGrid::ForTimes(times, model.knot_interval_s, model.segment_gap_s,
+                          &grid, why)) {
+    return false;
+  }
+  kept->clear();
+  int row = 0;
+  for (const KnotGrid::Segment& segment : grid.segments) {
+    for (int i = 0; i < segment.measurements; ++i, ++row) {
+      if (segment.measurements >= kMinSegmentMeasurements)
+        kept->push_back(order[row]);
+    }
+  }
+  return true;
+}
+
+// The residual records of the working log in the order of the full log, with
+// the rows left out marked as excluded outliers.
+std::vector<ResidualRecord> InLogOrder(const FlightLog& log,
+                                       const std::vector<int>& kept,
+                                       std::vector<ResidualRecord> residuals) {
+  std::vector<ResidualRecord> all(log.measurements.size());
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    ResidualRecord& r = all[i];
+    r.time_s = log.measurements[i].time_s;
+    r.radar = log.measurements[i].radar;
+    r.range_residual_m = r.azimuth_residual_rad = kNaN;
+    r.robust_weight = 0.0;
+    r.outlier = r.excluded = true;
+  }
+  for (size_t i = 0; i < kept.size(); ++i) all[kept[i]] = residuals[i];
+  return all;
+}
+
+std::string FormatSeconds(double seconds) {
+  std::ostringstream out;
+  out << seconds << " s";
+  return out.str();
+}
+
+// Counts the rows left out as their radars' outliers and warns about them.
+void ReportExcludedRows(const FlightLog& log, Calibration* c,
+                        const std::vector<ResidualRecord>& residuals) {
+  const Measurement* first = nullptr;
+  for (size_t i = 0; i < residuals.size(); ++i) {
+    if (!residuals[i].excluded) continue;
+    ++c->excluded;
+    ++c->radars[residuals[i].radar].outliers;
+    if (first == nullptr) first = &log.measurements[i];
+  }
+  if (first == nullptr) return;
+  std::ostringstream warning;
+  warning.precision(12);
+  warning << c->excluded
+          << " measurement(s) left out: isolated in stretches of fewer than "
+          << kMinSegmentMeasurements
+          << " measurements, away from the rest of the flight (the first at "
+             "time_s "
+          << first->time_s;
+  if (first->line > 0) warning << ", line " << first->line;
+  warning << "); counted as outliers";
+  c->warnings.push_back(warning.str());
+}
+
 }  // namespace
 
 BatchOptions::BatchOptions() {
@@ -215,20 +296,41 @@ bool BatchOptions::Check(std::string* why) const {
   return solver.IsValid(why);
 }
 
-BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
+BatchResult CalibrateBatch(const FlightLog& full_log,
+                           const BatchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
-  if (!options.Check(&why)) return Failed(log, "invalid options: " + why);
-  if (log.RadarsSeen() < 2)
-    return Failed(log, "fewer than 2 radars have measurements");
+  if (!options.Check(&why)) return Failed(full_log, "invalid options: " + why);
+  if (full_log.RadarsSeen() < 2)
+    return Failed(full_log, "fewer than 2 radars have measurements");
 
-  // 1. Noise, knot grid and a compass-free starting point.
-  const int num_radars = static_cast<int>(log.network.radars.size());
+  // 1. The knot grid, without rows isolated in segments too short to fix the
+  //    drone; noise; a compass-free starting point.
   const BatchModel& model = options.model;
+  std::vector<int> kept;
+  if (!FitRows(full_log, model, &kept, &why)) return Failed(full_log, why);
+  // Work on a copy only when rows are left out or out of order.
+  bool identity = kept.size() == full_log.measurements.size();
+  for (size_t i = 0; identity && i < kept.size(); ++i)
+    identity = kept[i] == static_cast<int>(i);
+  FlightLog working;
+  if (!identity) {
+    working.network = full_log.network;
+    working.measurements.reserve(kept.size());
+    for (int i : kept) working.measurements.push_back(full_log.measurements[i]);
+  }
+  const FlightLog& log = identity ? full_log : working;
+  KnotGrid grid;
+  if (log.RadarsSeen() < 2 || !BatchGrid(log, model, &grid, &why)) {
+    return Failed(full_log,
+                  "no stretch of the flight (between gaps longer than " +
+                      FormatSeconds(model.segment_gap_s) +
+                      ") holds 10 measurements of 2 radars or more");
+  }
+  const int num_radars = static_cast<int>(log.network.radars.size());
   const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
   std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log, series);
   const std::vector<int> counts = log.CountPerRadar();
-  const KnotGrid grid = BatchGrid(log, model);
   const int knot_dim = log.HasElevation() ? 3 : 2;
   const double height_guess =
       model.target_height_m.value_or(HeightPriorMean(log.network, model));
@@ -427,6 +529,24 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   for (int k = 0; k < grid.count; ++k) {
     result.trajectory.push_back({grid.Time(k), parameters.KnotPosition(k)});
   }
+  for (const KnotGrid::Segment& segment : grid.segments) {
+    c.segments.push_back({segment.start_s,
+                          grid.Time(segment.first_knot + segment.count - 1),
+                          segment.count, segment.measurements});
+  }
+  if (grid.segments.size() > 1) {
+    c.warnings.push_back(
+        "the flight falls into " + std::to_string(grid.segments.size()) +
+        " segments separated by gaps longer than " +
+        FormatSeconds(model.segment_gap_s) +
+        " in which no radar saw the drone; each has its own trajectory, the "
+        "biases are shared (calibration.json: segments)");
+  }
+  if (!identity) {
+    result.residuals = InLogOrder(full_log, kept, std::move(result.residuals));
+    ReportExcludedRows(full_log, &c, result.residuals);
+  }
+  result.grid = grid;
   timings.total_s = SecondsSince(start);
   timings.uncertainty_s = timings.total_s - timings.initialization_s -
                           timings.build_s - timings.solve_s;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "radarcal/core/limits.h"
 #include "radarcal/estimators/cost_functions.h"
 
 namespace radarcal {
@@ -22,33 +23,103 @@ bool BatchModel::Check(std::string* why) const {
     *why = reason;
     return false;
   };
-  if (!(knot_interval_s > 0.0 && knot_interval_s <= 60.0)) {
-    return fail("knot_interval_s must lie in (0, 60]");
+  if (!(knot_interval_s >= 0.01 && knot_interval_s <= 60.0)) {
+    return fail("knot_interval_s must lie in [0.01, 60]");
   }
-  if (!(accel_sigma_mps2 > 0.0)) return fail("accel_sigma_mps2 must be > 0");
-  if (target_height_m && !std::isfinite(*target_height_m)) {
-    return fail("target_height_m must be finite");
+  if (!(segment_gap_s >= 2.0 * knot_interval_s && segment_gap_s <= 1e6)) {
+    return fail("segment_gap_s must lie in [2 knot_interval_s, 1e6]");
   }
-  if (!(range_bias_prior_sigma_m > 0.0))
-    return fail("range_bias_prior_sigma_m must be > 0");
-  if (!(time_offset_prior_sigma_s > 0.0)) {
-    return fail("time_offset_prior_sigma_s must be > 0");
+  if (!(accel_sigma_mps2 > 0.0 && accel_sigma_mps2 <= 1e3)) {
+    return fail("accel_sigma_mps2 must lie in (0, 1000]");
+  }
+  if (!(std::isfinite(height_above_antennas_m) &&
+        std::abs(height_above_antennas_m) <= limits::kMaxAbsHeightM)) {
+    return fail("height_above_antennas_m must lie in [-20000, 20000]");
+  }
+  if (!(height_prior_sigma_m > 0.0 && height_prior_sigma_m <= 1e5)) {
+    return fail("height_prior_sigma_m must lie in (0, 1e5]");
+  }
+  if (target_height_m &&
+      !(std::abs(*target_height_m) <= limits::kMaxAbsHeightM)) {
+    return fail("target_height_m must lie in [-20000, 20000]");
+  }
+  if (!(range_bias_prior_sigma_m > 0.0 && range_bias_prior_sigma_m <= 1e5))
+    return fail("range_bias_prior_sigma_m must lie in (0, 1e5]");
+  if (!(time_offset_prior_sigma_s > 0.0 && time_offset_prior_sigma_s <= 1e5)) {
+    return fail("time_offset_prior_sigma_s must lie in (0, 1e5]");
   }
   return true;
 }
 
-KnotGrid KnotGrid::Covering(double first_s, double last_s, double interval_s) {
-  KnotGrid grid;
-  grid.start_s = first_s;
-  grid.interval_s = interval_s;
-  grid.count = std::max(
-      2, 1 + static_cast<int>(std::ceil((last_s - first_s) / interval_s)));
-  return grid;
+bool KnotGrid::ForTimes(const std::vector<double>& times_s, double interval_s,
+                        double gap_s, KnotGrid* grid, std::string* why) {
+  *grid = KnotGrid();
+  grid->interval_s = interval_s;
+  if (times_s.empty()) {
+    *why = "no measurements";
+    return false;
+  }
+  size_t first = 0;
+  for (size_t i = 1; i <= times_s.size(); ++i) {
+    if (i < times_s.size() && times_s[i] - times_s[i - 1] <= gap_s) continue;
+    // Knots needed for [times_s[first], times_s[i - 1]]; the ratio is checked
+    // before it becomes an integer.
+    const double intervals =
+        std::ceil((times_s[i - 1] - times_s[first]) / interval_s);
+    if (!(intervals + 1.0 + grid->count <= limits::kMaxKnots)) {
+      *why = "the measurements would need more than " +
+             std::to_string(limits::kMaxKnots) + " trajectory knots";
+      *grid = KnotGrid();
+      return false;
+    }
+    Segment segment;
+    segment.start_s = times_s[first];
+    segment.first_knot = grid->count;
+    segment.count = std::max(2, 1 + static_cast<int>(intervals));
+    segment.measurements = static_cast<int>(i - first);
+    grid->count += segment.count;
+    grid->segments.push_back(segment);
+    first = i;
+  }
+  return true;
+}
+
+int KnotGrid::SegmentOf(int k) const {
+  const auto it = std::upper_bound(
+      segments.begin(), segments.end(), k,
+      [](int knot, const Segment& s) { return knot < s.first_knot; });
+  return static_cast<int>(it - segments.begin()) - 1;
+}
+
+double KnotGrid::Time(int k) const {
+  const Segment& s = segments[SegmentOf(k)];
+  return s.start_s + (k - s.first_knot) * interval_s;
+}
+
+bool KnotGrid::EndsSegment(int k) const {
+  const Segment& s = segments[SegmentOf(k)];
+  return k == s.first_knot + s.count - 1;
 }
 
 int KnotGrid::Bracket(double time_s) const {
-  const int a = static_cast<int>(std::floor((time_s - start_s) / interval_s));
-  return std::clamp(a, 0, count - 2);
+  auto it = std::upper_bound(
+      segments.begin(), segments.end(), time_s,
+      [](double t, const Segment& s) { return t < s.start_s; });
+  const Segment& s = it == segments.begin() ? segments.front() : *(it - 1);
+  // Clamp in double first: far outside the segment the quotient need not fit
+  // an int.
+  const double a = std::floor((time_s - s.start_s) / interval_s);
+  const double clamped = std::clamp(a, 0.0, static_cast<double>(s.count - 2));
+  return s.first_knot + static_cast<int>(clamped);
+}
+
+bool BatchGrid(const FlightLog& log, const BatchModel& model, KnotGrid* grid,
+               std::string* why) {
+  std::vector<double> times;
+  times.reserve(log.measurements.size());
+  for (const Measurement& m : log.measurements) times.push_back(m.time_s);
+  return KnotGrid::ForTimes(times, model.knot_interval_s, model.segment_gap_s,
+                            grid, why);
 }
 
 double MeanAntennaHeight(const Network& network) {
@@ -153,6 +224,8 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   }
 
   for (int k = 1; k + 1 < grid.count; ++k) {
+    // The prior acts within a segment only: it never bridges a gap.
+    if (grid.EndsSegment(k - 1) || grid.EndsSegment(k)) continue;
     ceres::CostFunction* prior =
         dim == 2 ? MotionPriorError<2>::Create(grid.interval_s,
                                                model.accel_sigma_mps2)

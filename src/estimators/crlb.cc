@@ -11,12 +11,6 @@
 
 namespace radarcal {
 
-KnotGrid BatchGrid(const FlightLog& log, const BatchModel& model) {
-  return KnotGrid::Covering(log.measurements.front().time_s,
-                            log.measurements.back().time_s,
-                            model.knot_interval_s);
-}
-
 CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
                        const BatchState& state) {
@@ -25,9 +19,12 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
   result.azimuth_bias_sigma_rad.assign(num_radars, kNaN);
   result.range_bias_sigma_m.assign(num_radars, kNaN);
   result.time_offset_sigma_s.assign(num_radars, kNaN);
-  if (log.measurements.empty()) return result;
-
-  const KnotGrid grid = BatchGrid(log, model);
+  KnotGrid grid;
+  std::string why;
+  if (!BatchGrid(log, model, &grid, &why)) {
+    result.singular = true;
+    return result;
+  }
   const int knot_dim = log.HasElevation() ? 3 : 2;
   BatchParameters parameters(grid.count, knot_dim, num_radars);
   for (int k = 0; k < grid.count; ++k) {
@@ -109,12 +106,14 @@ CrlbResult CrlbAtEstimate(const FlightLog& log, const BatchModel& model,
     state.time_offset_s.push_back(
         std::isfinite(r.time_offset_s) ? r.time_offset_s : 0.0);
   }
-  if (inliers.measurements.empty())
-    return ComputeCrlb(inliers, model, sigmas, state);
   // The inlier rows span the same knot grid unless the first or last row was an
   // outlier; take each knot of the bound's grid from the estimate at that time.
-  const KnotGrid grid = BatchGrid(inliers, model);
-  const KnotGrid estimate_grid = BatchGrid(log, model);
+  KnotGrid grid, estimate_grid;
+  std::string why;
+  if (!BatchGrid(inliers, model, &grid, &why) ||
+      !BatchGrid(log, model, &estimate_grid, &why)) {
+    return ComputeCrlb(inliers, model, sigmas, state);  // all NaN
+  }
   for (int k = 0; k < grid.count; ++k) {
     const double t = grid.Time(k);
     const int a = estimate_grid.Bracket(t);

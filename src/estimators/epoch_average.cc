@@ -27,6 +27,10 @@ bool EpochAverageOptions::Check(std::string* why) const {
     *why = "the known_height model needs the drone height (--target_height_m)";
     return false;
   }
+  if (!(warn_sigma_deg > 0.0)) {
+    *why = "warn_sigma_deg must be > 0";
+    return false;
+  }
   if (!(convergence_m > 0.0) || max_iterations < 1) {
     *why = "convergence_m must be > 0 and max_iterations >= 1";
     return false;
@@ -35,6 +39,11 @@ bool EpochAverageOptions::Check(std::string* why) const {
 }
 
 namespace {
+
+// Smallest eigenvalue of the sum of the range rows' outer products (unit
+// line-of-sight vectors) below which an epoch's position is not determined:
+// its weak direction would carry 1000x the range noise.
+constexpr double kMinRangeGeometry = 1e-6;
 
 // Eq. (5): D_m2D = D_m3D cos(E_m). Without a measured elevation, E_m is the
 // assumed elevation, or (known-height switch) the elevation of a drone at the
@@ -85,11 +94,27 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
       d(2 * r) = horizontal_m[r] - d0;               // D_m2D - D0
       d(2 * r + 1) = WrapToPi(azimuth_rad[r] - a0);  // A_m - A0, wrapped
     }
+    // Each delta_i absorbs its own azimuth equation, so the position rests on
+    // the ranges alone: their lines of sight must cross. With co-located
+    // radars (or all sight lines parallel) A^T A is singular in exact
+    // arithmetic, and rounding alone would pass the condition test below.
+    Eigen::Matrix2d range_information = Eigen::Matrix2d::Zero();
+    for (int r = 0; r < n; ++r) {
+      const Eigen::Vector2d u = a.block<1, 2>(2 * r, 0).transpose();
+      range_information += u * u.transpose();
+    }
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(range_information,
+                                                       Eigen::EigenvaluesOnly)
+            .eigenvalues()(0) < kMinRangeGeometry) {
+      solution->singular = true;
+      return false;
+    }
     // Eq. (20): X = (A^T A)^-1 A^T d.
     const Eigen::MatrixXd normal = a.transpose() * a;
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
         ldlt.rcond() < 1e-14) {
+      solution->singular = true;
       return false;
     }
     const Eigen::VectorXd x = ldlt.solve(a.transpose() * d);  // Eq. (21)
@@ -150,7 +175,7 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
     antennas[r] = log.network.radars[r].position_enu_m.head<2>();
 
   std::vector<std::set<int>> used(n);
-  int dropped = 0, iterations = 0;
+  int dropped = 0, singular = 0, iterations = 0;
   std::vector<std::vector<double>> deltas(n);
   for (double epoch_time : series[slowest].time_s) {
     std::vector<double> horizontal(n), azimuth(n);
@@ -169,7 +194,7 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
     EpochSolution solution;
     solution.time_s = epoch_time;
     if (!SolveEpoch(antennas, horizontal, azimuth, options, &solution)) {
-      ++dropped;
+      ++(solution.singular ? singular : dropped);
       continue;
     }
     iterations += solution.iterations;
@@ -187,6 +212,15 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   c.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
+  c.epochs_singular = singular;
+  if (m == 0 && singular > 0) {
+    c.message = "no common epoch could be solved: in all " +
+                std::to_string(singular) +
+                " the radars' lines of sight to the drone do not cross, so "
+                "the ranges cannot place it (are the radars co-located or on "
+                "one line with the drone?)";
+    return result;
+  }
   if (m == 0) {
     c.message = "no common epochs: no scan time of the slowest radar (" +
                 log.network.radars[slowest].id +
@@ -211,6 +245,20 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   c.message = std::to_string(m) + " common epochs (radar " +
               log.network.radars[slowest].id + "'s scans), " +
               std::to_string(dropped) + " dropped at the iteration cap";
+  if (singular > 0) {
+    c.message += ", " + std::to_string(singular) + " left open by the geometry";
+    c.warnings.push_back(
+        std::to_string(singular) + " of " + std::to_string(m + singular) +
+        " solvable epochs were left out: the radars' lines of sight to the "
+        "drone did not cross there");
+  }
+  for (const RadarCalibration& rc : c.radars) {
+    if (rc.azimuth_correction_sigma_rad > DegToRad(options.warn_sigma_deg)) {
+      c.warnings.push_back(
+          "radar " + rc.id + ": correction poorly determined (standard error " +
+          std::to_string(RadToDeg(rc.azimuth_correction_sigma_rad)) + " deg)");
+    }
+  }
   if (options.height_model == BaselineHeightModel::kKnownHeight) {
     c.target_height_m = options.target_height_m;
   }

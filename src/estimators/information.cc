@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -39,8 +40,28 @@ bool MarginalizeOnto(ceres::Problem* problem,
     num_interest += size;
   }
 
-  std::vector<Eigen::Triplet<double>> h_nn_entries;
-  h_nn_entries.reserve(residual_blocks.size() * 24);
+  // H_nn is kept as a band below the diagonal: column c holds rows
+  // c .. c + bandwidth. The nuisance blocks come in the order given (the knots
+  // in time order), so the band is narrow and its memory grows with the
+  // unknowns, not with the measurements.
+  int bandwidth = 0;
+  {
+    std::vector<double*> blocks;
+    for (ceres::ResidualBlockId id : residual_blocks) {
+      problem->GetParameterBlocksForResidualBlock(id, &blocks);
+      int low = num_nuisance, high = -1;
+      for (double* block : blocks) {
+        const auto it = columns.find(block);
+        if (it == columns.end() || it->second.offset >= num_nuisance) continue;
+        low = std::min(low, it->second.offset);
+        high = std::max(high, it->second.offset + it->second.size - 1);
+      }
+      bandwidth = std::max(bandwidth, high - low);
+    }
+  }
+  const int band_rows = bandwidth + 1;
+  std::vector<double> h_nn_band(static_cast<size_t>(num_nuisance) * band_rows,
+                                0.0);
   Eigen::MatrixXd h_ni = Eigen::MatrixXd::Zero(num_nuisance, num_interest);
   Eigen::MatrixXd h_ii = Eigen::MatrixXd::Zero(num_interest, num_interest);
 
@@ -95,7 +116,8 @@ bool MarginalizeOnto(ceres::Problem* problem,
             for (int r = 0; r < rows; ++r)
               h += ja[r * ca.size + i] * jb[r * cb.size + j];
             if (nuisance_row && nuisance_col) {
-              h_nn_entries.emplace_back(row, col, h);
+              h_nn_band[static_cast<size_t>(col) * band_rows + (row - col)] +=
+                  h;
             } else if (nuisance_row) {
               h_ni(row, col - num_nuisance) += h;
             } else {
@@ -109,8 +131,18 @@ bool MarginalizeOnto(ceres::Problem* problem,
 
   Eigen::MatrixXd s = h_ii;
   if (num_nuisance > 0) {
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(h_nn_band.size());
+    for (int col = 0; col < num_nuisance; ++col) {
+      for (int d = 0; d < band_rows && col + d < num_nuisance; ++d) {
+        const double h = h_nn_band[static_cast<size_t>(col) * band_rows + d];
+        if (h != 0.0 || d == 0) entries.emplace_back(col + d, col, h);
+      }
+    }
+    std::vector<double>().swap(h_nn_band);
     Eigen::SparseMatrix<double> h_nn(num_nuisance, num_nuisance);
-    h_nn.setFromTriplets(h_nn_entries.begin(), h_nn_entries.end());
+    h_nn.setFromTriplets(entries.begin(), entries.end());
+    std::vector<Eigen::Triplet<double>>().swap(entries);
     // Knots are in time order, so H_nn is banded and factors without fill-in as
     // is.
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,

@@ -274,10 +274,15 @@ bool InitializeBatch(const FlightLog& log,
     }
   }
   if (guess->fixed_knots == 0) {
-    *error =
-        "no epoch where two or more radars see the drone together: the biases "
-        "cannot "
-        "be separated from the drone position";
+    const bool overlap = std::any_of(at.begin(), at.end(), [](const auto& k) {
+      return k.radars.size() >= 2;
+    });
+    *error = overlap
+                 ? "the radars that see the drone together never fix it by "
+                   "their ranges: their lines of sight do not cross (are they "
+                   "co-located?), or no ranges agree within 30 m"
+                 : "no epoch where two or more radars see the drone together: "
+                   "the biases cannot be separated from the drone position";
     return false;
   }
   for (int r = 0; r < num_radars; ++r) {
@@ -311,22 +316,45 @@ bool InitializeBatch(const FlightLog& log,
       fixed[k] = true;
     }
   }
-  int previous = -1;
-  for (int k = 0; k < grid.count; ++k) {
-    if (!fixed[k]) continue;
-    if (previous < 0) {
-      for (int j = 0; j < k; ++j) guess->knots[j] = guess->knots[k];
-    } else {
-      for (int j = previous + 1; j < k; ++j) {
-        const double w = static_cast<double>(j - previous) / (k - previous);
-        guess->knots[j] =
-            (1.0 - w) * guess->knots[previous] + w * guess->knots[k];
+  // The rest: linear between the nearest placed knots of the same segment,
+  // held at the segment's ends (a segment without any: the overall nearest).
+  std::vector<bool> filled = fixed;
+  for (const KnotGrid::Segment& segment : grid.segments) {
+    const int begin = segment.first_knot, end = begin + segment.count;
+    int previous = -1;
+    for (int k = begin; k < end; ++k) {
+      if (!fixed[k]) continue;
+      if (previous < 0) {
+        for (int j = begin; j < k; ++j) guess->knots[j] = guess->knots[k];
+      } else {
+        for (int j = previous + 1; j < k; ++j) {
+          const double w = static_cast<double>(j - previous) / (k - previous);
+          guess->knots[j] =
+              (1.0 - w) * guess->knots[previous] + w * guess->knots[k];
+        }
       }
+      previous = k;
     }
-    previous = k;
+    if (previous < 0) continue;
+    for (int j = previous + 1; j < end; ++j)
+      guess->knots[j] = guess->knots[previous];
+    std::fill(filled.begin() + begin, filled.begin() + end, true);
   }
-  for (int j = previous + 1; j < grid.count; ++j)
-    guess->knots[j] = guess->knots[previous];
+  int last_filled = -1;
+  for (int k = 0; k < grid.count; ++k) {
+    if (filled[k]) {
+      last_filled = k;
+    } else if (last_filled >= 0) {
+      guess->knots[k] = guess->knots[last_filled];
+    }
+  }
+  for (int k = grid.count - 1; k >= 0; --k) {
+    if (filled[k]) {
+      last_filled = k;
+    } else if (!filled[k] && last_filled > k) {
+      guess->knots[k] = guess->knots[last_filled];
+    }
+  }
   return true;
 }
 

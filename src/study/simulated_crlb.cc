@@ -24,9 +24,10 @@ CrlbResult CrlbAtTruth(const SimulatedFlight& flight, const BatchModel& model) {
     state.range_bias_m.push_back(r.range_bias_m);
     state.time_offset_s.push_back(r.time_offset_s);
   }
-  if (clean.measurements.empty())
+  KnotGrid grid;
+  std::string why;
+  if (!BatchGrid(clean, model, &grid, &why))
     return ComputeCrlb(clean, model, sigmas, state);
-  const KnotGrid grid = BatchGrid(clean, model);
   for (int k = 0; k < grid.count; ++k) {
     state.knot_positions.push_back(flight.path.Position(grid.Time(k)));
   }

@@ -179,6 +179,7 @@ std::string StudyConfigJson(const std::string& problem_text,
                std::to_string(options.shard_count);
   j["with_crlb"] = options.with_crlb;
   j["batch"] = {{"knot_interval_s", m.knot_interval_s},
+                {"segment_gap_s", m.segment_gap_s},
                 {"accel_sigma_mps2", m.accel_sigma_mps2},
                 {"target_height_m", OptionalNumber(m.target_height_m)},
                 {"height_above_antennas_m", m.height_above_antennas_m},
@@ -309,11 +310,22 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
   long completed = static_cast<long>(records.size());
   bool write_failed = false;
   if (progress) progress(completed, last - first);
+  std::string worker_error;  // the first exception of a worker, if any
   auto worker = [&]() {
     for (long run = next++; run < last; run = next++) {
       if (done[run - first]) continue;
-      const std::string line =
-          RecordToJsonLine(RunOneFlight(problem, options, run)) + "\n";
+      std::string line;
+      try {
+        line = RecordToJsonLine(RunOneFlight(problem, options, run)) + "\n";
+      } catch (const std::exception& e) {
+        // An exception may not leave a thread: stop every worker, report it.
+        std::lock_guard<std::mutex> lock(mutex);
+        if (worker_error.empty()) {
+          worker_error = "run " + std::to_string(run) + ": " + e.what();
+        }
+        next = last;
+        return;
+      }
       std::lock_guard<std::mutex> lock(mutex);
       if (std::fputs(line.c_str(), checkpoint) < 0 ||
           std::fflush(checkpoint) != 0) {
@@ -328,6 +340,11 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
   for (std::thread& t : threads) t.join();
   if (std::fclose(checkpoint) != 0 || write_failed) {
     *error = records_path + ": write failed";
+    return false;
+  }
+  if (!worker_error.empty()) {
+    *error = "study stopped: " + worker_error +
+             " (finished runs are kept; fix the cause and --resume)";
     return false;
   }
 

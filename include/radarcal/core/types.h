@@ -66,6 +66,15 @@ struct FlightLog {
   bool HasElevation() const;
 };
 
+// One stretch of the drone's trajectory between gaps in which no radar saw it
+// (batch estimator; the motion prior does not bridge a gap).
+struct TrajectorySegment {
+  double start_s = 0.0;  // first knot
+  double end_s = 0.0;    // last knot
+  int knots = 0;
+  int measurements = 0;
+};
+
 // Outcome of an estimator. Only kConverged results carry numbers a user may
 // apply.
 enum class CalibrationStatus { kConverged, kFailed };
@@ -105,9 +114,12 @@ struct Calibration {
   std::string termination;
 
   // Estimator-specific counts; -1 when they do not apply.
-  int epochs_used = -1;     // epoch_average: common epochs solved
-  int epochs_dropped = -1;  // epoch_average: epochs that hit the iteration cap
-  int knots = -1;           // batch: trajectory knots
+  int epochs_used = -1;      // epoch_average: common epochs solved
+  int epochs_dropped = -1;   // epoch_average: epochs that hit the iteration cap
+  int epochs_singular = -1;  // epoch_average: epochs the geometry left open
+  int knots = -1;            // batch: trajectory knots
+  std::vector<TrajectorySegment> segments;  // batch: the trajectory's pieces
+  int excluded = 0;  // batch: rows left out, isolated in too short a segment
 
   double target_height_m = kNaN;  // drone height used or estimated (ENU up)
   double target_height_sigma_m = kNaN;
@@ -132,6 +144,9 @@ struct ResidualRecord {
   double elevation_residual_rad = kNaN;  // NaN without elevation
   double robust_weight = 1.0;            // loss-function weight at the solution
   bool outlier = false;
+  // Left out of the fit: isolated in a segment too short to fix the drone
+  // (residuals NaN, counted as an outlier).
+  bool excluded = false;
 };
 
 // What the simulator drew for one radar (truth.json).

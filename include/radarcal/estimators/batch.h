@@ -53,6 +53,7 @@ struct BatchTimings {
 struct BatchResult {
   Calibration calibration;
   BatchTimings timings;
+  KnotGrid grid;                             // the knots of the fit
   std::vector<TrajectorySample> trajectory;  // one per knot
   std::vector<ResidualRecord> residuals;  // one per measurement, in log order
   ceres::Solver::Summary summary;

@@ -19,6 +19,9 @@ namespace radarcal {
 // What is estimated and what is held fixed (kept apart from how it is solved).
 struct BatchModel {
   double knot_interval_s = 1.0;  // spacing of the trajectory knots
+  // A gap longer than this with no measurement from any radar splits the
+  // trajectory into independent segments (the biases stay shared).
+  double segment_gap_s = 30.0;
   double accel_sigma_mps2 =
       2.0;  // motion prior: sigma of the knot-mean acceleration
   // Drone height (ENU up) for 2D radars: known and fixed when set, else one
@@ -52,19 +55,44 @@ struct NoiseSigmas {
       false;  // true when taken from the data, not the network file
 };
 
-// Uniform knot times t_k = start + k dt, k = 0..count-1, covering every stamp.
+// The trajectory's knot times. Knots are uniform within a segment,
+// t = segment start + j dt; a gap longer than BatchModel::segment_gap_s in
+// which no radar sees the drone ends a segment, so knots exist only where
+// there is data and the motion prior never bridges such a gap. Knot indices
+// run over all segments in time order.
 struct KnotGrid {
-  double start_s = 0.0;
+  struct Segment {
+    double start_s = 0.0;
+    int first_knot = 0;
+    int count = 0;  // >= 2
+    int measurements = 0;
+  };
   double interval_s = 1.0;
-  int count = 0;
+  int count = 0;  // knots in all segments
+  std::vector<Segment> segments;
 
-  // Knots spanning [first_s, last_s] (at least 2).
-  static KnotGrid Covering(double first_s, double last_s, double interval_s);
-  double Time(int k) const { return start_s + k * interval_s; }
-  // Index a of the knot pair (a, a + 1) bracketing t, clamped to [0, count -
-  // 2].
+  // The grid for `times_s` (sorted): one segment per stretch without a gap
+  // longer than gap_s, each with at least 2 knots covering its stamps. Fails
+  // (with a reason) when the times are empty or the grid would exceed
+  // limits::kMaxKnots.
+  static bool ForTimes(const std::vector<double>& times_s, double interval_s,
+                       double gap_s, KnotGrid* grid, std::string* why);
+
+  double Time(int k) const;
+  // Index a of the knot pair (a, a + 1) of one segment bracketing t: the
+  // segment that starts last at or before t (the first if none), a clamped
+  // into it.
   int Bracket(double time_s) const;
+  // Index of the segment holding knot k.
+  int SegmentOf(int k) const;
+  // True when knot k is the last of its segment.
+  bool EndsSegment(int k) const;
 };
+
+// The knot grid of the batch estimator for `log` and `model` (the same rule
+// for the estimate and for the bound).
+bool BatchGrid(const FlightLog& log, const BatchModel& model, KnotGrid* grid,
+               std::string* why);
 
 // Mean and largest of the network's antenna heights (ENU up).
 double MeanAntennaHeight(const Network& network);

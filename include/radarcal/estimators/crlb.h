@@ -35,9 +35,6 @@ struct CrlbResult {
   double min_scaled_eigenvalue = 0.0;
 };
 
-// The knot grid the batch estimator uses for this log and model.
-KnotGrid BatchGrid(const FlightLog& log, const BatchModel& model);
-
 // The bound for `log` (every row counts: drop rows the model does not describe,
 // such as clutter, before calling) with noise `sigmas` at `state`.
 CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,

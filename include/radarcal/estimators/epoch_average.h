@@ -45,6 +45,7 @@ struct EpochAverageOptions {
   int approximation_radar = 0;  // index of the radar giving Eq. (14)'s start
   double convergence_m = 1.0;   // Eq. (22) threshold on |dx| and |dy|
   int max_iterations = 20;      // epochs that hit it are dropped and counted
+  double warn_sigma_deg = 1.0;  // warn when a correction's sigma exceeds this
 
   // Study switches for the paper-discrepancy analysis (README); off by default.
   // Start from Eq. (14) as printed (east = D cos A, north = D sin A), not Eq.
@@ -63,6 +64,7 @@ struct EpochSolution {
   Eigen::Vector2d position_en_m = Eigen::Vector2d::Zero();
   std::vector<double> delta_rad;  // per radar: azimuth error at this epoch
   int iterations = 0;
+  bool singular = false;  // the epoch's geometry does not determine it
 };
 
 struct EpochAverageResult {
@@ -72,7 +74,8 @@ struct EpochAverageResult {
 
 // Solves one epoch (steps 4-5): `horizontal_m` and `azimuth_rad` are every
 // radar's interpolated readings, `antennas` their positions. Returns false when
-// the iteration cap is hit or the normal matrix is singular.
+// the iteration cap is hit, or when the geometry does not determine the epoch
+// (solution->singular: the lines of sight do not cross, or A^T A is singular).
 bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
                 const std::vector<double>& horizontal_m,
                 const std::vector<double>& azimuth_rad,
