@@ -9,6 +9,15 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# A sanitizer build of everything (README, "Reliability"): ASan + UBSan, -O1 -g,
+# in its own build folder, e.g. cmake -S . -B build-asan -DRADARCAL_SANITIZE=ON.
+option(RADARCAL_SANITIZE "Build with AddressSanitizer and UBSan (-O1 -g)" OFF)
+if(RADARCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # All dependencies come from Debian 12 packages (see tools/setup).
 find_package(Ceres 2.1 REQUIRED)  # brings Eigen, SuiteSparse, glog, gflags
 find_package(gflags REQUIRED)
@@ -63,6 +72,7 @@ add_executable(radarcal_cli
   tools/radarcal/crlb.cc
   tools/radarcal/demo.cc
   tools/radarcal/merge.cc
+  tools/radarcal/output_folder.cc
   tools/radarcal/simulate.cc
   tools/radarcal/study.cc
 )

@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "common_flags.h"
+#include "output_folder.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
 #include "radarcal/io/calibration_io.h"
@@ -48,7 +49,8 @@ int RunCalibrate() {
                            log.network, kNaN, &baseline_options, &error))) {
     return BadInput("calibrate: " + error);
   }
-  if (!EnsureDirectory(FLAGS_output_dir, &error)) return BadInput(error);
+  OutputFolder out(FLAGS_output_dir);
+  if (!out.CheckUsable(&error)) return BadInput(error);
 
   std::vector<Calibration> results;
   BatchResult batch;
@@ -61,27 +63,28 @@ int RunCalibrate() {
     baseline = CalibrateEpochAverage(log, baseline_options);
     results.push_back(baseline.calibration);
   }
-  const std::string& dir = FLAGS_output_dir;
-  bool ok =
-      WriteCalibrations(JoinPath(dir, "calibration.json"), results, &error);
+  bool ok = out.Write("calibration.json", CalibrationsToJson(results), &error);
   if (ok && run_batch && batch.calibration.IsUsable()) {
-    ok = WriteFileAtomically(JoinPath(dir, "trajectory.csv"),
-                             TrajectoryToCsv(batch.trajectory), &error) &&
-         WriteFileAtomically(JoinPath(dir, "residuals.csv"),
-                             ResidualsToCsv(log.network, batch.residuals),
-                             &error);
+    ok = out.Write("trajectory.csv", TrajectoryToCsv(batch.trajectory),
+                   &error) &&
+         out.Write("residuals.csv",
+                   ResidualsToCsv(log.network, batch.residuals), &error);
   }
   if (ok && run_baseline && FLAGS_epoch_deltas) {
-    ok = WriteFileAtomically(JoinPath(dir, "epoch_deltas.csv"),
-                             EpochDeltasToCsv(log.network, baseline.epochs),
-                             &error);
+    ok = out.Write("epoch_deltas.csv",
+                   EpochDeltasToCsv(log.network, baseline.epochs), &error);
   }
   if (!ok) return BadInput(error);
+  out.Commit();
   std::printf("%s", CalibrationTable(log.network, results, nullptr).c_str());
+  int status = kExitOk;
   for (const Calibration& c : results) {
-    if (!c.IsUsable()) return kExitEstimationFailed;
+    if (c.IsUsable()) continue;
+    std::fprintf(stderr, "radarcal: %s failed: %s\n", c.estimator.c_str(),
+                 c.message.c_str());
+    status = kExitEstimationFailed;
   }
-  return kExitOk;
+  return status;
 }
 
 }  // namespace radarcal::cli

@@ -9,7 +9,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <iostream>
+#include <exception>
+#include <new>
 
 #include "commands.h"
 #include "common_flags.h"
@@ -253,7 +254,21 @@ int Main(int argc, char** argv) {
   }
   if (const int status = SetFlags(*command, argc, argv); status != kExitOk)
     return status;
-  return command->run();
+  // The boundary: nothing a command throws (out of memory included) may end
+  // the process without a message; the unwinding removes any output folder a
+  // command had not committed.
+  try {
+    return command->run();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "radarcal: %s: out of memory (the input is too large for "
+                 "this machine's memory)\n",
+                 command->name);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "radarcal: %s: internal error: %s\n", command->name,
+                 e.what());
+  }
+  return kExitEstimationFailed;
 }
 
 }  // namespace radarcal::cli

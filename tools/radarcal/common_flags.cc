@@ -33,6 +33,9 @@ DEFINE_double(
 
 // Batch estimator.
 DEFINE_double(knot_interval_s, 1.0, "batch: trajectory knot spacing, seconds");
+DEFINE_double(segment_gap_s, radarcal::BatchModel().segment_gap_s,
+              "batch: a gap longer than this, seconds, in which no radar sees "
+              "the drone splits the trajectory into independent segments");
 DEFINE_double(accel_sigma_mps2, 2.0,
               "batch: motion prior, sigma of the drone's "
               "acceleration averaged over one knot interval, m/s^2");
@@ -98,6 +101,7 @@ namespace radarcal::cli {
 
 const std::vector<std::string> kBatchFlags = {"target_height_m",
                                               "knot_interval_s",
+                                              "segment_gap_s",
                                               "accel_sigma_mps2",
                                               "loss",
                                               "loss_scale",
@@ -145,6 +149,7 @@ bool ParseLinearSolver(const std::string& name, ceres::LinearSolverType* type) {
 bool BatchOptionsFromFlags(BatchOptions* options, std::string* why) {
   BatchModel& model = options->model;
   model.knot_interval_s = FLAGS_knot_interval_s;
+  model.segment_gap_s = FLAGS_segment_gap_s;
   model.accel_sigma_mps2 = FLAGS_accel_sigma_mps2;
   if (FlagSet("target_height_m")) model.target_height_m = FLAGS_target_height_m;
   model.height_above_antennas_m = FLAGS_height_above_antennas_m;
@@ -219,17 +224,13 @@ std::string DefaultProblemPath() {
   return std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json";
 }
 
-bool WriteSimulatedFlight(const std::string& dir, const SimulatedFlight& flight,
+bool WriteSimulatedFlight(const SimulatedFlight& flight, OutputFolder* out,
                           std::string* error) {
-  return EnsureDirectory(dir, error) &&
-         WriteNetwork(JoinPath(dir, "network.json"), flight.log.network,
-                      error) &&
-         WriteMeasurements(JoinPath(dir, "measurements.csv"), flight.log,
-                           error) &&
-         WriteTruth(JoinPath(dir, "truth.json"), flight.truth, error) &&
-         WriteFileAtomically(JoinPath(dir, "trajectory_truth.csv"),
-                             TrajectoryToCsv(SampleTruePath(flight.path, 1.0)),
-                             error);
+  return out->Write("network.json", NetworkToJson(flight.log.network), error) &&
+         out->Write("measurements.csv", MeasurementsToCsv(flight.log), error) &&
+         out->Write("truth.json", TruthToJson(flight.truth), error) &&
+         out->Write("trajectory_truth.csv",
+                    TrajectoryToCsv(SampleTruePath(flight.path, 1.0)), error);
 }
 
 bool FilterTrack(const std::string& track_id, FlightLog* log,

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "output_folder.h"
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
@@ -40,8 +41,8 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
 std::string DefaultProblemPath();
 
 // Writes a simulated flight as simulate does: network.json, measurements.csv,
-// truth.json and trajectory_truth.csv, creating `dir` if needed.
-bool WriteSimulatedFlight(const std::string& dir, const SimulatedFlight& flight,
+// truth.json and trajectory_truth.csv.
+bool WriteSimulatedFlight(const SimulatedFlight& flight, OutputFolder* out,
                           std::string* error);
 
 // Keeps only the rows of one track (no-op for an empty id); fails when nothing

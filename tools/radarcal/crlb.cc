@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "common_flags.h"
+#include "output_folder.h"
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/io/file_util.h"
@@ -53,11 +54,11 @@ int Report(const std::string& source, const Network& network,
   if (bound.singular) std::printf("warning: the information is singular\n");
   if (FLAGS_output_dir.empty()) return kExitOk;
   std::string error;
-  if (!EnsureDirectory(FLAGS_output_dir, &error) ||
-      !WriteFileAtomically(JoinPath(FLAGS_output_dir, "crlb.json"),
-                           json.dump(2) + "\n", &error)) {
+  OutputFolder out(FLAGS_output_dir);
+  if (!out.Write("crlb.json", json.dump(2) + "\n", &error)) {
     return BadInput(error);
   }
+  out.Commit();
   return kExitOk;
 }
 

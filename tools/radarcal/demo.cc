@@ -52,12 +52,12 @@ int RunDemo() {
       "%s", CalibrationTable(flight.log.network, results, &flight.truth, &bound)
                 .c_str());
   if (!FLAGS_output_dir.empty()) {
-    const std::string& dir = FLAGS_output_dir;
-    if (!WriteSimulatedFlight(dir, flight, &error) ||
-        !WriteCalibrations(JoinPath(dir, "calibration.json"), results,
-                           &error)) {
+    OutputFolder out(FLAGS_output_dir);
+    if (!WriteSimulatedFlight(flight, &out, &error) ||
+        !out.Write("calibration.json", CalibrationsToJson(results), &error)) {
       return BadInput(error);
     }
+    out.Commit();
   }
   for (const Calibration& c : results) {
     if (!c.IsUsable()) return kExitEstimationFailed;

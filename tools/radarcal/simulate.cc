@@ -39,7 +39,9 @@ int RunSimulate() {
         path, 0, "fewer than 2 radars detect the drone in this flight"));
   }
   const std::string& dir = FLAGS_output_dir;
-  if (!WriteSimulatedFlight(dir, flight, &error)) return BadInput(error);
+  OutputFolder out(dir);
+  if (!WriteSimulatedFlight(flight, &out, &error)) return BadInput(error);
+  out.Commit();
   const std::vector<int> counts = flight.log.CountPerRadar();
   std::printf("simulated %s, seed %llu: %.1f s flight, %zu measurements (",
               problem.name.c_str(), static_cast<unsigned long long>(FLAGS_seed),
