@@ -230,6 +230,107 @@ TEST(Batch, WarnsWhenTheRadarsAreNearlyColocated) {
   }
 }
 
+TEST(KnotGrid, SegmentsOnlyWhereThereIsData) {
+  KnotGrid grid;
+  std::string why;
+  ASSERT_TRUE(KnotGrid::ForTimes({0.0, 0.4, 2.5, 1e7, 1e7 + 3.2}, 1.0, 30.0,
+                                 &grid, &why))
+      << why;
+  ASSERT_EQ(grid.segments.size(), 2u);
+  EXPECT_EQ(grid.segments[0].count, 4);  // 0, 1, 2, 3 s
+  EXPECT_EQ(grid.segments[0].measurements, 3);
+  EXPECT_EQ(grid.segments[1].first_knot, 4);
+  EXPECT_EQ(grid.segments[1].count, 5);
+  EXPECT_EQ(grid.count, 9);
+  EXPECT_DOUBLE_EQ(grid.Time(5), 1e7 + 1.0);
+  EXPECT_TRUE(grid.EndsSegment(3));
+  EXPECT_FALSE(grid.EndsSegment(4));
+  EXPECT_EQ(grid.Bracket(2.5), 2);
+  EXPECT_EQ(grid.Bracket(3.0), 2);  // the last pair of its segment
+  EXPECT_EQ(grid.Bracket(1e7 + 3.2), 7);
+  EXPECT_EQ(grid.Bracket(5e6), 2);  // in the gap: the earlier segment
+  EXPECT_EQ(grid.Bracket(-1e300), 0);
+  EXPECT_EQ(grid.Bracket(1e300), 7);
+  // Sizes are checked before they become integers.
+  EXPECT_FALSE(KnotGrid::ForTimes({0.0, 1e12}, 1e-3, 1e13, &grid, &why));
+  EXPECT_NE(why.find("more than 10000000 trajectory knots"), std::string::npos)
+      << why;
+}
+
+// Two flights 1e7 s apart (the second the first replayed): two independent
+// trajectories, shared biases, exact, in the memory of two short flights.
+TEST(Batch, NoiseFreeFlightsFarApartAreSegmentsOfOneCalibration) {
+  const SimulatedFlight flight =
+      SimulateOrFail(NoiseFreeProblem({14.9, -15.0, 7.25, -3.5}), 1);
+  FlightLog log = flight.log;
+  for (Measurement m : flight.log.measurements) {
+    m.time_s += 1e7;
+    log.measurements.push_back(m);
+  }
+  BatchOptions options;
+  options.model.target_height_m = 20.0;
+  const BatchResult result = CalibrateBatch(log, options);
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  ASSERT_EQ(result.calibration.segments.size(), 2u);
+  EXPECT_EQ(result.calibration.segments[1].measurements,
+            static_cast<int>(flight.log.measurements.size()));
+  EXPECT_EQ(result.calibration.knots, 2 * result.calibration.segments[0].knots);
+  for (int r = 0; r < 4; ++r) {
+    EXPECT_NEAR(ErrorDeg(result.calibration, flight.truth, r), 0.0, 1e-6) << r;
+  }
+}
+
+// One stray row far from the flight cannot fix a trajectory of its own: it is
+// left out, counted as an outlier, and named in a warning.
+TEST(Batch, AnIsolatedRowIsLeftOutWithAWarning) {
+  const SimulatedFlight flight =
+      SimulateOrFail(NoiseFreeProblem({1.0, 2.0, 3.0, 4.0}), 1);
+  FlightLog log = flight.log;
+  Measurement stray = log.measurements[10];
+  stray.time_s += 1e7;
+  log.measurements.insert(log.measurements.begin() + 20, stray);  // unsorted
+  BatchOptions options;
+  options.model.target_height_m = 20.0;
+  const BatchResult result = CalibrateBatch(log, options);
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  EXPECT_EQ(result.calibration.excluded, 1);
+  EXPECT_EQ(result.calibration.segments.size(), 1u);
+  ASSERT_EQ(result.residuals.size(), log.measurements.size());
+  EXPECT_TRUE(result.residuals[20].excluded);
+  EXPECT_TRUE(result.residuals[20].outlier);
+  EXPECT_FALSE(result.residuals[21].excluded);
+  EXPECT_EQ(result.calibration.radars[stray.radar].outliers, 1);
+  bool warned = false;
+  for (const std::string& w : result.calibration.warnings)
+    warned |= w.find("1 measurement(s) left out") != std::string::npos;
+  EXPECT_TRUE(warned);
+  for (int r = 0; r < 4; ++r) {
+    EXPECT_NEAR(ErrorDeg(result.calibration, flight.truth, r), 0.0, 1e-6) << r;
+  }
+}
+
+// Co-located radars: the ranges cannot place the drone, whatever the compass
+// says; both estimators fail and say why, instead of returning numbers.
+TEST(Batch, CoLocatedRadarsFailInBothEstimators) {
+  Problem problem = NoiseFreeProblem({1.0, 2.0, 3.0, 4.0});
+  for (ProblemRadar& radar : problem.radars)
+    radar.position_enu_m = Eigen::Vector3d(0.0, 0.0, 2.0);
+  problem.radars[0].sensor.range_sigma_m = Distribution::Fixed(0.5);
+  const SimulatedFlight flight = SimulateOrFail(problem, 3);
+  const BatchResult batch = CalibrateBatch(flight.log, BatchOptions());
+  EXPECT_FALSE(batch.calibration.IsUsable());
+  EXPECT_NE(batch.calibration.message.find("lines of sight do not cross"),
+            std::string::npos)
+      << batch.calibration.message;
+  const EpochAverageResult baseline =
+      CalibrateEpochAverage(flight.log, EpochAverageOptions());
+  EXPECT_FALSE(baseline.calibration.IsUsable());
+  EXPECT_NE(baseline.calibration.message.find("do not cross"),
+            std::string::npos)
+      << baseline.calibration.message;
+  EXPECT_GT(baseline.calibration.epochs_singular, 0);
+}
+
 TEST(Multilaterate, UniqueFixWithThreeRadarsMirrorPairWithTwo) {
   const std::vector<Eigen::Vector3d> antennas = {
       {0, 0, 2}, {1000, 0, 2}, {0, 1000, 5}};

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -233,6 +234,26 @@ class CliRunTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
 
+  // An estimation failure (exit 3): one stderr line per failed estimator,
+  // and the only output is run/calibration.json, every result failed and
+  // without a single correction.
+  void ExpectOnlyFailedCalibration(const RunResult& result) {
+    for (const std::string& line : Split(result.err, '\n', false)) {
+      EXPECT_EQ(line.rfind("radarcal: ", 0), 0u) << line;
+    }
+    EXPECT_EQ(ListEntries(out_dir_), "run/\nrun/calibration.json\n");
+    const nlohmann::json calibration = nlohmann::json::parse(
+        ReadAll((out_dir_ / "run" / "calibration.json").string()), nullptr,
+        false);
+    ASSERT_TRUE(calibration.is_object());
+    for (const nlohmann::json& r : calibration.at("results")) {
+      EXPECT_EQ(r.at("status"), "failed");
+      for (const nlohmann::json& radar : r.at("radars")) {
+        EXPECT_TRUE(radar.at("azimuth_correction_deg").is_null());
+      }
+    }
+  }
+
   RunResult Run(const std::string& args) {
     return RunCli(Split(Substitute(args, out_dir_.string()), ' ', false),
                   out_dir_, capture_dir_);
@@ -257,6 +278,10 @@ TEST_P(CliBadInputTest, Case) {
   const std::string expected = Substitute(c.stderr_prefix, out_dir_);
   EXPECT_EQ(first_line.substr(0, expected.size()), expected)
       << "the first stderr line must start with the expected text";
+  if (c.exit_code == 3) {
+    ExpectOnlyFailedCalibration(result);
+    return;
+  }
   const bool usage = c.name.rfind("usage_", 0) == 0;
   if (!usage) {
     EXPECT_EQ(result.err, first_line + "\n")

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,8 @@
 #include <sstream>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/io/measurements_io.h"
+#include "radarcal/io/network_io.h"
 #include "test_util.h"
 
 namespace radarcal {
@@ -186,6 +189,55 @@ TEST_F(CliTest, EstimationFailureExitsThreeWithNoNumbers) {
   EXPECT_TRUE(calibration["results"][0]["radars"][0]["azimuth_correction_deg"]
                   .is_null());
   EXPECT_FALSE(std::filesystem::exists(Dir("out") + "/trajectory.csv"));
+}
+
+// Out of memory is a message and exit 3, not an abort, and the output folder
+// the command would have created is not left behind. The child runs with its
+// address space capped far below what this 500,000-row flight needs.
+TEST_F(CliTest, OutOfMemoryExitsThreeAndLeavesNoFolder) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space, so "
+                  "an address-space cap cannot stand for a small memory here";
+#endif
+  Problem problem = testing::LoadProblem("paper_4radar");
+  for (ProblemRadar& radar : problem.radars)
+    radar.sensor.scan_rate_hz = Distribution::Fixed(10.0);
+  std::vector<Eigen::Vector2d>& w = problem.route.waypoints_enu_m;
+  const std::vector<Eigen::Vector2d> loop(w.begin() + 1, w.end() - 1);
+  w.pop_back();
+  for (int lap = 0; lap < 19; ++lap)
+    w.insert(w.end(), loop.begin(), loop.end());
+  w.push_back({39.0, 600.0});
+  const SimulatedFlight flight = testing::SimulateOrFail(problem, 1);
+  ASSERT_GT(flight.log.measurements.size(), 500000u);
+  std::string error;
+  ASSERT_TRUE(WriteNetwork(Dir("network.json"), flight.log.network, &error));
+  ASSERT_TRUE(WriteMeasurements(Dir("measurements.csv"), flight.log, &error));
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit cap = {160u << 20, 160u << 20};
+    setrlimit(RLIMIT_AS, &cap);
+    const int err =
+        open(Dir(".stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(err, 2);
+    const int out = open("/dev/null", O_WRONLY);
+    dup2(out, 1);
+    const std::string network = "--network=" + Dir("network.json");
+    const std::string measurements =
+        "--measurements=" + Dir("measurements.csv");
+    const std::string output = "--output_dir=" + Dir("out");
+    execl(RADARCAL_BINARY, RADARCAL_BINARY, "calibrate", network.c_str(),
+          measurements.c_str(), output.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_EQ(Slurp(Dir(".stderr")),
+            "radarcal: calibrate: out of memory (the input is too large for "
+            "this machine's memory)\n");
+  EXPECT_FALSE(std::filesystem::exists(Dir("out")));
 }
 
 }  // namespace

@@ -65,7 +65,9 @@ TEST(Crlb, SchurComplementEqualsDenseInverse) {
   const SimulatedFlight flight = SimulateOrFail(problem, 2);
   BatchModel model;
   model.estimate_range_bias = true;
-  const KnotGrid grid = BatchGrid(flight.log, model);
+  KnotGrid grid;
+  std::string why;
+  ASSERT_TRUE(BatchGrid(flight.log, model, &grid, &why)) << why;
   BatchParameters parameters(grid.count, 2, 4);
   for (int k = 0; k < grid.count; ++k) {
     const Eigen::Vector3d p = flight.path.Position(grid.Time(k));

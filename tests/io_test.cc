@@ -2,12 +2,14 @@
 // variants, round trips, and atomic writes. Malformed input is covered by
 // cli_bad_input_test.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "radarcal/core/angles.h"
 #include "radarcal/io/calibration_io.h"
@@ -246,6 +248,157 @@ TEST(ParseFiniteDouble, AcceptsDecimalsRejectsTheRest) {
        {"", "nan", "NaN", "inf", "-inf", "0x10", "1.5x", "1,5", " ", "1e999"}) {
     EXPECT_FALSE(ParseFiniteDouble(bad, &v)) << bad;
   }
+}
+
+// A JSON document nested far deeper than any input needs is refused before a
+// value is built, with the pointer where it goes too deep; nothing recurses.
+TEST_F(IoTest, JsonNestingIsCappedWithAPointer) {
+  const int depth = 100000;
+  const std::string path =
+      Write("deep.json", "{\"radars\": " + std::string(depth, '[') +
+                             std::string(depth, ']') + "}");
+  Network network;
+  std::string error;
+  EXPECT_FALSE(ReadNetwork(path, &network, &error));
+  std::string pointer = "/radars";
+  for (int i = 0; i < 63; ++i) pointer += "/0";
+  EXPECT_EQ(error, path + ":" + pointer + ": nesting deeper than 64 levels");
+  // 64 levels are fine (and then fail as what they are).
+  const std::string ok =
+      Write("ok.json", "{\"radars\": " + std::string(63, '[') +
+                           std::string(63, ']') + "}");
+  EXPECT_FALSE(ReadNetwork(ok, &network, &error));
+  EXPECT_EQ(error.find("nesting"), std::string::npos) << error;
+}
+
+TEST_F(IoTest, JsonErrorsAreOneLineWithEscapedPointers) {
+  Network network;
+  std::string error;
+  // RFC 6901 escapes, then control characters.
+  const std::string path =
+      Write("keys.json", R"({"radars": [{"id": "R1", "east_m": 0, "north_m": 0,
+        "up_m": 0, "a/b~c\nd": 1}]})");
+  EXPECT_FALSE(ReadNetwork(path, &network, &error));
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  EXPECT_NE(error.find(":/radars/0/a~1b~0c\\nd: unknown key"),
+            std::string::npos)
+      << error;
+  // A duplicate key is an error, not "the last one wins".
+  const std::string duplicate =
+      Write("dup.json", R"({"radars": [{"id": "R1", "id": "R2", "east_m": 0,
+        "north_m": 0, "up_m": 0}]})");
+  EXPECT_FALSE(ReadNetwork(duplicate, &network, &error));
+  EXPECT_EQ(error, duplicate + ":/radars/0/id: duplicate key \"id\"");
+  // A mistyped value is described, never printed whole.
+  std::string items = "1";
+  for (int i = 0; i < 50000; ++i) items += ",1";
+  const std::string list =
+      Write("list.json", "{\"radars\": [{\"id\": \"R1\", \"east_m\": [" +
+                             items + "], \"north_m\": 0, \"up_m\": 0}]}");
+  EXPECT_FALSE(ReadNetwork(list, &network, &error));
+  EXPECT_EQ(error, list +
+                       ":/radars/0/east_m: must be a number, got a list of "
+                       "50001 items");
+}
+
+TEST(Printable, EscapesControlCharactersAndCutsLongText) {
+  EXPECT_EQ(Printable("a\nb\tc\r\x01"), "a\\nb\\tc\\r\\x01");
+  EXPECT_EQ(Printable(std::string(100, 'x'), 10), std::string(10, 'x') + "...");
+  EXPECT_EQ(Printable("R1"), "R1");
+}
+
+TEST_F(IoTest, InputsThatAreNotFilesOrTooLargeAreRefused) {
+  std::string content, error;
+  EXPECT_FALSE(ReadFileToString("/dev/zero", &content, &error));
+  EXPECT_EQ(error,
+            "/dev/zero:0: is not a regular file or a pipe (a device or "
+            "a socket); give a file");
+  const std::string big = Write("big.txt", std::string(3 << 20, 'x'));
+  EXPECT_FALSE(ReadFileToString(big, &content, &error, 2u << 20));
+  EXPECT_EQ(error, big + ":0: larger than the 2 MiB this input may have");
+  EXPECT_TRUE(content.empty());
+  // A pipe is read, and its length checked as it arrives.
+  const std::string fifo = (dir_ / "pipe").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo) << "time_s,radar_id\n"; });
+  EXPECT_TRUE(ReadFileToString(fifo, &content, &error)) << error;
+  writer.join();
+  EXPECT_EQ(content, "time_s,radar_id\n");
+}
+
+TEST_F(IoTest, CsvReaderStreamsAndRefusesEndlessLines) {
+  const std::string path =
+      Write("m.csv", "\xEF\xBB\xBF# comment\r\na,b\r\n1,2\r\n\r\n3, 4\r\n");
+  CsvReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.Open(path, &error)) << error;
+  EXPECT_EQ(reader.header(), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(reader.header_line(), 2);
+  std::vector<std::string_view> fields;
+  int line = 0;
+  ASSERT_TRUE(reader.Next(&fields, &line, &error));
+  EXPECT_EQ(line, 3);
+  EXPECT_EQ(fields[1], "2");
+  ASSERT_TRUE(reader.Next(&fields, &line, &error));
+  EXPECT_EQ(line, 5);
+  EXPECT_EQ(fields[1], "4");
+  EXPECT_FALSE(reader.Next(&fields, &line, &error));
+  EXPECT_EQ(error, "");
+  // A line that never ends is stopped after 1 MiB, not read into memory.
+  const std::string endless =
+      Write("endless.csv", "a,b\n1," + std::string(3 << 20, '7'));
+  CsvReader endless_reader;
+  ASSERT_TRUE(endless_reader.Open(endless, &error)) << error;
+  EXPECT_FALSE(endless_reader.Next(&fields, &line, &error));
+  EXPECT_EQ(error,
+            endless + ":2: line longer than 1 MiB (is this a CSV file?)");
+}
+
+TEST_F(IoTest, MeasurementsOutsideTheirPlausibleRangeAreRefused) {
+  Network network;
+  network.radars = {{"A"}, {"B"}};
+  std::vector<Measurement> m;
+  std::string error;
+  const std::string header = "time_s,radar_id,range_m,azimuth_deg\n";
+  const std::string good = "0,A,100,1\n1,B,100,2\n";
+  EXPECT_FALSE(ReadMeasurements(
+      Write("t.csv", header + good + "1e11,A,100,1\n"), network, &m, &error));
+  EXPECT_NE(error.find(":4: time_s must lie in [-1e+10, 1e+10]"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(ReadMeasurements(
+      Write("r.csv", header + good + "2,A,1000001,1\n"), network, &m, &error));
+  EXPECT_NE(error.find(":4: range_m must lie in"), std::string::npos) << error;
+  // UNIX stamps are fine; mixing them with relative stamps is not.
+  EXPECT_TRUE(ReadMeasurements(
+      Write("unix.csv", header + "1765680000.25,A,100,1\n1765680001,B,100,2\n"),
+      network, &m, &error))
+      << error;
+  EXPECT_FALSE(ReadMeasurements(
+      Write("mixed.csv", header + good + "1765680000.25,A,100,1\n"), network,
+      &m, &error));
+  EXPECT_NE(error.find(":4: time_s 1765680000.25 is "), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("(line 2); one log may span at most 366 days"),
+            std::string::npos)
+      << error;
+}
+
+TEST_F(IoTest, MeasurementsAreSortedInPlaceKeepingTiesInFileOrder) {
+  Network network;
+  network.radars = {{"A"}, {"B"}};
+  std::vector<Measurement> m;
+  std::string error;
+  ASSERT_TRUE(ReadMeasurements(
+      Write("u.csv",
+            "time_s,radar_id,range_m,azimuth_deg\n5,A,1,0\n1,B,2,0\n5,B,3,0\n"
+            "0,A,4,0\n1,A,5,0\n"),
+      network, &m, &error))
+      << error;
+  std::vector<double> ranges;
+  for (const Measurement& row : m) ranges.push_back(row.range_m);
+  EXPECT_EQ(ranges, (std::vector<double>{4, 2, 5, 1, 3}));
+  EXPECT_EQ(m[1].line, 3);
 }
 
 }  // namespace
