@@ -7,7 +7,10 @@
 #include <set>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/io/calibration_io.h"
 #include "radarcal/io/measurements_io.h"
+#include "radarcal/io/network_io.h"
+#include "radarcal/io/tables_io.h"
 #include "radarcal/sim/simulator.h"
 #include "test_util.h"
 
@@ -239,6 +242,53 @@ TEST(Simulator, SameSeedSameBytesDifferentSeedsDiffer) {
   const std::string c = MeasurementsToCsv(SimulateOrFail(problem, 43).log);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// 64-bit FNV-1a of a text: a stable fingerprint of simulated output.
+std::uint64_t Fnv1a(const std::string& text) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+// The output of today's problems is pinned: new simulator features draw from
+// their own stream and must not move a byte of the existing ones. The hashes
+// were recorded from `radarcal simulate --seed=1` before those features.
+TEST(Simulator, ShippedProblemsKeepTheirBytes) {
+  struct Pinned {
+    const char* problem;
+    bool write_sigmas;
+    std::uint64_t measurements, truth, network, trajectory;
+  };
+  for (const Pinned& p : std::vector<Pinned>{
+           {"paper_4radar", false, 0xe7d21f5fb451b788ULL, 0x53fa880ec0f993aaULL,
+            0x2a0f26ddc252399aULL, 0x3a331fedf7330d87ULL},
+           {"paper_4radar", true, 0xe7d21f5fb451b788ULL, 0x53fa880ec0f993aaULL,
+            0xa63d2cc5ccda76faULL, 0x3a331fedf7330d87ULL},
+           {"paper_3radar", false, 0x7703f82909d55a9bULL, 0x3977141511fff911ULL,
+            0x3a54574bdc63c4c1ULL, 0x3f6cebb46a775111ULL},
+           {"stress_3d", false, 0x77752a188a2acc54ULL, 0xfa123961b4dd54afULL,
+            0x2a0f26ddc252399aULL, 0x3a331fedf7330d87ULL},
+           {"stress_clutter", false, 0x9adb07eafb2a2667ULL,
+            0xb50e7ae4460a93cdULL, 0x2a0f26ddc252399aULL,
+            0x3a331fedf7330d87ULL}}) {
+    SimulateOptions options;
+    options.write_sigmas = p.write_sigmas;
+    SimulatedFlight flight;
+    std::string error;
+    ASSERT_TRUE(Simulate(LoadProblem(p.problem), 1, options, &flight, &error))
+        << error;
+    SCOPED_TRACE(std::string(p.problem) +
+                 (p.write_sigmas ? " --write_sigmas" : ""));
+    EXPECT_EQ(Fnv1a(MeasurementsToCsv(flight.log)), p.measurements);
+    EXPECT_EQ(Fnv1a(TruthToJson(flight.truth)), p.truth);
+    EXPECT_EQ(Fnv1a(NetworkToJson(flight.log.network)), p.network);
+    EXPECT_EQ(Fnv1a(TrajectoryToCsv(SampleTruePath(flight.path, 1.0))),
+              p.trajectory);
+  }
 }
 
 TEST(Random, StreamsAreReproducibleAndDistinct) {
