@@ -1,5 +1,5 @@
 // xoshiro256** seeded by SplitMix64 (Blackman & Vigna), polar Box-Muller
-// normals.
+// normals, Marsaglia-Tsang gamma variates.
 #include "radarcal/sim/random.h"
 
 #include <cmath>
@@ -61,6 +61,28 @@ double Rng::Normal() {
   spare_ = v * scale;
   have_spare_ = true;
   return u * scale;
+}
+
+double Rng::ChiSquare(double dof) {
+  // Marsaglia & Tsang (2000), "A simple method for generating gamma
+  // variables"; a shape below 1 is boosted: Gamma(a) = Gamma(a + 1) U^(1/a).
+  double shape = dof / 2.0, boost = 1.0;
+  if (shape < 1.0) {
+    boost = std::pow(1.0 - Uniform(), 1.0 / shape);  // 1 - U lies in (0, 1]
+    shape += 1.0;
+  }
+  const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
+  for (;;) {
+    const double x = Normal();
+    double v = 1.0 + c * x;
+    if (v <= 0.0) continue;
+    v = v * v * v;
+    const double u = 1.0 - Uniform();
+    if (u < 1.0 - 0.0331 * x * x * x * x ||
+        std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) {
+      return 2.0 * d * v * boost;
+    }
+  }
 }
 
 int Rng::Index(int size) { return static_cast<int>(Uniform() * size) % size; }

@@ -23,7 +23,11 @@ class Rng {
   std::uint64_t NextBits();  // xoshiro256**
   double Uniform();          // [0, 1), 53 random bits
   double Uniform(double low, double high);
-  double Normal();      // standard normal (polar Box-Muller)
+  double Normal();  // standard normal (polar Box-Muller)
+  // Chi-square with `dof` > 0 degrees of freedom: 2 Gamma(dof / 2) by
+  // Marsaglia & Tsang's rejection method, so it consumes a variable number of
+  // draws (give it a stream of its own).
+  double ChiSquare(double dof);
   int Index(int size);  // uniform in [0, size)
 
  private:
