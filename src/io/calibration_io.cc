@@ -176,6 +176,9 @@ std::string TruthToJson(const SimulationTruth& truth) {
   json["seed"] = truth.seed;
   json["target_height_m"] = truth.target_height_m;
   json["flight_duration_s"] = truth.flight_duration_s;
+  if (std::isfinite(truth.stated_sigma_scale)) {
+    json["stated_sigma_scale"] = truth.stated_sigma_scale;
+  }
   json["radars"] = OrderedJson::array();
   for (const RadarTruth& r : truth.radars) {
     OrderedJson j;
@@ -191,6 +194,23 @@ std::string TruthToJson(const SimulationTruth& truth) {
     }
     j["scan_rate_hz"] = r.scan_rate_hz;
     j["scan_phase_s"] = r.scan_phase_s;
+    // The model deviations appear only when on, so files of problems without
+    // them keep their bytes.
+    auto nonzero = [&j](const char* key, double value) {
+      if (value != 0.0) j[key] = value;
+    };
+    nonzero("azimuth_noise_dof", r.azimuth_noise_dof);
+    nonzero("range_noise_dof", r.range_noise_dof);
+    nonzero("azimuth_harmonic1_cos_deg", RadToDeg(r.azimuth_harmonic1_cos_rad));
+    nonzero("azimuth_harmonic1_sin_deg", RadToDeg(r.azimuth_harmonic1_sin_rad));
+    nonzero("azimuth_harmonic2_cos_deg", RadToDeg(r.azimuth_harmonic2_cos_rad));
+    nonzero("azimuth_harmonic2_sin_deg", RadToDeg(r.azimuth_harmonic2_sin_rad));
+    nonzero("azimuth_range_slope_deg_per_km",
+            RadToDeg(r.azimuth_range_slope_rad_per_m) * 1000.0);
+    if (r.tilt_rad != 0.0) {
+      j["tilt_deg"] = RadToDeg(r.tilt_rad);
+      j["tilt_direction_deg"] = RadToDeg(r.tilt_direction_rad);
+    }
     json["radars"].push_back(j);
   }
   return json.dump(2) + "\n";
@@ -213,6 +233,7 @@ bool ReadTruth(const std::string& path, SimulationTruth* truth,
   truth->seed = static_cast<unsigned long long>(seed);
   f.OptionalNumber("target_height_m", &truth->target_height_m);
   f.OptionalNumber("flight_duration_s", &truth->flight_duration_s);
+  f.OptionalNumber("stated_sigma_scale", &truth->stated_sigma_scale);
   const nlohmann::json* radars = f.Array("radars", true);
   if (!f.ok()) {
     *error = f.error();
@@ -231,10 +252,28 @@ bool ReadTruth(const std::string& path, SimulationTruth* truth,
     r.OptionalNumber("elevation_sigma_deg", &elevation_sigma_deg);
     r.OptionalNumber("scan_rate_hz", &t.scan_rate_hz);
     r.OptionalNumber("scan_phase_s", &t.scan_phase_s);
+    r.OptionalNumber("azimuth_noise_dof", &t.azimuth_noise_dof);
+    r.OptionalNumber("range_noise_dof", &t.range_noise_dof);
+    double harmonic_deg[4] = {0.0, 0.0, 0.0, 0.0};
+    double slope_deg_per_km = 0.0, tilt_deg = 0.0, tilt_direction_deg = 0.0;
+    r.OptionalNumber("azimuth_harmonic1_cos_deg", &harmonic_deg[0]);
+    r.OptionalNumber("azimuth_harmonic1_sin_deg", &harmonic_deg[1]);
+    r.OptionalNumber("azimuth_harmonic2_cos_deg", &harmonic_deg[2]);
+    r.OptionalNumber("azimuth_harmonic2_sin_deg", &harmonic_deg[3]);
+    r.OptionalNumber("azimuth_range_slope_deg_per_km", &slope_deg_per_km);
+    r.OptionalNumber("tilt_deg", &tilt_deg);
+    r.OptionalNumber("tilt_direction_deg", &tilt_direction_deg);
     if (!r.ok()) {
       *error = r.error();
       return false;
     }
+    t.azimuth_harmonic1_cos_rad = DegToRad(harmonic_deg[0]);
+    t.azimuth_harmonic1_sin_rad = DegToRad(harmonic_deg[1]);
+    t.azimuth_harmonic2_cos_rad = DegToRad(harmonic_deg[2]);
+    t.azimuth_harmonic2_sin_rad = DegToRad(harmonic_deg[3]);
+    t.azimuth_range_slope_rad_per_m = DegToRad(slope_deg_per_km) / 1000.0;
+    t.tilt_rad = DegToRad(tilt_deg);
+    t.tilt_direction_rad = DegToRad(tilt_direction_deg);
     t.azimuth_bias_rad = DegToRad(bias_deg);
     t.azimuth_sigma_rad = DegToRad(azimuth_sigma_deg);
     t.elevation_sigma_rad = DegToRad(elevation_sigma_deg);

@@ -146,14 +146,31 @@ struct RadarTruth {
   double elevation_sigma_rad = kNaN;  // NaN for 2D radars
   double scan_rate_hz = 0.0;
   double scan_phase_s = 0.0;  // time of the first scan after the flight starts
+  // Deviations from the estimators' model (problems/README.md), 0 when off.
+  // Student-t degrees of freedom of the azimuth / range noise (0: Gaussian);
+  // the sigmas above are then the t scales.
+  double azimuth_noise_dof = 0.0;
+  double range_noise_dof = 0.0;
+  // Azimuth error a1 cos(b) + b1 sin(b) + a2 cos(2b) + b2 sin(2b) of the true
+  // bearing b, and k * slant range.
+  double azimuth_harmonic1_cos_rad = 0.0, azimuth_harmonic1_sin_rad = 0.0;
+  double azimuth_harmonic2_cos_rad = 0.0, azimuth_harmonic2_sin_rad = 0.0;
+  double azimuth_range_slope_rad_per_m = 0.0;
+  // Levelling error: the antenna's up axis leans by tilt_rad toward the
+  // azimuth tilt_direction_rad (clockwise from north).
+  double tilt_rad = 0.0;
+  double tilt_direction_rad = 0.0;
 };
 
 // The truth behind one simulated flight.
 struct SimulationTruth {
   std::string problem;  // problem name
   unsigned long long seed = 0;
-  double target_height_m = 0.0;  // ENU up of the drone
+  double target_height_m = 0.0;  // ENU up of the drone (time mean if it varies)
   double flight_duration_s = 0.0;
+  // The network's stated sigmas are the drawn ones times this (an operator's
+  // wrong sigma); NaN when the problem states none.
+  double stated_sigma_scale = kNaN;
   std::vector<RadarTruth> radars;
 };
 
