@@ -187,11 +187,32 @@ void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
 }
 
 void ReadRoute(JsonFields* f, Route* route) {
-  f->OnlyKeys(
-      {"waypoints_enu_m", "speed_mps", "height_m", "turn_radius_m", "comment"});
+  f->OnlyKeys({"waypoints_enu_m", "speed_mps", "height_m", "heights_m",
+               "turn_radius_m", "comment"});
   const nlohmann::json* points = f->Array("waypoints_enu_m", true);
   f->Number("speed_mps", &route->speed_mps);
-  f->Number("height_m", &route->height_m);
+  if (f->ok() && f->Has("height_m") && f->Has("heights_m")) {
+    return f->Fail("heights_m",
+                   "give either height_m (constant) or heights_m (one per "
+                   "waypoint), not both");
+  }
+  if (f->ok() && !f->Has("height_m") && !f->Has("heights_m")) {
+    return f->Fail("height_m",
+                   "required: give height_m (constant) or heights_m (one per "
+                   "waypoint)");
+  }
+  f->OptionalNumber("height_m", &route->height_m);
+  if (f->ok() && f->Has("heights_m")) {
+    const nlohmann::json* heights = f->Array("heights_m", false);
+    if (f->ok()) f->OptionalNumberList("heights_m", &route->heights_m);
+    if (f->ok() && points != nullptr && heights != nullptr &&
+        heights->size() != points->size()) {
+      return f->Fail(
+          "heights_m",
+          "needs one height per waypoint: " + std::to_string(heights->size()) +
+              " heights for " + std::to_string(points->size()) + " waypoints");
+    }
+  }
   f->OptionalNumber("turn_radius_m", &route->turn_radius_m);
   if (!f->ok()) return;
   if (points->size() < 2)
@@ -215,6 +236,9 @@ void ReadRoute(JsonFields* f, Route* route) {
   if (f->ok() && !FlightPath::FromRoute(*route, &path, &why)) {
     if (why.rfind("route: ", 0) == 0) why.erase(0, 7);
     f->Fail("waypoints_enu_m", why);
+  }
+  if (f->ok() && !route->heights_m.empty()) {
+    route->height_m = path.mean_height_m();
   }
 }
 

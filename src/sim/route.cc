@@ -1,4 +1,5 @@
-// Route geometry: straight legs joined by tangent arcs.
+// Route geometry: straight legs joined by tangent arcs; heights linear in path
+// distance between waypoint anchors.
 #include "radarcal/sim/route.h"
 
 #include <algorithm>
@@ -13,6 +14,19 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
   path->height_m_ = route.height_m;
   const std::vector<Eigen::Vector2d>& w = route.waypoints_enu_m;
   const size_t n = w.size();
+  if (!route.heights_m.empty() && route.heights_m.size() != n) {
+    *error = "route: heights_m needs one height per waypoint: " +
+             std::to_string(route.heights_m.size()) + " heights for " +
+             std::to_string(n) + " waypoints";
+    return false;
+  }
+  for (double h : route.heights_m) {
+    if (!std::isfinite(h)) {
+      *error = "route: heights_m must be finite";
+      return false;
+    }
+  }
+  path->heights_m_ = route.heights_m;
   for (size_t i = 0; i + 1 < n; ++i) {
     if ((w[i + 1] - w[i]).norm() < 1e-6) {
       *error = "route: waypoints " + std::to_string(i) + " and " +
@@ -44,6 +58,7 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
     }
   }
   double distance = 0.0;
+  path->waypoint_distance_m_.assign(n, 0.0);
   for (size_t i = 0; i + 1 < n; ++i) {
     const Eigen::Vector2d direction = (w[i + 1] - w[i]).normalized();
     Piece line;
@@ -53,6 +68,9 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
     line.length_m = (w[i + 1] - w[i]).norm() - cut[i] - cut[i + 1];
     distance += line.length_m;
     path->pieces_.push_back(line);
+    // A sharp (or straight) corner is its own anchor; a rounded one anchors at
+    // the middle of its arc, the path point nearest to it.
+    path->waypoint_distance_m_[i + 1] = distance;
     if (i + 2 < n && cut[i + 1] > 0.0) {
       // Arc from the end of this leg to the start of the next, turning by
       // turn[i+1].
@@ -68,12 +86,36 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
       arc.sweep_rad = turn[i + 1];
       arc.start_m = distance;
       arc.length_m = arc.radius_m * std::abs(turn[i + 1]);
+      path->waypoint_distance_m_[i + 1] = distance + arc.length_m / 2.0;
       distance += arc.length_m;
       path->pieces_.push_back(arc);
     }
   }
   path->length_m_ = distance;
+  path->waypoint_distance_m_.back() = distance;
   return true;
+}
+
+size_t FlightPath::HeightSegment(double distance_m) const {
+  // The last segment whose start anchor is at or before distance_m; anchors of
+  // consecutive waypoints are strictly increasing (legs have length > 0).
+  const auto it = std::upper_bound(waypoint_distance_m_.begin(),
+                                   waypoint_distance_m_.end(), distance_m);
+  const size_t k =
+      it == waypoint_distance_m_.begin()
+          ? 0
+          : static_cast<size_t>(it - waypoint_distance_m_.begin()) - 1;
+  return std::min(k, waypoint_distance_m_.size() - 2);
+}
+
+double FlightPath::mean_height_m() const {
+  if (heights_m_.empty() || length_m_ <= 0.0) return height_m_;
+  double integral = 0.0;  // trapezoids of the piecewise-linear height
+  for (size_t k = 0; k + 1 < heights_m_.size(); ++k) {
+    integral += 0.5 * (heights_m_[k] + heights_m_[k + 1]) *
+                (waypoint_distance_m_[k + 1] - waypoint_distance_m_[k]);
+  }
+  return integral / length_m_;
 }
 
 const FlightPath::Piece& FlightPath::PieceAt(double distance_m) const {
@@ -97,7 +139,14 @@ Eigen::Vector3d FlightPath::Position(double time_s) const {
   } else {
     p = piece.start + along * piece.direction;
   }
-  return Eigen::Vector3d(p.x(), p.y(), height_m_);
+  double height = height_m_;
+  if (!heights_m_.empty()) {
+    const size_t k = HeightSegment(d);
+    const double span = waypoint_distance_m_[k + 1] - waypoint_distance_m_[k];
+    const double u = span > 0.0 ? (d - waypoint_distance_m_[k]) / span : 0.0;
+    height = heights_m_[k] + u * (heights_m_[k + 1] - heights_m_[k]);
+  }
+  return Eigen::Vector3d(p.x(), p.y(), height);
 }
 
 Eigen::Vector3d FlightPath::Velocity(double time_s) const {
@@ -110,8 +159,16 @@ Eigen::Vector3d FlightPath::Velocity(double time_s) const {
     const double sign = piece.sweep_rad > 0 ? 1.0 : -1.0;
     direction = sign * Eigen::Vector2d(-std::sin(angle), std::cos(angle));
   }
+  double climb_mps = 0.0;
+  if (!heights_m_.empty()) {
+    const size_t k = HeightSegment(d);
+    const double span = waypoint_distance_m_[k + 1] - waypoint_distance_m_[k];
+    if (span > 0.0) {
+      climb_mps = (heights_m_[k + 1] - heights_m_[k]) / span * speed_mps_;
+    }
+  }
   return Eigen::Vector3d(direction.x() * speed_mps_, direction.y() * speed_mps_,
-                         0.0);
+                         climb_mps);
 }
 
 }  // namespace radarcal

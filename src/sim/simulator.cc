@@ -57,7 +57,7 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
   SimulationTruth& truth = flight->truth;
   truth.problem = problem.name;
   truth.seed = seed;
-  truth.target_height_m = problem.route.height_m;
+  truth.target_height_m = path.mean_height_m();
   truth.flight_duration_s = duration;
   Network& network = flight->log.network;
   network.origin = problem.origin;

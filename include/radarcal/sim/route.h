@@ -1,6 +1,10 @@
 // The drone's true path: a route's polyline with every corner replaced by a
-// circular arc tangent to both legs, flown at constant speed and height.
-// Position and velocity are exact functions of time (no integration).
+// circular arc tangent to both legs, flown at constant ground speed. The height
+// is constant or, with Route::heights_m, linear in path distance between the
+// waypoints' anchors: the path point nearest to each waypoint (the path's start
+// and end for the first and last, the middle of its arc for a rounded corner,
+// the corner itself for a sharp one). Position and velocity (vertical speed
+// included) are exact functions of time (no integration).
 #ifndef RADARCAL_SIM_ROUTE_H_
 #define RADARCAL_SIM_ROUTE_H_
 
@@ -14,8 +18,9 @@ namespace radarcal {
 
 class FlightPath {
  public:
-  // Builds the path; fails when a corner reverses direction or its arc does not
-  // fit in the adjoining legs.
+  // Builds the path; fails when a corner reverses direction, its arc does not
+  // fit in the adjoining legs, or heights_m does not have one entry per
+  // waypoint.
   static bool FromRoute(const Route& route, FlightPath* path,
                         std::string* error);
 
@@ -26,6 +31,13 @@ class FlightPath {
   // outside.
   Eigen::Vector3d Position(double time_s) const;
   Eigen::Vector3d Velocity(double time_s) const;
+
+  // Path distance of each waypoint's height anchor (see above).
+  const std::vector<double>& waypoint_distances_m() const {
+    return waypoint_distance_m_;
+  }
+  // Mean height over the flight (time and path distance alike).
+  double mean_height_m() const;
 
  private:
   // A straight piece from `start` along `direction`, or an arc about `centre`
@@ -45,11 +57,16 @@ class FlightPath {
   };
 
   const Piece& PieceAt(double distance_m) const;
+  // Index k of the height segment [waypoint k, waypoint k + 1] holding
+  // `distance_m`; only with heights.
+  size_t HeightSegment(double distance_m) const;
 
   std::vector<Piece> pieces_;
   double length_m_ = 0.0;
   double speed_mps_ = 1.0;
-  double height_m_ = 0.0;
+  double height_m_ = 0.0;                    // constant height (no heights_)
+  std::vector<double> heights_m_;            // per waypoint; empty: constant
+  std::vector<double> waypoint_distance_m_;  // anchors, non-decreasing
 };
 
 }  // namespace radarcal
