@@ -124,9 +124,31 @@ void ReadDistribution(const std::string& path, JsonFields* f,
 }
 
 constexpr std::initializer_list<const char*> kSensorKeys = {
-    "measures_elevation",  "range_sigma_m", "azimuth_sigma_deg",
-    "elevation_sigma_deg", "scan_rate_hz",  "azimuth_bias_deg",
-    "time_offset_s",       "range_bias_m"};
+    "measures_elevation",
+    "range_sigma_m",
+    "azimuth_sigma_deg",
+    "elevation_sigma_deg",
+    "scan_rate_hz",
+    "azimuth_bias_deg",
+    "time_offset_s",
+    "range_bias_m",
+    "azimuth_noise_dof",
+    "range_noise_dof",
+    "azimuth_harmonic1_cos_deg",
+    "azimuth_harmonic1_sin_deg",
+    "azimuth_harmonic2_cos_deg",
+    "azimuth_harmonic2_sin_deg",
+    "azimuth_range_slope_deg_per_km",
+    "tilt_deg",
+    "tilt_direction_deg"};
+
+// A Student-t degrees-of-freedom key: a plain number, 0 (Gaussian) or > 0.
+void ReadDof(JsonFields* f, const char* key, double* dof) {
+  f->OptionalNumber(key, dof);
+  if (f->ok() && *dof < 0.0) {
+    f->Fail(key, "must be >= 0 (0: Gaussian noise, > 0: Student-t dof)");
+  }
+}
 
 void ReadSensor(const std::string& path, JsonFields* f, const nlohmann::json& j,
                 SensorModel* s) {
@@ -143,6 +165,21 @@ void ReadSensor(const std::string& path, JsonFields* f, const nlohmann::json& j,
                    &s->azimuth_bias_deg);
   ReadDistribution(path, f, j, "time_offset_s", -60.0, 60.0, &s->time_offset_s);
   ReadDistribution(path, f, j, "range_bias_m", -1e3, 1e3, &s->range_bias_m);
+  ReadDof(f, "azimuth_noise_dof", &s->azimuth_noise_dof);
+  ReadDof(f, "range_noise_dof", &s->range_noise_dof);
+  ReadDistribution(path, f, j, "azimuth_harmonic1_cos_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic1_cos_deg);
+  ReadDistribution(path, f, j, "azimuth_harmonic1_sin_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic1_sin_deg);
+  ReadDistribution(path, f, j, "azimuth_harmonic2_cos_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic2_cos_deg);
+  ReadDistribution(path, f, j, "azimuth_harmonic2_sin_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic2_sin_deg);
+  ReadDistribution(path, f, j, "azimuth_range_slope_deg_per_km", -90.0, 90.0,
+                   &s->azimuth_range_slope_deg_per_km);
+  ReadDistribution(path, f, j, "tilt_deg", 0.0, 45.0, &s->tilt_deg);
+  ReadDistribution(path, f, j, "tilt_direction_deg", -360.0, 360.0,
+                   &s->tilt_direction_deg);
 }
 
 void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,

@@ -1,6 +1,7 @@
 // Scan-by-scan simulation of every radar of a problem along the drone's path.
 #include "radarcal/sim/simulator.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -27,6 +28,28 @@ ScanDraws DrawScan(Rng* rng) {
   return d;
 }
 
+// The second stream's numbers of one scan, always drawn in this order: one
+// 64-bit seed per chi-square variate, so that a variate's rejection sampler
+// (a variable number of draws) never shifts another scan or channel.
+struct ExtraScanDraws {
+  std::uint64_t azimuth_chi_square_seed, range_chi_square_seed;
+};
+
+ExtraScanDraws DrawExtraScan(Rng* rng) {
+  ExtraScanDraws d;
+  d.azimuth_chi_square_seed = rng->NextBits();
+  d.range_chi_square_seed = rng->NextBits();
+  return d;
+}
+
+// 1 / sqrt(V / dof) with V ~ chi-square(dof) from `seed`: multiplying a
+// standard normal by it gives a Student-t variate; 1 for dof 0 (Gaussian).
+double StudentTFactor(double dof, std::uint64_t seed) {
+  if (dof <= 0.0) return 1.0;
+  Rng rng(seed);
+  return 1.0 / std::sqrt(rng.ChiSquare(dof) / dof);
+}
+
 RadarTruth DrawRadar(const ProblemRadar& radar, Rng* rng) {
   const SensorModel& s = radar.sensor;
   RadarTruth t;
@@ -43,7 +66,52 @@ RadarTruth DrawRadar(const ProblemRadar& radar, Rng* rng) {
   return t;
 }
 
+// The per-radar draws of the second stream, in the documented order.
+void DrawRadarExtras(const ProblemRadar& radar, Rng* rng, RadarTruth* t) {
+  const SensorModel& s = radar.sensor;
+  t->azimuth_noise_dof = s.azimuth_noise_dof;
+  t->range_noise_dof = s.range_noise_dof;
+  t->azimuth_harmonic1_cos_rad =
+      DegToRad(s.azimuth_harmonic1_cos_deg.Draw(rng));
+  t->azimuth_harmonic1_sin_rad =
+      DegToRad(s.azimuth_harmonic1_sin_deg.Draw(rng));
+  t->azimuth_harmonic2_cos_rad =
+      DegToRad(s.azimuth_harmonic2_cos_deg.Draw(rng));
+  t->azimuth_harmonic2_sin_rad =
+      DegToRad(s.azimuth_harmonic2_sin_deg.Draw(rng));
+  t->azimuth_range_slope_rad_per_m =
+      DegToRad(s.azimuth_range_slope_deg_per_km.Draw(rng)) / 1000.0;
+  t->tilt_rad = DegToRad(s.tilt_deg.Draw(rng));
+  t->tilt_direction_rad = WrapToPi(DegToRad(s.tilt_direction_deg.Draw(rng)));
+}
+
+// The unmodelled bearing- and range-dependent azimuth error.
+double AzimuthDistortionRad(const RadarTruth& t, double bearing_rad,
+                            double slant_m) {
+  return t.azimuth_harmonic1_cos_rad * std::cos(bearing_rad) +
+         t.azimuth_harmonic1_sin_rad * std::sin(bearing_rad) +
+         t.azimuth_harmonic2_cos_rad * std::cos(2.0 * bearing_rad) +
+         t.azimuth_harmonic2_sin_rad * std::sin(2.0 * bearing_rad) +
+         t.azimuth_range_slope_rad_per_m * slant_m;
+}
+
 }  // namespace
+
+void TiltedAzimuthElevation(const Eigen::Vector3d& line_of_sight_enu,
+                            double tilt_rad, double tilt_direction_rad,
+                            double* azimuth_rad, double* elevation_rad) {
+  // The antenna frame is ENU turned by tilt about the horizontal axis
+  // k = (-cos d, sin d, 0), which takes up to (sin t sin d, sin t cos d, cos t)
+  // without a twist about up. Coordinates in it: R^T v, by Rodrigues' formula
+  // with angle -tilt. Zero tilt gives v exactly.
+  const Eigen::Vector3d k(-std::cos(tilt_direction_rad),
+                          std::sin(tilt_direction_rad), 0.0);
+  const Eigen::Vector3d& v = line_of_sight_enu;
+  const double c = std::cos(tilt_rad), s = std::sin(tilt_rad);
+  const Eigen::Vector3d a = v * c - k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
+  *azimuth_rad = std::atan2(a.x(), a.y());
+  *elevation_rad = std::atan2(a.z(), a.head<2>().norm());
+}
 
 bool Simulate(const Problem& problem, std::uint64_t seed,
               const SimulateOptions& options, SimulatedFlight* flight,
@@ -58,6 +126,7 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
   truth.problem = problem.name;
   truth.seed = seed;
   truth.target_height_m = path.mean_height_m();
+
   truth.flight_duration_s = duration;
   Network& network = flight->log.network;
   network.origin = problem.origin;
@@ -66,8 +135,12 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
 
   for (size_t i = 0; i < problem.radars.size(); ++i) {
     const ProblemRadar& radar = problem.radars[i];
-    Rng rng(DeriveSeed(seed, i + 1));  // one stream per radar
-    const RadarTruth t = DrawRadar(radar, &rng);
+    // One stream per radar, fixed since the first problems; everything added
+    // later draws from a second one, so the first keeps its numbers.
+    Rng rng(DeriveSeed(seed, i + 1));
+    Rng extra_rng(DeriveSeed(seed, kSecondStreamOffset + i + 1));
+    RadarTruth t = DrawRadar(radar, &rng);
+    DrawRadarExtras(radar, &extra_rng, &t);
     truth.radars.push_back(t);
     RadarSite site;
     site.id = radar.id;
@@ -84,10 +157,10 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
           t.scan_phase_s + static_cast<double>(scan) / t.scan_rate_hz;
       if (time > duration) break;
       const ScanDraws d = DrawScan(&rng);
+      const ExtraScanDraws e = DrawExtraScan(&extra_rng);
       const Eigen::Vector3d relative =
           path.Position(time) - radar.position_enu_m;
       const double slant_m = relative.norm();
-      const double horizontal_m = relative.head<2>().norm();
       // Faults that lose the drone.
       if (faults.detection_range_m > 0.0 && slant_m > faults.detection_range_m)
         continue;
@@ -100,13 +173,24 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
       Measurement m;
       m.time_s = time + t.time_offset_s;
       m.radar = static_cast<int>(i);
-      m.range_m = slant_m + t.range_bias_m + t.range_sigma_m * d.range_noise;
-      double azimuth_rad = std::atan2(relative.x(), relative.y()) +
-                           t.azimuth_bias_rad +
-                           t.azimuth_sigma_rad * d.azimuth_noise;
+      // Student-t noise scales the same normal draws, so it keeps their signs.
+      const double range_t =
+          StudentTFactor(t.range_noise_dof, e.range_chi_square_seed);
+      const double azimuth_t =
+          StudentTFactor(t.azimuth_noise_dof, e.azimuth_chi_square_seed);
+      m.range_m =
+          slant_m + t.range_bias_m + t.range_sigma_m * d.range_noise * range_t;
+      double antenna_azimuth_rad = 0.0, antenna_elevation_rad = 0.0;
+      TiltedAzimuthElevation(relative, t.tilt_rad, t.tilt_direction_rad,
+                             &antenna_azimuth_rad, &antenna_elevation_rad);
+      double azimuth_rad =
+          antenna_azimuth_rad + t.azimuth_bias_rad +
+          t.azimuth_sigma_rad * d.azimuth_noise * azimuth_t +
+          AzimuthDistortionRad(t, std::atan2(relative.x(), relative.y()),
+                               slant_m);
       if (radar.sensor.measures_elevation) {
-        m.elevation_rad = std::atan2(relative.z(), horizontal_m) +
-                          t.elevation_sigma_rad * d.elevation_noise;
+        m.elevation_rad =
+            antenna_elevation_rad + t.elevation_sigma_rad * d.elevation_noise;
       }
       const bool clutter = d.clutter < faults.clutter_rate;
       if (clutter) {

@@ -46,6 +46,18 @@ struct SensorModel {
       Distribution::Fixed(0.0);  // the constant north error
   Distribution time_offset_s = Distribution::Fixed(0.0);  // fault: clock offset
   Distribution range_bias_m = Distribution::Fixed(0.0);   // fault: range bias
+  // Deviations from the estimators' model, all off by default. They draw from
+  // the radar's second stream (problems/README.md), in this order.
+  double azimuth_noise_dof = 0.0;  // Student-t azimuth noise; 0: Gaussian
+  double range_noise_dof = 0.0;    // Student-t range noise; 0: Gaussian
+  Distribution azimuth_harmonic1_cos_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_harmonic1_sin_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_harmonic2_cos_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_harmonic2_sin_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_range_slope_deg_per_km = Distribution::Fixed(0.0);
+  Distribution tilt_deg = Distribution::Fixed(0.0);  // levelling error
+  Distribution tilt_direction_deg =
+      Distribution::Fixed(0.0);  // azimuth the up axis leans toward
 };
 
 // Faults that act on the detections; each is off by default.

@@ -1,14 +1,20 @@
 // Synthetic calibration flights. Each radar scans at its own rate with its own
 // random phase; each detection is of the drone's true position at that
-// detection's own time:
-//   range     = |p(t) - antenna| + range_bias + N(0, range_sigma)       (slant,
-//   3D) azimuth   = atan2(east, north) + azimuth_bias + N(0, azimuth_sigma)  in
-//   [0, 2 pi) elevation = atan2(up, horizontal) + N(0, elevation_sigma) (3D
-//   radars) stamp     = t + time_offset
-// Faults (detection range, minimum radial speed, detection probability,
-// clutter) then remove or corrupt detections. Every scan draws the same random
-// numbers whether or not a fault is on, so switching a fault on changes only
-// the samples it acts on.
+// detection's own time, with v = p(t) - antenna and b = atan2(v.east, v.north):
+//   range     = |v| + range_bias + range_sigma * T_range            (slant, 3D)
+//   azimuth   = az'(v) + azimuth_bias + azimuth_sigma * T_azimuth
+//               + a1 cos b + b1 sin b + a2 cos 2b + b2 sin 2b + k |v|
+//                                                           in [0, 2 pi)
+//   elevation = el'(v) + elevation_sigma * N(0, 1)               (3D radars)
+//   stamp     = t + time_offset
+// az', el': azimuth and elevation in the (tilted) antenna frame; T: N(0, 1) or
+// Student-t N(0, 1) / sqrt(V / dof). Faults (detection range, minimum radial
+// speed, detection probability, clutter) then remove or corrupt detections.
+// Every scan draws the same random numbers whether or not a fault is on, so
+// switching a fault on changes only the samples it acts on. Each radar has two
+// streams: the first (index i + 1) holds everything the first problems used,
+// the second (index kSecondStreamOffset + i + 1) everything added since, so the
+// first stream's numbers never move (problems/README.md gives both orders).
 #ifndef RADARCAL_SIM_SIMULATOR_H_
 #define RADARCAL_SIM_SIMULATOR_H_
 
@@ -21,6 +27,9 @@
 #include "radarcal/sim/route.h"
 
 namespace radarcal {
+
+// Stream index offset of each radar's second random stream.
+inline constexpr std::uint64_t kSecondStreamOffset = 0x10000;
 
 struct SimulateOptions {
   // Write the drawn noise sigmas into the network (an operator who knows them);
@@ -41,6 +50,16 @@ struct SimulatedFlight {
 bool Simulate(const Problem& problem, std::uint64_t seed,
               const SimulateOptions& options, SimulatedFlight* flight,
               std::string* error);
+
+// Azimuth (clockwise from the antenna's north) and elevation of the line of
+// sight `line_of_sight_enu` as an antenna measures them whose up axis leans by
+// `tilt_rad` toward the azimuth `tilt_direction_rad`: its frame is ENU rotated
+// by the tilt about the horizontal axis perpendicular to the lean (no twist).
+// To first order: azimuth += tilt tan(E) sin(b - d), elevation += tilt cos(b -
+// d).
+void TiltedAzimuthElevation(const Eigen::Vector3d& line_of_sight_enu,
+                            double tilt_rad, double tilt_direction_rad,
+                            double* azimuth_rad, double* elevation_rad);
 
 // The true path sampled every `step_s` seconds (and at the end of the flight).
 std::vector<TrajectorySample> SampleTruePath(const FlightPath& path,
