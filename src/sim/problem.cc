@@ -186,7 +186,7 @@ void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
                 FaultModel* faults, SensorModel* sensor) {
   f->OnlyKeys({"detection_range_m", "min_radial_speed_mps",
                "detection_probability", "clutter", "time_offset_s",
-               "range_bias_m"});
+               "range_bias_m", "stated_sigma_scale"});
   f->OptionalNumber("detection_range_m", &faults->detection_range_m);
   if (f->ok() && faults->detection_range_m < 0.0) {
     f->Fail("detection_range_m", "must be >= 0 (0: unlimited)");
@@ -221,6 +221,14 @@ void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
                    &sensor->time_offset_s);
   ReadDistribution(path, f, j, "range_bias_m", -1e3, 1e3,
                    &sensor->range_bias_m);
+  if (f->ok() && f->Has("stated_sigma_scale")) {
+    double scale = 0.0;
+    f->OptionalNumber("stated_sigma_scale", &scale);
+    if (f->ok() && !(scale > 0.0 && scale <= 100.0)) {
+      f->Fail("stated_sigma_scale", "must lie in (0, 100]");
+    }
+    if (f->ok()) faults->stated_sigma_scale = scale;
+  }
 }
 
 void ReadRoute(JsonFields* f, Route* route) {

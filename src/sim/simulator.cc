@@ -126,7 +126,9 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
   truth.problem = problem.name;
   truth.seed = seed;
   truth.target_height_m = path.mean_height_m();
-
+  if (!options.write_sigmas && faults.stated_sigma_scale) {
+    truth.stated_sigma_scale = *faults.stated_sigma_scale;
+  }
   truth.flight_duration_s = duration;
   Network& network = flight->log.network;
   network.origin = problem.origin;
@@ -145,10 +147,13 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
     RadarSite site;
     site.id = radar.id;
     site.position_enu_m = radar.position_enu_m;
-    if (options.write_sigmas) {
-      site.range_sigma_m = t.range_sigma_m;
-      site.azimuth_sigma_rad = t.azimuth_sigma_rad;
-      site.elevation_sigma_rad = t.elevation_sigma_rad;
+    // The oracle option wins over a problem's wrong statement.
+    const double stated_scale =
+        options.write_sigmas ? 1.0 : faults.stated_sigma_scale.value_or(kNaN);
+    if (!std::isnan(stated_scale)) {
+      site.range_sigma_m = t.range_sigma_m * stated_scale;
+      site.azimuth_sigma_rad = t.azimuth_sigma_rad * stated_scale;
+      site.elevation_sigma_rad = t.elevation_sigma_rad * stated_scale;
     }
     network.radars.push_back(site);
 

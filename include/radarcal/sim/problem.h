@@ -70,6 +70,8 @@ struct FaultModel {
   double clutter_range_m = 0.0;  // outlier range error, uniform in -+ this
   double clutter_azimuth_deg =
       0.0;  // outlier azimuth error, uniform in -+ this
+  // network.json states sigmas = drawn sigmas * this (a wrong statement).
+  std::optional<double> stated_sigma_scale;
 };
 
 // The drone's route: a polyline flown at constant ground speed, corners

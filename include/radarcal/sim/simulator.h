@@ -33,7 +33,9 @@ inline constexpr std::uint64_t kSecondStreamOffset = 0x10000;
 
 struct SimulateOptions {
   // Write the drawn noise sigmas into the network (an operator who knows them);
-  // by default the network carries none and the batch estimator estimates them.
+  // by default the network carries none and the batch estimator estimates them
+  // (or, with faults.stated_sigma_scale, wrong ones). This option wins over the
+  // problem's stated_sigma_scale.
   bool write_sigmas = false;
 };
 
