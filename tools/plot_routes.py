@@ -63,8 +63,8 @@ ALL_COVERAGE_COLOUR = "#dcefd5"
 TOP_KEYS = {"name", "description", "origin", "radars", "sensor", "route",
             "faults", "comment"}
 RADAR_KEYS = {"id", "east_m", "north_m", "up_m", "sensor", "comment"}
-ROUTE_KEYS = {"waypoints_enu_m", "speed_mps", "height_m", "turn_radius_m",
-              "comment"}
+ROUTE_KEYS = {"waypoints_enu_m", "speed_mps", "height_m", "heights_m",
+              "turn_radius_m", "comment"}
 
 
 class ProblemError(Exception):
@@ -158,10 +158,20 @@ def load_problem(path):
                 for c in p)):
             raise ProblemError(f"{rwhere}/waypoints_enu_m: waypoint {i} must "
                                "be [east_m, north_m]")
+    # A varying height (heights_m) is not rebuilt here: the tool takes its
+    # highest value, which errs on the safe side of the range margin for
+    # antennas below the drone; --truth_csv then disagrees in up_m.
+    heights = route_json.get("heights_m")
+    if isinstance(heights, list) and heights and all(
+            isinstance(h, (int, float)) and not isinstance(h, bool)
+            for h in heights):
+        height = float(max(heights))
+    else:
+        height = _number(route_json, "height_m", rwhere)
     route = {
         "waypoints": np.array(points, dtype=float),
         "speed": _number(route_json, "speed_mps", rwhere),
-        "height": _number(route_json, "height_m", rwhere),
+        "height": height,
         "turn_radius": _number(route_json, "turn_radius_m", rwhere,
                                required=False, default=DEFAULT_TURN_RADIUS_M),
     }
