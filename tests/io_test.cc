@@ -206,6 +206,26 @@ TEST_F(IoTest, TruthRoundTrip) {
   r.time_offset_s = 0.25;
   r.azimuth_sigma_rad = DegToRad(1.2);
   truth.radars = {r};
+  // A second radar with every model deviation on; the first has none, and its
+  // entry must not mention them.
+  RadarTruth d = r;
+  d.id = "R2";
+  d.azimuth_noise_dof = 3.0;
+  d.range_noise_dof = 5.0;
+  d.azimuth_harmonic1_cos_rad = DegToRad(0.3);
+  d.azimuth_harmonic1_sin_rad = DegToRad(0.4);
+  d.azimuth_harmonic2_cos_rad = DegToRad(-0.2);
+  d.azimuth_harmonic2_sin_rad = DegToRad(0.1);
+  d.azimuth_range_slope_rad_per_m = DegToRad(0.3) / 1000.0;
+  d.tilt_rad = DegToRad(1.0);
+  d.tilt_direction_rad = DegToRad(45.0);
+  truth.radars.push_back(d);
+  truth.stated_sigma_scale = 0.77;
+  const std::string text = TruthToJson(truth);
+  EXPECT_EQ(text.find("tilt_deg"), text.rfind("tilt_deg"));  // R2 only
+  EXPECT_NE(text.find("\"azimuth_range_slope_deg_per_km\": 0.3"),
+            std::string::npos)
+      << text;
   const std::string path = (dir_ / "truth.json").string();
   std::string error;
   ASSERT_TRUE(WriteTruth(path, truth, &error)) << error;
@@ -215,6 +235,22 @@ TEST_F(IoTest, TruthRoundTrip) {
   EXPECT_NEAR(back.radars[0].azimuth_bias_rad, DegToRad(7.3), 1e-15);
   EXPECT_DOUBLE_EQ(back.radars[0].range_bias_m, -2.0);
   EXPECT_DOUBLE_EQ(back.radars[0].time_offset_s, 0.25);
+  EXPECT_EQ(back.radars[0].tilt_rad, 0.0);
+  EXPECT_DOUBLE_EQ(back.stated_sigma_scale, 0.77);
+  ASSERT_EQ(back.radars.size(), 2u);
+  const RadarTruth& b = back.radars[1];
+  EXPECT_EQ(b.azimuth_noise_dof, 3.0);
+  EXPECT_EQ(b.range_noise_dof, 5.0);
+  EXPECT_NEAR(b.azimuth_harmonic1_cos_rad, DegToRad(0.3), 1e-15);
+  EXPECT_NEAR(b.azimuth_harmonic1_sin_rad, DegToRad(0.4), 1e-15);
+  EXPECT_NEAR(b.azimuth_harmonic2_cos_rad, DegToRad(-0.2), 1e-15);
+  EXPECT_NEAR(b.azimuth_harmonic2_sin_rad, DegToRad(0.1), 1e-15);
+  EXPECT_NEAR(b.azimuth_range_slope_rad_per_m, DegToRad(0.3) / 1000.0, 1e-18);
+  EXPECT_NEAR(b.tilt_rad, DegToRad(1.0), 1e-15);
+  EXPECT_NEAR(b.tilt_direction_rad, DegToRad(45.0), 1e-15);
+  // Without a stated scale the key is absent and reads back as NaN.
+  truth.stated_sigma_scale = kNaN;
+  EXPECT_EQ(TruthToJson(truth).find("stated_sigma_scale"), std::string::npos);
 }
 
 TEST_F(IoTest, AtomicWriteLeavesNothingOnFailure) {
