@@ -126,9 +126,31 @@ void ReadDistribution(const std::string& path, JsonFields* f,
 }
 
 constexpr std::initializer_list<const char*> kSensorKeys = {
-    "measures_elevation",  "range_sigma_m", "azimuth_sigma_deg",
-    "elevation_sigma_deg", "scan_rate_hz",  "azimuth_bias_deg",
-    "time_offset_s",       "range_bias_m"};
+    "measures_elevation",
+    "range_sigma_m",
+    "azimuth_sigma_deg",
+    "elevation_sigma_deg",
+    "scan_rate_hz",
+    "azimuth_bias_deg",
+    "time_offset_s",
+    "range_bias_m",
+    "azimuth_noise_dof",
+    "range_noise_dof",
+    "azimuth_harmonic1_cos_deg",
+    "azimuth_harmonic1_sin_deg",
+    "azimuth_harmonic2_cos_deg",
+    "azimuth_harmonic2_sin_deg",
+    "azimuth_range_slope_deg_per_km",
+    "tilt_deg",
+    "tilt_direction_deg"};
+
+// A Student-t degrees-of-freedom key: a plain number, 0 (Gaussian) or > 0.
+void ReadDof(JsonFields* f, const char* key, double* dof) {
+  f->OptionalNumber(key, dof);
+  if (f->ok() && *dof < 0.0) {
+    f->Fail(key, "must be >= 0 (0: Gaussian noise, > 0: Student-t dof)");
+  }
+}
 
 void ReadSensor(const std::string& path, JsonFields* f, const nlohmann::json& j,
                 SensorModel* s) {
@@ -146,13 +168,28 @@ void ReadSensor(const std::string& path, JsonFields* f, const nlohmann::json& j,
                    &s->azimuth_bias_deg);
   ReadDistribution(path, f, j, "time_offset_s", -60.0, 60.0, &s->time_offset_s);
   ReadDistribution(path, f, j, "range_bias_m", -1e3, 1e3, &s->range_bias_m);
+  ReadDof(f, "azimuth_noise_dof", &s->azimuth_noise_dof);
+  ReadDof(f, "range_noise_dof", &s->range_noise_dof);
+  ReadDistribution(path, f, j, "azimuth_harmonic1_cos_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic1_cos_deg);
+  ReadDistribution(path, f, j, "azimuth_harmonic1_sin_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic1_sin_deg);
+  ReadDistribution(path, f, j, "azimuth_harmonic2_cos_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic2_cos_deg);
+  ReadDistribution(path, f, j, "azimuth_harmonic2_sin_deg", -90.0, 90.0,
+                   &s->azimuth_harmonic2_sin_deg);
+  ReadDistribution(path, f, j, "azimuth_range_slope_deg_per_km", -90.0, 90.0,
+                   &s->azimuth_range_slope_deg_per_km);
+  ReadDistribution(path, f, j, "tilt_deg", 0.0, 45.0, &s->tilt_deg);
+  ReadDistribution(path, f, j, "tilt_direction_deg", -360.0, 360.0,
+                   &s->tilt_direction_deg);
 }
 
 void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
                 FaultModel* faults, SensorModel* sensor) {
   f->OnlyKeys({"detection_range_m", "min_radial_speed_mps",
                "detection_probability", "clutter", "time_offset_s",
-               "range_bias_m"});
+               "range_bias_m", "stated_sigma_scale"});
   f->OptionalNumberIn("detection_range_m", 0.0, limits::kMaxRangeM,
                       &faults->detection_range_m);
   if (f->ok() && faults->detection_range_m < 0.0) {
@@ -190,15 +227,49 @@ void ReadFaults(const std::string& path, JsonFields* f, const nlohmann::json& j,
                    &sensor->time_offset_s);
   ReadDistribution(path, f, j, "range_bias_m", -1e3, 1e3,
                    &sensor->range_bias_m);
+  if (f->ok() && f->Has("stated_sigma_scale")) {
+    double scale = 0.0;
+    f->OptionalNumber("stated_sigma_scale", &scale);
+    if (f->ok() && !(scale > 0.0 && scale <= 100.0)) {
+      f->Fail("stated_sigma_scale", "must lie in (0, 100]");
+    }
+    if (f->ok()) faults->stated_sigma_scale = scale;
+  }
 }
 
 void ReadRoute(JsonFields* f, Route* route) {
-  f->OnlyKeys(
-      {"waypoints_enu_m", "speed_mps", "height_m", "turn_radius_m", "comment"});
+  f->OnlyKeys({"waypoints_enu_m", "speed_mps", "height_m", "heights_m",
+               "turn_radius_m", "comment"});
   const nlohmann::json* points = f->Array("waypoints_enu_m", true);
   f->NumberIn("speed_mps", 0.0, limits::kMaxSpeedMps, &route->speed_mps);
-  f->NumberIn("height_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
-              &route->height_m);
+  if (f->ok() && f->Has("height_m") && f->Has("heights_m")) {
+    return f->Fail("heights_m",
+                   "give either height_m (constant) or heights_m (one per "
+                   "waypoint), not both");
+  }
+  if (f->ok() && !f->Has("height_m") && !f->Has("heights_m")) {
+    return f->Fail("height_m",
+                   "required: give height_m (constant) or heights_m (one per "
+                   "waypoint)");
+  }
+  f->OptionalNumberIn("height_m", -limits::kMaxAbsHeightM,
+                      limits::kMaxAbsHeightM, &route->height_m);
+  if (f->ok() && f->Has("heights_m")) {
+    const nlohmann::json* heights = f->Array("heights_m", false);
+    if (f->ok()) f->OptionalNumberList("heights_m", &route->heights_m);
+    if (f->ok() && points != nullptr && heights != nullptr &&
+        heights->size() != points->size()) {
+      return f->Fail(
+          "heights_m",
+          "needs one height per waypoint: " + std::to_string(heights->size()) +
+              " heights for " + std::to_string(points->size()) + " waypoints");
+    }
+    for (double h : route->heights_m) {
+      if (f->ok() && !(std::abs(h) <= limits::kMaxAbsHeightM)) {
+        f->Fail("heights_m", "heights must lie in [-20000, 20000]");
+      }
+    }
+  }
   f->OptionalNumberIn("turn_radius_m", 0.0, limits::kMaxHorizontalM,
                       &route->turn_radius_m);
   if (!f->ok()) return;
@@ -234,6 +305,9 @@ void ReadRoute(JsonFields* f, Route* route) {
     f->Fail(nullptr, "the flight would last " +
                          std::to_string(path.duration_s()) +
                          " s; a simulated flight lasts at most 7 days");
+  }
+  if (f->ok() && !route->heights_m.empty()) {
+    route->height_m = path.mean_height_m();
   }
 }
 

@@ -46,6 +46,18 @@ struct SensorModel {
       Distribution::Fixed(0.0);  // the constant north error
   Distribution time_offset_s = Distribution::Fixed(0.0);  // fault: clock offset
   Distribution range_bias_m = Distribution::Fixed(0.0);   // fault: range bias
+  // Deviations from the estimators' model, all off by default. They draw from
+  // the radar's second stream (problems/README.md), in this order.
+  double azimuth_noise_dof = 0.0;  // Student-t azimuth noise; 0: Gaussian
+  double range_noise_dof = 0.0;    // Student-t range noise; 0: Gaussian
+  Distribution azimuth_harmonic1_cos_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_harmonic1_sin_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_harmonic2_cos_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_harmonic2_sin_deg = Distribution::Fixed(0.0);
+  Distribution azimuth_range_slope_deg_per_km = Distribution::Fixed(0.0);
+  Distribution tilt_deg = Distribution::Fixed(0.0);  // levelling error
+  Distribution tilt_direction_deg =
+      Distribution::Fixed(0.0);  // azimuth the up axis leans toward
 };
 
 // Faults that act on the detections; each is off by default.
@@ -58,14 +70,22 @@ struct FaultModel {
   double clutter_range_m = 0.0;  // outlier range error, uniform in -+ this
   double clutter_azimuth_deg =
       0.0;  // outlier azimuth error, uniform in -+ this
+  // network.json states sigmas = drawn sigmas * this (a wrong statement).
+  std::optional<double> stated_sigma_scale;
 };
 
-// The drone's route: a polyline flown at constant speed and height, corners
-// rounded with circular arcs of `turn_radius_m`.
+// The drone's route: a polyline flown at constant ground speed, corners
+// rounded with circular arcs of `turn_radius_m`, at a constant height or at
+// heights given per waypoint and interpolated along the path.
 struct Route {
   std::vector<Eigen::Vector2d> waypoints_enu_m;  // east, north
-  double speed_mps = 10.0;
-  double height_m = 20.0;  // ENU up
+  double speed_mps = 10.0;                       // horizontal (ground) speed
+  // ENU up when constant. With heights_m, ReadProblem sets it to the flight's
+  // mean height (for tools that need one height); the path ignores it.
+  double height_m = 20.0;
+  // Optional: ENU up at every waypoint (same length as waypoints_enu_m);
+  // linear in path distance between the waypoints' nearest path points.
+  std::vector<double> heights_m;
   double turn_radius_m = 50.0;
 };
 
