@@ -28,17 +28,19 @@ ScanDraws DrawScan(Rng* rng) {
   return d;
 }
 
-// The second stream's numbers of one scan, always drawn in this order: one
-// 64-bit seed per chi-square variate, so that a variate's rejection sampler
-// (a variable number of draws) never shifts another scan or channel.
+// The draws added since the first problems for one scan, from a generator of
+// its own seeded by (the radar's scan stream, the scan index) alone: a draw
+// added here later, or a chi-square variate's rejection sampler (a variable
+// number of draws), never moves any other scan's numbers. In this order:
 struct ExtraScanDraws {
   std::uint64_t azimuth_chi_square_seed, range_chi_square_seed;
 };
 
-ExtraScanDraws DrawExtraScan(Rng* rng) {
+ExtraScanDraws DrawExtraScan(std::uint64_t scan_stream_seed, long scan) {
+  Rng rng(DeriveSeed(scan_stream_seed, static_cast<std::uint64_t>(scan)));
   ExtraScanDraws d;
-  d.azimuth_chi_square_seed = rng->NextBits();
-  d.range_chi_square_seed = rng->NextBits();
+  d.azimuth_chi_square_seed = rng.NextBits();
+  d.range_chi_square_seed = rng.NextBits();
   return d;
 }
 
@@ -141,6 +143,8 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
     // later draws from a second one, so the first keeps its numbers.
     Rng rng(DeriveSeed(seed, i + 1));
     Rng extra_rng(DeriveSeed(seed, kSecondStreamOffset + i + 1));
+    const std::uint64_t scan_stream_seed =
+        DeriveSeed(seed, kScanStreamOffset + i + 1);
     RadarTruth t = DrawRadar(radar, &rng);
     DrawRadarExtras(radar, &extra_rng, &t);
     truth.radars.push_back(t);
@@ -162,7 +166,7 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
           t.scan_phase_s + static_cast<double>(scan) / t.scan_rate_hz;
       if (time > duration) break;
       const ScanDraws d = DrawScan(&rng);
-      const ExtraScanDraws e = DrawExtraScan(&extra_rng);
+      const ExtraScanDraws e = DrawExtraScan(scan_stream_seed, scan);
       const Eigen::Vector3d relative =
           path.Position(time) - radar.position_enu_m;
       const double slant_m = relative.norm();

@@ -11,10 +11,12 @@
 // Student-t N(0, 1) / sqrt(V / dof). Faults (detection range, minimum radial
 // speed, detection probability, clutter) then remove or corrupt detections.
 // Every scan draws the same random numbers whether or not a fault is on, so
-// switching a fault on changes only the samples it acts on. Each radar has two
+// switching a fault on changes only the samples it acts on. Each radar has three
 // streams: the first (index i + 1) holds everything the first problems used,
-// the second (index kSecondStreamOffset + i + 1) everything added since, so the
-// first stream's numbers never move (problems/README.md gives both orders).
+// the second (index kSecondStreamOffset + i + 1) the per-radar draws added
+// since, the third (index kScanStreamOffset + i + 1) seeds one generator per
+// scan for the per-scan draws added since; so no stream's numbers ever move
+// when another grows (problems/README.md gives every order).
 #ifndef RADARCAL_SIM_SIMULATOR_H_
 #define RADARCAL_SIM_SIMULATOR_H_
 
@@ -28,8 +30,10 @@
 
 namespace radarcal {
 
-// Stream index offset of each radar's second random stream.
+// Stream index offsets of each radar's second (per-radar) and third (per-scan)
+// random streams.
 inline constexpr std::uint64_t kSecondStreamOffset = 0x10000;
+inline constexpr std::uint64_t kScanStreamOffset = 0x20000;
 
 struct SimulateOptions {
   // Write the drawn noise sigmas into the network (an operator who knows them);
