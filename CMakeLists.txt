@@ -15,18 +15,34 @@ find_package(gflags REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+find_package(Protobuf REQUIRED)   # protobuf-compiler, libprotobuf-dev
+
+# Our subset of the SAPIENT (BSI Flex 335 v2.0) messages, compiled by Debian's
+# protoc into the build tree; only src/io/sapient.cc includes it.
+add_library(radarcal_sapient_proto OBJECT src/io/proto/sapient.proto)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
+protobuf_generate(TARGET radarcal_sapient_proto LANGUAGE cpp APPEND_PATH
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(radarcal_sapient_proto
+  PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(radarcal_sapient_proto PUBLIC protobuf::libprotobuf)
 
 add_library(radarcal
   src/core/angles.cc
   src/core/geodesy.cc
   src/core/types.cc
+  src/io/asterix048.cc
   src/io/calibration_io.cc
   src/io/csv.cc
   src/io/file_util.cc
+  src/io/import_log.cc
   src/io/json.cc
   src/io/measurements_io.cc
   src/io/network_io.cc
+  src/io/pcap.cc
+  src/io/sapient.cc
   src/io/tables_io.cc
+  src/io/utc_time.cc
   src/sim/problem.cc
   src/sim/random.cc
   src/sim/route.cc
@@ -49,7 +65,8 @@ add_library(radarcal
 target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(radarcal SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(radarcal
-  PUBLIC Ceres::ceres nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
+  PUBLIC Ceres::ceres nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES}
+  PRIVATE radarcal_sapient_proto)
 target_compile_options(radarcal PRIVATE -Wall -Wextra)
 
 add_executable(radarcal_cli
@@ -62,6 +79,7 @@ add_executable(radarcal_cli
   tools/radarcal/calibrate.cc
   tools/radarcal/crlb.cc
   tools/radarcal/demo.cc
+  tools/radarcal/import_command.cc
   tools/radarcal/merge.cc
   tools/radarcal/simulate.cc
   tools/radarcal/study.cc

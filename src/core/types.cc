@@ -29,6 +29,33 @@ bool FlightLog::HasElevation() const {
                      [](const Measurement& m) { return m.HasElevation(); });
 }
 
+bool IsKnownNorthDatum(const std::string& datum) {
+  return datum == "true" || datum == "magnetic" || datum == "grid" ||
+         datum == "platform";
+}
+
+std::vector<std::string> NorthDatumWarnings(const Network& network) {
+  std::vector<std::string> warnings;
+  for (const RadarSite& radar : network.radars) {
+    if (radar.north_datum == "magnetic") {
+      warnings.push_back("radar " + radar.id +
+                         ": north datum is magnetic, so the correction "
+                         "includes the magnetic declination (and deviation) "
+                         "at the radar");
+    } else if (radar.north_datum == "grid") {
+      warnings.push_back("radar " + radar.id +
+                         ": north datum is grid, so the correction includes "
+                         "the grid convergence at the radar");
+    } else if (radar.north_datum == "platform") {
+      warnings.push_back("radar " + radar.id +
+                         ": north datum is the platform heading, so the "
+                         "correction holds only while the vehicle keeps the "
+                         "heading it had during this flight");
+    }
+  }
+  return warnings;
+}
+
 const char* CalibrationStatusName(CalibrationStatus status) {
   switch (status) {
     case CalibrationStatus::kConverged:

@@ -422,6 +422,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   summary << grid.count << " knots, " << log.measurements.size()
           << " measurements, " << c.iterations << " iterations";
   c.message = summary.str();
+  for (std::string& w : NorthDatumWarnings(log.network))
+    c.warnings.push_back(std::move(w));
 
   result.trajectory.reserve(grid.count);
   for (int k = 0; k < grid.count; ++k) {

@@ -214,6 +214,8 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   if (options.height_model == BaselineHeightModel::kKnownHeight) {
     c.target_height_m = options.target_height_m;
   }
+  for (std::string& w : NorthDatumWarnings(log.network))
+    c.warnings.push_back(std::move(w));
   return result;
 }
 

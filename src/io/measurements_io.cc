@@ -92,14 +92,6 @@ bool ParseRow(const std::string& path, const CsvRow& row, const Columns& c,
   return true;
 }
 
-// An azimuth in [0, 360) with 9 decimals; a value that rounds up to 360 prints
-// as 0.
-std::string FormatAzimuthDeg(double azimuth_rad) {
-  std::string text = FormatFixed(RadToDeg(WrapToTwoPi(azimuth_rad)), 9);
-  if (text == "360.000000000") text = "0.000000000";
-  return text;
-}
-
 }  // namespace
 
 bool ReadMeasurements(const std::string& path, const Network& network,
@@ -154,6 +146,12 @@ std::string FormatFixed(double value, int decimals) {
   if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) {
     text.erase(0, 1);
   }
+  return text;
+}
+
+std::string FormatAzimuthDeg(double azimuth_rad) {
+  std::string text = FormatFixed(RadToDeg(WrapToTwoPi(azimuth_rad)), 9);
+  if (text == "360.000000000") text = "0.000000000";
   return text;
 }
 

@@ -12,6 +12,20 @@
 namespace radarcal {
 namespace {
 
+// "SAC/SIC", two decimal codes 0..255.
+bool ParseSacSic(const std::string& text, int* sac, int* sic) {
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  auto code = [](const std::string& part, int* value) {
+    if (part.empty() || part.size() > 3 ||
+        part.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    *value = std::stoi(part);
+    return *value <= 255;
+  };
+  return code(text.substr(0, slash), sac) && code(text.substr(slash + 1), sic);
+}
+
 // Fails unless the sigma is absent or positive.
 void PositiveIfPresent(JsonFields* f, const char* key, double* value) {
   f->OptionalNumber(key, value);
@@ -43,7 +57,8 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
   JsonFields f(path, pointer, json);
   f.OnlyKeys({"id", "east_m", "north_m", "up_m", "lat_deg", "lon_deg",
               "height_m", "range_sigma_m", "azimuth_sigma_deg",
-              "elevation_sigma_deg", "comment"});
+              "elevation_sigma_deg", "north_datum", "sapient_node_id",
+              "asterix_sac_sic", "comment"});
   f.String("id", &radar->id);
   const int enu_keys = f.Has("east_m") + f.Has("north_m") + f.Has("up_m");
   const int geo_keys = f.Has("lat_deg") + f.Has("lon_deg") + f.Has("height_m");
@@ -88,6 +103,25 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
   PositiveIfPresent(&f, "elevation_sigma_deg", &elevation_sigma_deg);
   radar->azimuth_sigma_rad = DegToRad(azimuth_sigma_deg);
   radar->elevation_sigma_rad = DegToRad(elevation_sigma_deg);
+  f.OptionalString("north_datum", &radar->north_datum);
+  if (f.ok() && f.Has("north_datum") &&
+      !IsKnownNorthDatum(radar->north_datum)) {
+    f.Fail("north_datum",
+           "must be \"true\", \"magnetic\", \"grid\" or \"platform\", got \"" +
+               radar->north_datum + "\"");
+  }
+  f.OptionalString("sapient_node_id", &radar->sapient_node_id);
+  if (f.ok() && f.Has("sapient_node_id") && radar->sapient_node_id.empty())
+    f.Fail("sapient_node_id", "must not be empty");
+  std::string sac_sic;
+  f.OptionalString("asterix_sac_sic", &sac_sic);
+  if (f.ok() && f.Has("asterix_sac_sic") &&
+      !ParseSacSic(sac_sic, &radar->asterix_sac, &radar->asterix_sic)) {
+    f.Fail("asterix_sac_sic",
+           "must be \"SAC/SIC\" with each code in 0..255 (e.g. \"25/10\"), "
+           "got \"" +
+               sac_sic + "\"");
+  }
   if (!f.ok()) *error = f.error();
   return f.ok();
 }
@@ -118,7 +152,8 @@ bool ReadNetwork(const std::string& path, Network* network,
     *error = JsonError(path, "/radars", "the network has no radars");
     return false;
   }
-  std::set<std::string> ids;
+  std::set<std::string> ids, node_ids;
+  std::set<int> sac_sics;
   for (size_t i = 0; i < radars->size(); ++i) {
     const std::string pointer = "/radars/" + std::to_string(i);
     RadarSite radar;
@@ -127,6 +162,21 @@ bool ReadNetwork(const std::string& path, Network* network,
     if (!ids.insert(radar.id).second) {
       *error = JsonError(path, pointer + "/id",
                          "duplicate radar id '" + radar.id + "'");
+      return false;
+    }
+    if (!radar.sapient_node_id.empty() &&
+        !node_ids.insert(radar.sapient_node_id).second) {
+      *error = JsonError(
+          path, pointer + "/sapient_node_id",
+          "duplicate sapient_node_id '" + radar.sapient_node_id + "'");
+      return false;
+    }
+    if (radar.asterix_sac >= 0 &&
+        !sac_sics.insert(radar.asterix_sac * 256 + radar.asterix_sic).second) {
+      *error = JsonError(path, pointer + "/asterix_sac_sic",
+                         "duplicate asterix_sac_sic '" +
+                             std::to_string(radar.asterix_sac) + "/" +
+                             std::to_string(radar.asterix_sic) + "'");
       return false;
     }
     network->radars.push_back(std::move(radar));
@@ -155,6 +205,13 @@ std::string NetworkToJson(const Network& network) {
     }
     if (!std::isnan(radar.elevation_sigma_rad)) {
       r["elevation_sigma_deg"] = RadToDeg(radar.elevation_sigma_rad);
+    }
+    if (!radar.north_datum.empty()) r["north_datum"] = radar.north_datum;
+    if (!radar.sapient_node_id.empty())
+      r["sapient_node_id"] = radar.sapient_node_id;
+    if (radar.asterix_sac >= 0) {
+      r["asterix_sac_sic"] = std::to_string(radar.asterix_sac) + "/" +
+                             std::to_string(radar.asterix_sic);
     }
     json["radars"].push_back(r);
   }

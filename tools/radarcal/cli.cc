@@ -42,9 +42,19 @@ const std::vector<Command>& Commands() {
       {"simulate",
        "simulate one calibration flight of a problem file into network.json, "
        "measurements.csv, truth.json and trajectory_truth.csv",
-       "--problem=F --seed=N --output_dir=D",
-       {"problem", "seed", "output_dir", "write_sigmas"},
+       "--problem=F --seed=N --output_dir=D [--format=csv|sapient|asterix048] "
+       "[--start_time_utc=T]",
+       {"problem", "seed", "output_dir", "write_sigmas", "format",
+        "start_time_utc"},
        RunSimulate},
+      {"import",
+       "read a field log (SAPIENT BSI Flex 335 v2.0, ASTERIX CAT048 raw or "
+       "pcap) into network.json, measurements.csv and import_report.json",
+       "--format=sapient|asterix048 --input=FILE[,FILE...] --output_dir=D "
+       "[--network=F] [--time_window=t0,t1]",
+       {"format", "input", "output_dir", "network", "time_window",
+        "sapient_framing", "max_node_motion_m", "udp_port"},
+       RunImport},
       {"calibrate",
        "estimate every radar's azimuth correction from a flight log",
        "--network=F --measurements=F --output_dir=D "
@@ -89,7 +99,8 @@ const std::vector<Command>& Commands() {
       {"bench",
        "time the batch solver on simulated flights (linear solvers, "
        "derivatives, scale)",
-       "[--suite=paper|solvers|derivatives|scale|all] [--repetitions=N]",
+       "[--suite=paper|solvers|derivatives|scale|import|all] "
+       "[--repetitions=N]",
        Concat({{"suite", "repetitions", "seed"}, kBatchFlags}), RunBench},
   };
   return commands;

@@ -9,6 +9,7 @@ int RunBench();
 int RunCalibrate();
 int RunCrlb();
 int RunDemo();
+int RunImport();
 int RunMerge();
 int RunSimulate();
 int RunStudy();

@@ -1,28 +1,110 @@
 // radarcal simulate: one synthetic calibration flight of a problem file,
-// written as a real log (network.json, measurements.csv) plus its truth
-// (truth.json, trajectory_truth.csv). Same problem and seed give byte-identical
-// files.
+// written as a real log plus its truth (truth.json, trajectory_truth.csv):
+//   --format=csv         network.json, measurements.csv
+//   --format=sapient     network.json (origin, sapient_node_id), flight.sapient
+//   --format=asterix048  network.json (asterix_sac_sic), flight.ast (raw data
+//                        blocks) and flight.pcap (the same blocks over UDP)
+// Same problem, seed and start time give byte-identical files.
 #include <cstdio>
 
 #include "cli.h"
 #include "commands.h"
 #include "common_flags.h"
+#include "radarcal/io/asterix048.h"
 #include "radarcal/io/calibration_io.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
+#include "radarcal/io/sapient.h"
 #include "radarcal/io/tables_io.h"
+#include "radarcal/io/utc_time.h"
 #include "radarcal/sim/simulator.h"
 
 DEFINE_bool(write_sigmas, false,
             "simulate: put the drawn noise sigmas into network.json "
             "(by default the network carries none and batch estimates them)");
+DEFINE_string(format, "",
+              "simulate: csv (default) | sapient | asterix048; import: "
+              "sapient | asterix048 (required)");
+DEFINE_string(start_time_utc, "2024-06-01T12:00:00Z",
+              "simulate: UTC of the flight's time 0 in the SAPIENT and "
+              "ASTERIX logs, YYYY-MM-DDTHH:MM:SS[.f]Z");
 
 namespace radarcal::cli {
+namespace {
+
+// Where a simulated network without an origin is put for the formats that
+// need geodetic positions (SAPIENT): the example origin of DESIGN.md.
+constexpr GeodeticPoint kDefaultOrigin = {54.3520, 18.6466, 0.0};
+
+bool WriteTruthFiles(const std::string& dir, const SimulatedFlight& flight,
+                     std::string* error) {
+  return WriteTruth(JoinPath(dir, "truth.json"), flight.truth, error) &&
+         WriteFileAtomically(JoinPath(dir, "trajectory_truth.csv"),
+                             TrajectoryToCsv(SampleTruePath(flight.path, 1.0)),
+                             error);
+}
+
+bool WriteSapientFlight(const std::string& dir, SimulatedFlight flight,
+                        std::int64_t start_ns, std::string* error) {
+  FlightLog& log = flight.log;
+  if (!log.network.origin) log.network.origin = kDefaultOrigin;
+  SapientWriteOptions options;
+  options.origin = *log.network.origin;
+  options.start_unix_ns = start_ns;
+  for (RadarSite& site : log.network.radars) {
+    site.sapient_node_id = SapientUuidFor("node " + site.id);
+    site.north_datum = "true";
+    options.node_ids.push_back(site.sapient_node_id);
+  }
+  return EnsureDirectory(dir, error) &&
+         WriteNetwork(JoinPath(dir, "network.json"), log.network, error) &&
+         WriteFileAtomically(JoinPath(dir, "flight.sapient"),
+                             SapientLogFromFlight(log, options), error) &&
+         WriteTruthFiles(dir, flight, error);
+}
+
+bool WriteAsterixFlight(const std::string& dir, SimulatedFlight flight,
+                        std::int64_t start_ns, std::string* error) {
+  FlightLog& log = flight.log;
+  for (size_t r = 0; r < log.network.radars.size(); ++r) {
+    log.network.radars[r].asterix_sac = 25;
+    log.network.radars[r].asterix_sic = static_cast<int>(r + 1);
+  }
+  AsterixWriteOptions options;
+  options.start_unix_ns = start_ns;
+  if (log.network.origin)
+    options.origin_height_m = log.network.origin->height_m;
+  std::string blocks;
+  for (const std::string& block : Asterix048BlocksFromFlight(log, options))
+    blocks += block;
+  return EnsureDirectory(dir, error) &&
+         WriteNetwork(JoinPath(dir, "network.json"), log.network, error) &&
+         WriteFileAtomically(JoinPath(dir, "flight.ast"), blocks, error) &&
+         WriteFileAtomically(JoinPath(dir, "flight.pcap"),
+                             Asterix048PcapFromFlight(log, options), error) &&
+         WriteTruthFiles(dir, flight, error);
+}
+
+}  // namespace
 
 int RunSimulate() {
   if (FLAGS_output_dir.empty())
     return BadInput("simulate: --output_dir is required");
+  const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
+  if (format != "csv" && format != "sapient" && format != "asterix048") {
+    return BadInput(
+        "simulate: --format must be csv, sapient or asterix048, "
+        "got '" +
+        FLAGS_format + "'");
+  }
+  std::int64_t start_ns = 0;
+  if (!ParseUtc(FLAGS_start_time_utc, &start_ns)) {
+    return BadInput(
+        "simulate: --start_time_utc must be "
+        "YYYY-MM-DDTHH:MM:SS[.f]Z, got '" +
+        FLAGS_start_time_utc + "'");
+  }
   const std::string path =
       FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
   Problem problem;
@@ -39,7 +121,12 @@ int RunSimulate() {
         path, 0, "fewer than 2 radars detect the drone in this flight"));
   }
   const std::string& dir = FLAGS_output_dir;
-  if (!WriteSimulatedFlight(dir, flight, &error)) return BadInput(error);
+  const bool ok = format == "sapient"
+                      ? WriteSapientFlight(dir, flight, start_ns, &error)
+                  : format == "asterix048"
+                      ? WriteAsterixFlight(dir, flight, start_ns, &error)
+                      : WriteSimulatedFlight(dir, flight, &error);
+  if (!ok) return BadInput(error);
   const std::vector<int> counts = flight.log.CountPerRadar();
   std::printf("simulated %s, seed %llu: %.1f s flight, %zu measurements (",
               problem.name.c_str(), static_cast<unsigned long long>(FLAGS_seed),
@@ -48,7 +135,7 @@ int RunSimulate() {
     std::printf("%s%s %d", r ? ", " : "",
                 flight.log.network.radars[r].id.c_str(), counts[r]);
   }
-  std::printf(") -> %s\n", dir.c_str());
+  std::printf(") -> %s (%s)\n", dir.c_str(), format.c_str());
   return kExitOk;
 }
 

@@ -26,7 +26,17 @@ struct RadarSite {
   double range_sigma_m = kNaN;        // 1-sigma slant-range noise
   double azimuth_sigma_rad = kNaN;    // 1-sigma azimuth noise
   double elevation_sigma_rad = kNaN;  // 1-sigma elevation noise (3D radars)
+  // What the radar's azimuth zero is: "true", "magnetic", "grid", "platform",
+  // or "" (not stated; taken as true north). The bias estimated against the
+  // network's ENU frame includes the difference to true north.
+  std::string north_datum;
+  std::string sapient_node_id;  // the SAPIENT node UUID, "" if none
+  int asterix_sac = -1;         // ASTERIX System Area Code, -1 if none
+  int asterix_sic = -1;         // ASTERIX System Identification Code
 };
+
+// The north datums network.json accepts (RadarSite::north_datum).
+bool IsKnownNorthDatum(const std::string& datum);
 
 // The radars of one deployment. `origin` is set when the file gave one;
 // geodetic radar positions have already been converted to ENU about it.
@@ -37,6 +47,11 @@ struct Network {
   // Index of the radar with this id, or -1.
   int FindRadar(const std::string& id) const;
 };
+
+// One calibration warning per radar whose north is not true north: a magnetic
+// datum puts the declination into the correction, a platform datum the
+// vehicle's heading, a grid datum the grid convergence.
+std::vector<std::string> NorthDatumWarnings(const Network& network);
 
 // One detection as the radar reported it: slant range, its own (uncorrected)
 // azimuth and, for 3D radars, elevation (NaN when the radar measures none).

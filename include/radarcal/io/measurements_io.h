@@ -40,6 +40,10 @@ std::string CorrectedMeasurementsCsv(const CsvTable& table,
                                      const Network& network,
                                      const std::vector<double>& correction_rad);
 
+// An azimuth in degrees, [0, 360), 9 decimals, as measurements.csv holds it;
+// a value that rounds up to 360 prints as 0.
+std::string FormatAzimuthDeg(double azimuth_rad);
+
 // Formats with a fixed number of decimals ("%.*f"), without a negative zero.
 std::string FormatFixed(double value, int decimals);
 

@@ -1,0 +1,200 @@
+// The shared end of every importer: radar bookkeeping, the time window, and the
+// three output files.
+#include "radarcal/io/import_log.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "radarcal/core/angles.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/json.h"
+#include "radarcal/io/measurements_io.h"
+#include "radarcal/io/network_io.h"
+
+namespace radarcal {
+
+std::int64_t ImportedLog::skipped() const {
+  std::int64_t total = 0;
+  for (const auto& [reason, count] : skipped_by_reason) total += count;
+  return total;
+}
+
+void ImportedLog::Warn(const std::string& warning) {
+  if (std::find(warnings.begin(), warnings.end(), warning) == warnings.end())
+    warnings.push_back(warning);
+}
+
+ImportBuilder::ImportBuilder(ImportOptions options, std::string format)
+    : options_(std::move(options)) {
+  log_.format = std::move(format);
+  if (options_.network) {
+    log_.network = *options_.network;
+    network_radars_ = static_cast<int>(log_.network.radars.size());
+    for (int i = 0; i < network_radars_; ++i) {
+      const RadarSite& radar = log_.network.radars[i];
+      ImportedRadar imported;
+      if (!radar.sapient_node_id.empty()) {
+        radar_by_key_[radar.sapient_node_id] = i;
+        imported.source_key = radar.sapient_node_id;
+      }
+      if (radar.asterix_sac >= 0) {
+        imported.source_key = std::to_string(radar.asterix_sac) + "/" +
+                              std::to_string(radar.asterix_sic);
+        radar_by_key_[imported.source_key] = i;
+      }
+      radar_by_key_.emplace(radar.id, i);  // keys win over ids
+      log_.radars.push_back(imported);
+    }
+  }
+}
+
+int ImportBuilder::RadarForKey(const std::string& key, bool may_add) {
+  const auto it = radar_by_key_.find(key);
+  if (it != radar_by_key_.end()) return it->second;
+  if (!may_add || options_.network) return -1;
+  const int index = static_cast<int>(log_.network.radars.size());
+  RadarSite site;
+  site.id = key;
+  log_.network.radars.push_back(site);
+  ImportedRadar imported;
+  imported.source_key = key;
+  log_.radars.push_back(imported);
+  radar_by_key_[key] = index;
+  return index;
+}
+
+bool ImportBuilder::OutsideWindow(double time_s) {
+  if (time_s >= options_.time_window_start_s &&
+      time_s <= options_.time_window_end_s) {
+    return false;
+  }
+  Skip("outside --time_window");
+  return true;
+}
+
+void ImportBuilder::Add(ImportedDetection detection) {
+  ImportedRadar& radar = log_.radars[detection.measurement.radar];
+  ++radar.detections;
+  radar.from_location += detection.from_location;
+  log_.detections.push_back(std::move(detection));
+}
+
+bool ImportBuilder::Finish(ImportedLog* out, std::string* error) {
+  if (log_.detections.empty()) {
+    *error = "no detections kept (" + std::to_string(log_.messages) +
+             " messages or records read, " + std::to_string(log_.skipped()) +
+             " detections skipped)";
+    return false;
+  }
+  std::stable_sort(log_.detections.begin(), log_.detections.end(),
+                   [](const ImportedDetection& a, const ImportedDetection& b) {
+                     return a.measurement.time_s < b.measurement.time_s;
+                   });
+  *out = std::move(log_);
+  log_ = ImportedLog();
+  return true;
+}
+
+std::string ImportedMeasurementsToCsv(const ImportedLog& log) {
+  bool elevation = false, range_sigma = false, azimuth_sigma = false,
+       elevation_sigma = false;
+  for (const ImportedDetection& d : log.detections) {
+    elevation |= d.measurement.HasElevation();
+    range_sigma |= !std::isnan(d.range_sigma_m);
+    azimuth_sigma |= !std::isnan(d.azimuth_sigma_rad);
+    elevation_sigma |= !std::isnan(d.elevation_sigma_rad);
+  }
+  std::string csv = "# time_origin_utc=" + log.time_origin_utc + "\n";
+  csv += "time_s,radar_id,range_m,azimuth_deg";
+  if (elevation) csv += ",elevation_deg";
+  csv += ",track_id";
+  if (range_sigma) csv += ",range_sigma_m";
+  if (azimuth_sigma) csv += ",azimuth_sigma_deg";
+  if (elevation_sigma) csv += ",elevation_sigma_deg";
+  csv += ",source_index,from_location\n";
+  auto optional = [](double value, double scale, int decimals) {
+    return std::isnan(value) ? std::string()
+                             : FormatFixed(value * scale, decimals);
+  };
+  for (const ImportedDetection& d : log.detections) {
+    const Measurement& m = d.measurement;
+    // The first columns exactly as MeasurementsToCsv writes them.
+    csv += FormatFixed(m.time_s, 6) + "," + log.network.radars[m.radar].id +
+           "," + FormatFixed(m.range_m, 6) + "," +
+           FormatAzimuthDeg(m.azimuth_rad);
+    if (elevation) {
+      csv += ",";
+      if (m.HasElevation()) csv += FormatFixed(RadToDeg(m.elevation_rad), 9);
+    }
+    csv += "," + m.track_id;
+    if (range_sigma) csv += "," + optional(d.range_sigma_m, 1.0, 6);
+    if (azimuth_sigma)
+      csv += "," + optional(d.azimuth_sigma_rad, RadToDeg(1.0), 9);
+    if (elevation_sigma)
+      csv += "," + optional(d.elevation_sigma_rad, RadToDeg(1.0), 9);
+    csv += "," + std::to_string(d.source_index) + "," +
+           (d.from_location ? "1" : "0") + "\n";
+  }
+  return csv;
+}
+
+std::string ImportReportToJson(const ImportedLog& log) {
+  nlohmann::ordered_json json;
+  json["format_version"] = 1;
+  json["format"] = log.format;
+  json["inputs"] = log.inputs;
+  json["time_origin_utc"] = log.time_origin_utc;
+  json["time_origin_rule"] = log.time_origin_rule;
+  double first = kNaN, last = kNaN;
+  if (!log.detections.empty()) {
+    first = log.detections.front().measurement.time_s;
+    last = log.detections.back().measurement.time_s;
+  }
+  json["time_span_s"] = {JsonNumberOrNull(first), JsonNumberOrNull(last)};
+  json["messages"] = {{"total", log.messages},
+                      {"by_type", log.messages_by_type}};
+  std::int64_t from_location = 0;
+  for (const ImportedRadar& r : log.radars) from_location += r.from_location;
+  json["detections"] = {{"kept", log.detections.size()},
+                        {"skipped", log.skipped()},
+                        {"skipped_by_reason", log.skipped_by_reason},
+                        {"from_location", from_location}};
+  json["radars"] = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < log.network.radars.size(); ++i) {
+    const RadarSite& site = log.network.radars[i];
+    const ImportedRadar& r = log.radars[i];
+    nlohmann::ordered_json radar;
+    radar["id"] = site.id;
+    radar["source_key"] = r.source_key;
+    radar["detections"] = r.detections;
+    radar["from_location"] = r.from_location;
+    radar["north_datum"] =
+        site.north_datum.empty() ? "true (not stated)" : site.north_datum;
+    radar["east_m"] = site.position_enu_m.x();
+    radar["north_m"] = site.position_enu_m.y();
+    radar["up_m"] = site.position_enu_m.z();
+    if (r.position_reports > 0) {
+      radar["position_reports"] = r.position_reports;
+      radar["max_node_motion_m"] = r.max_motion_m;
+    }
+    radar["range_sigma_m"] = JsonNumberOrNull(site.range_sigma_m);
+    radar["azimuth_sigma_deg"] =
+        JsonNumberOrNull(RadToDeg(site.azimuth_sigma_rad));
+    json["radars"].push_back(radar);
+  }
+  json["conventions"] = log.notes;
+  json["warnings"] = log.warnings;
+  return json.dump(2) + "\n";
+}
+
+bool WriteImportedLog(const std::string& dir, const ImportedLog& log,
+                      std::string* error) {
+  return EnsureDirectory(dir, error) &&
+         WriteNetwork(JoinPath(dir, "network.json"), log.network, error) &&
+         WriteFileAtomically(JoinPath(dir, "measurements.csv"),
+                             ImportedMeasurementsToCsv(log), error) &&
+         WriteFileAtomically(JoinPath(dir, "import_report.json"),
+                             ImportReportToJson(log), error);
+}
+
+}  // namespace radarcal
