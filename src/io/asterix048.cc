@@ -381,7 +381,7 @@ bool Record(const Cat048Record& r, const std::string& name,
     return true;
   }
   ImportedDetection d;
-  Measurement& m = d.measurement;
+  ImportedDetection& m = d;
   m.time_s = time_s;
   m.radar = radar;
   m.range_m = r.rho * kRhoLsbM;
@@ -397,10 +397,11 @@ bool Record(const Cat048Record& r, const std::string& name,
     }
     m.elevation_rad = std::asin(rise / m.range_m);
   }
-  if (r.has_track) m.track_id = std::to_string(r.track_number);
+  if (r.has_track)
+    m.track = builder->TrackIndex(std::to_string(r.track_number));
   d.source_index = index;
   if (builder->OutsideWindow(time_s)) return true;
-  builder->Add(std::move(d));
+  builder->Add(d);
   return true;
 }
 

@@ -2,7 +2,11 @@
 // three output files.
 #include "radarcal/io/import_log.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <new>
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
@@ -12,6 +16,35 @@
 #include "radarcal/io/network_io.h"
 
 namespace radarcal {
+
+namespace {
+constexpr std::size_t kLargeBlockBytes = 4u << 20;
+constexpr std::size_t kHugePageBytes = 2u << 20;
+}  // namespace
+
+void* AllocateLargeBlock(std::size_t bytes) {
+  if (bytes < kLargeBlockBytes) {
+    void* p = std::malloc(bytes == 0 ? 1 : bytes);
+    if (p == nullptr) throw std::bad_alloc();
+    return p;
+  }
+  const std::size_t size =
+      (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+  void* p = ::mmap(nullptr, size, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) throw std::bad_alloc();
+  ::madvise(p, size, MADV_HUGEPAGE);
+  return p;
+}
+
+void FreeLargeBlock(void* block, std::size_t bytes) {
+  if (bytes < kLargeBlockBytes) {
+    std::free(block);
+    return;
+  }
+  ::munmap(block,
+           (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes);
+}
 
 std::int64_t ImportedLog::skipped() const {
   std::int64_t total = 0;
@@ -63,6 +96,16 @@ int ImportBuilder::RadarForKey(const std::string& key, bool may_add) {
   return index;
 }
 
+void ImportBuilder::Skip(const char* reason) {
+  for (auto& [text, count] : skips_) {
+    if (text == reason) {
+      ++count;
+      return;
+    }
+  }
+  skips_.emplace_back(reason, 1);
+}
+
 bool ImportBuilder::OutsideWindow(double time_s) {
   if (time_s >= options_.time_window_start_s &&
       time_s <= options_.time_window_end_s) {
@@ -72,24 +115,56 @@ bool ImportBuilder::OutsideWindow(double time_s) {
   return true;
 }
 
-void ImportBuilder::Add(ImportedDetection detection) {
-  ImportedRadar& radar = log_.radars[detection.measurement.radar];
+void ImportBuilder::Add(const ImportedDetection& detection) {
+  ImportedRadar& radar = log_.radars[detection.radar];
   ++radar.detections;
   radar.from_location += detection.from_location;
-  log_.detections.push_back(std::move(detection));
+  log_.detections.push_back(detection);
+}
+
+int ImportBuilder::TrackIndex(const std::string& track_id) {
+  const auto [it, added] =
+      track_by_id_.emplace(track_id, static_cast<int>(log_.track_ids.size()));
+  if (added) log_.track_ids.push_back(track_id);
+  return it->second;
+}
+
+FlightLog ImportedLog::ToFlightLog() const {
+  FlightLog log;
+  log.network = network;
+  log.measurements.reserve(detections.size());
+  for (const ImportedDetection& d : detections) {
+    Measurement m;
+    m.time_s = d.time_s;
+    m.radar = d.radar;
+    m.range_m = d.range_m;
+    m.azimuth_rad = d.azimuth_rad;
+    m.elevation_rad = d.elevation_rad;
+    if (d.track >= 0) m.track_id = track_ids[d.track];
+    log.measurements.push_back(std::move(m));
+  }
+  return log;
 }
 
 bool ImportBuilder::Finish(ImportedLog* out, std::string* error) {
+  for (const auto& [reason, count] : skips_)
+    log_.skipped_by_reason[reason] += count;
+  skips_.clear();
   if (log_.detections.empty()) {
     *error = "no detections kept (" + std::to_string(log_.messages) +
              " messages or records read, " + std::to_string(log_.skipped()) +
              " detections skipped)";
     return false;
   }
-  std::stable_sort(log_.detections.begin(), log_.detections.end(),
-                   [](const ImportedDetection& a, const ImportedDetection& b) {
-                     return a.measurement.time_s < b.measurement.time_s;
-                   });
+  const auto by_time = [](const ImportedDetection& a,
+                          const ImportedDetection& b) {
+    return a.time_s < b.time_s;
+  };
+  // Logs come nearly always in time order: sort only when they do not.
+  if (!std::is_sorted(log_.detections.begin(), log_.detections.end(),
+                      by_time)) {
+    std::stable_sort(log_.detections.begin(), log_.detections.end(), by_time);
+  }
   *out = std::move(log_);
   log_ = ImportedLog();
   return true;
@@ -99,7 +174,7 @@ std::string ImportedMeasurementsToCsv(const ImportedLog& log) {
   bool elevation = false, range_sigma = false, azimuth_sigma = false,
        elevation_sigma = false;
   for (const ImportedDetection& d : log.detections) {
-    elevation |= d.measurement.HasElevation();
+    elevation |= d.HasElevation();
     range_sigma |= !std::isnan(d.range_sigma_m);
     azimuth_sigma |= !std::isnan(d.azimuth_sigma_rad);
     elevation_sigma |= !std::isnan(d.elevation_sigma_rad);
@@ -117,7 +192,7 @@ std::string ImportedMeasurementsToCsv(const ImportedLog& log) {
                              : FormatFixed(value * scale, decimals);
   };
   for (const ImportedDetection& d : log.detections) {
-    const Measurement& m = d.measurement;
+    const ImportedDetection& m = d;
     // The first columns exactly as MeasurementsToCsv writes them.
     csv += FormatFixed(m.time_s, 6) + "," + log.network.radars[m.radar].id +
            "," + FormatFixed(m.range_m, 6) + "," +
@@ -126,7 +201,8 @@ std::string ImportedMeasurementsToCsv(const ImportedLog& log) {
       csv += ",";
       if (m.HasElevation()) csv += FormatFixed(RadToDeg(m.elevation_rad), 9);
     }
-    csv += "," + m.track_id;
+    csv += ",";
+    if (m.track >= 0) csv += log.track_ids[m.track];
     if (range_sigma) csv += "," + optional(d.range_sigma_m, 1.0, 6);
     if (azimuth_sigma)
       csv += "," + optional(d.azimuth_sigma_rad, RadToDeg(1.0), 9);
@@ -147,8 +223,8 @@ std::string ImportReportToJson(const ImportedLog& log) {
   json["time_origin_rule"] = log.time_origin_rule;
   double first = kNaN, last = kNaN;
   if (!log.detections.empty()) {
-    first = log.detections.front().measurement.time_s;
-    last = log.detections.back().measurement.time_s;
+    first = log.detections.front().time_s;
+    last = log.detections.back().time_s;
   }
   json["time_span_s"] = {JsonNumberOrNull(first), JsonNumberOrNull(last)};
   json["messages"] = {{"total", log.messages},

@@ -196,6 +196,8 @@ struct NodeState {
   bool current_used = false;  // the latest position is used[.back()]
   std::string datum;          // of its range_bearing detections
   bool datum_seen = false;
+  std::string last_object_id;  // its previous detection's, and track index
+  int last_track = -1;
 };
 
 struct SapientState {
@@ -204,6 +206,7 @@ struct SapientState {
   std::int64_t origin_unix_ns = 0;
   std::unordered_map<std::string, NodeState> nodes;
   bool geoid_warned = false;
+  std::int64_t by_content[16] = {};  // messages by SapientMessage content
 };
 
 class Reader {
@@ -223,7 +226,7 @@ class Reader {
              const NodeState& node, const char* what, Eigen::Vector3d* enu,
              bool* has_z, std::string* error);
   bool Detection(const Frame& frame, const pb::SapientMessage& message,
-                 double time_s, std::string* error);
+                 double time_s, NodeState* node, std::string* error);
 
   const std::string& name_;
   ImportBuilder* builder_;
@@ -310,7 +313,7 @@ bool Reader::Message(const Frame& frame, std::string* error) {
                     std::to_string(frame.payload.size()) + " bytes)",
                 error);
   }
-  ++log.messages_by_type[ContentName(message_.content_case())];
+  ++state_->by_content[message_.content_case()];
   if (!message_.has_timestamp()) return Fail(frame, "no timestamp", error);
   const auto& stamp = message_.timestamp();
   if (stamp.seconds() < 0 || stamp.seconds() > 253402300799LL ||
@@ -358,12 +361,13 @@ bool Reader::Message(const Frame& frame, std::string* error) {
     node.position_enu_m = enu;
     return true;
   }
-  return Detection(frame, message_, time_s, error);
+  return Detection(frame, message_, time_s, &node, error);
 }
 
 bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
-                       double time_s, std::string* error) {
-  NodeState& node = state_->nodes[message.node_id()];
+                       double time_s, NodeState* node_state,
+                       std::string* error) {
+  NodeState& node = *node_state;
   if (node.radar == -2) {
     node.radar = builder_->RadarForKey(message.node_id(), true);
     if (node.radar < 0) {
@@ -383,10 +387,16 @@ bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
   }
   const pb::DetectionReport& report = message.detection_report();
   ImportedDetection d;
-  Measurement& m = d.measurement;
+  ImportedDetection& m = d;
   m.time_s = time_s;
   m.radar = node.radar;
-  m.track_id = report.object_id();
+  if (!report.object_id().empty()) {
+    if (report.object_id() != node.last_object_id || node.last_track < 0) {
+      node.last_object_id = report.object_id();
+      node.last_track = builder_->TrackIndex(report.object_id());
+    }
+    m.track = node.last_track;
+  }
   d.source_index = index_;
   if (report.has_range_bearing()) {
     const pb::RangeBearing& rb = report.range_bearing();
@@ -509,7 +519,7 @@ bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
     node.current_used = true;
   }
   ++node.used.back().second;
-  builder_->Add(std::move(d));
+  builder_->Add(d);
   return true;
 }
 
@@ -728,6 +738,13 @@ bool FinishSapient(ImportBuilder* builder, ImportedLog* out,
       "node's position (from_location = 1); they carry the node's north "
       "error just the same",
       "ENU origin: --network's origin, else the first node location read"};
+  for (int c = 0; c < 16; ++c) {
+    if (state.by_content[c] > 0) {
+      log.messages_by_type[ContentName(
+          static_cast<pb::SapientMessage::ContentCase>(c))] +=
+          state.by_content[c];
+    }
+  }
   state.nodes.clear();
   return builder->Finish(out, error);
 }

@@ -7,6 +7,9 @@
 //   scale        32 radars x 1 h at 2 Hz (and 30 min, for the cost of doubling
 //   the
 //                flight), each in a child process so its peak RSS is its own
+//   import       ParseSapient on a 1 h, 32-radar SAPIENT log at 10 Hz (~1.15 M
+//                detections) in memory, one core; and the peak RSS growth of
+//                reading it from a file, all of it and a 60 s window
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,7 +18,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "cli.h"
@@ -23,10 +28,12 @@
 #include "common_flags.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
+#include "radarcal/io/file_util.h"
+#include "radarcal/io/sapient.h"
 #include "radarcal/sim/simulator.h"
 
 DEFINE_string(suite, "all",
-              "bench: paper | solvers | derivatives | scale | all");
+              "bench: paper | solvers | derivatives | scale | import | all");
 DEFINE_int32(repetitions, 15,
              "bench: flights (seeds) per configuration; medians are "
              "quoted");
@@ -299,6 +306,108 @@ int BenchScale(const BatchOptions& base) {
   return kExitOk;
 }
 
+// A line of /proc/self/status ("VmRSS", "VmHWM") in MB.
+double ProcStatusMb(const std::string& key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(key + ":", 0) == 0)
+      return std::stod(line.substr(key.size() + 1)) / 1024.0;
+  }
+  return 0.0;
+}
+
+struct ImportMemory {
+  double rss_growth_mb = -1.0;
+  double kept = 0.0;
+};
+
+// Reads `path` in a child process; the growth of its peak RSS over the RSS
+// before the read (the peak is reset first, /proc/self/clear_refs).
+ImportMemory MeasureImportMemory(const std::string& path, double window_s) {
+  int fds[2];
+  ImportMemory memory;
+  if (pipe(fds) != 0) return memory;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    std::ofstream("/proc/self/clear_refs") << "5";
+    const double before = ProcStatusMb("VmRSS");
+    ImportOptions options;
+    options.time_window_end_s = window_s;
+    ImportedLog log;
+    std::string error;
+    ImportSapient({path}, SapientFraming::kAuto, options, &log, &error);
+    ImportMemory out;
+    out.rss_growth_mb = ProcStatusMb("VmHWM") - before;
+    out.kept = static_cast<double>(log.detections.size());
+    const ssize_t written = write(fds[1], &out, sizeof(out));
+    _exit(written == sizeof(out) ? 0 : 1);
+  }
+  close(fds[1]);
+  const ssize_t got = read(fds[0], &memory, sizeof(memory));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof(memory)) return ImportMemory();
+  return memory;
+}
+
+int BenchImport() {
+  Problem problem = ScaleProblem(3600.0);
+  for (ProblemRadar& radar : problem.radars)
+    radar.sensor.scan_rate_hz = Distribution::Fixed(10.0);
+  SimulatedFlight flight;
+  std::string error;
+  if (!Simulate(problem, FLAGS_seed, SimulateOptions(), &flight, &error))
+    return BadInput("bench: " + error);
+  SapientWriteOptions write;
+  write.origin = {54.3520, 18.6466, 0.0};
+  write.start_unix_ns = 1717243200LL * 1000000000LL;  // 2024-06-01T12:00Z
+  std::string bytes = SapientLogFromFlight(flight.log, write);
+  const double detections = static_cast<double>(flight.log.measurements.size());
+  std::printf(
+      "import: SAPIENT log of 32 radars x 1 h at 10 Hz, %.0f detections, "
+      "%.1f MB (%.0f bytes per detection), ParseSapient from memory, 1 "
+      "thread\n",
+      detections, bytes.size() / 1e6, bytes.size() / detections);
+  flight = SimulatedFlight();
+  std::vector<double> rates;
+  const int repetitions = std::max(3, std::min(FLAGS_repetitions, 7));
+  for (int i = 0; i < repetitions; ++i) {
+    ImportBuilder builder(ImportOptions(), "sapient");
+    const auto start = std::chrono::steady_clock::now();
+    const bool ok = ParseSapient(bytes, "bench", SapientFraming::kPrefix32Le,
+                                 &builder, &error);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    if (!ok) return BadInput("bench: " + error);
+    rates.push_back(static_cast<double>(builder.log().detections.size()) /
+                    seconds);
+  }
+  std::printf(
+      "  %.2f M detections/s median (%d runs: %.2f .. %.2f M/s; target >= 1)\n",
+      Median(rates) / 1e6, repetitions,
+      *std::min_element(rates.begin(), rates.end()) / 1e6,
+      *std::max_element(rates.begin(), rates.end()) / 1e6);
+  const std::string path =
+      "/tmp/radarcal_bench_import_" + std::to_string(getpid()) + ".sapient";
+  if (!WriteFileAtomically(path, bytes, &error))
+    return BadInput("bench: " + error);
+  bytes = std::string();
+  const ImportMemory all = MeasureImportMemory(path, 1e300);
+  const ImportMemory window = MeasureImportMemory(path, 60.0);
+  std::remove(path.c_str());
+  std::printf(
+      "  reading the file (mmap, released behind the read position): peak RSS "
+      "+%.0f MB keeping all %.0f detections (%.0f bytes each), +%.1f MB "
+      "keeping the %.0f of a 60 s window\n",
+      all.rss_growth_mb, all.kept, all.rss_growth_mb * 1048576.0 / all.kept,
+      window.rss_growth_mb, window.kept);
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunBench() {
@@ -308,9 +417,10 @@ int RunBench() {
     return BadInput("bench: " + error);
   const std::string& suite = FLAGS_suite;
   if (suite != "all" && suite != "paper" && suite != "solvers" &&
-      suite != "derivatives" && suite != "scale") {
+      suite != "derivatives" && suite != "scale" && suite != "import") {
     return BadInput(
-        "bench: --suite must be paper, solvers, derivatives, scale or all");
+        "bench: --suite must be paper, solvers, derivatives, scale, import or "
+        "all");
   }
   if (FLAGS_repetitions < 1)
     return BadInput("bench: --repetitions must be >= 1");
@@ -320,6 +430,7 @@ int RunBench() {
   if (suite == "all" || suite == "derivatives")
     status |= BenchDerivatives(options);
   if (suite == "all" || suite == "scale") status |= BenchScale(options);
+  if (suite == "all" || suite == "import") status |= BenchImport();
   return status;
 }
 

@@ -8,6 +8,7 @@
 #define RADARCAL_IO_IMPORT_LOG_H_
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -21,14 +22,52 @@
 
 namespace radarcal {
 
-// One imported detection: a measurement plus what the source said about it.
+// The storage behind LargeBlockAllocator; throw std::bad_alloc on failure.
+void* AllocateLargeBlock(std::size_t bytes);
+void FreeLargeBlock(void* block, std::size_t bytes);
+
+// One imported detection: a measurement (the fields of Measurement) plus what
+// the source said about it. Plain data, ~90 bytes, so that a million of them
+// cost little to keep and move; the track id is an index into
+// ImportedLog::track_ids.
 struct ImportedDetection {
-  Measurement measurement;          // radar indexes ImportedLog::network
+  double time_s = 0.0;
+  double range_m = 0.0;             // slant
+  double azimuth_rad = 0.0;         // from the radar's own north
+  double elevation_rad = kNaN;      // NaN: not measured
   double range_sigma_m = kNaN;      // the source's per-detection errors
   double azimuth_sigma_rad = kNaN;  // (SAPIENT *_error fields), NaN if none
   double elevation_sigma_rad = kNaN;
   std::int64_t source_index = 0;  // message / record index over all inputs
+  int radar = -1;                 // index into ImportedLog::network.radars
+  int track = -1;                 // index into ImportedLog::track_ids
   bool from_location = false;     // SAPIENT Location turned into range/az
+
+  bool HasElevation() const { return !std::isnan(elevation_rad); }
+};
+
+// An allocator that maps blocks of 4 MB and more directly, asking for
+// transparent huge pages: a log of a million detections then costs a few
+// hundred page faults instead of tens of thousands (each several
+// microseconds on a virtual machine). Smaller blocks come from malloc.
+template <typename T>
+struct LargeBlockAllocator {
+  using value_type = T;
+  LargeBlockAllocator() = default;
+  template <typename U>
+  LargeBlockAllocator(const LargeBlockAllocator<U>&) {}
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(AllocateLargeBlock(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) { FreeLargeBlock(p, n * sizeof(T)); }
+  template <typename U>
+  bool operator==(const LargeBlockAllocator<U>&) const {
+    return true;
+  }
+  template <typename U>
+  bool operator!=(const LargeBlockAllocator<U>&) const {
+    return false;
+  }
 };
 
 // What the user asked for (flags of `radarcal import`).
@@ -59,8 +98,13 @@ struct ImportedRadar {
 struct ImportedLog {
   std::string format;  // "sapient", "asterix048"
   Network network;     // radars in --network order, then first appearance
-  std::vector<ImportedRadar> radars;          // indexed like network.radars
-  std::vector<ImportedDetection> detections;  // sorted by time (stable)
+  std::vector<ImportedRadar> radars;  // indexed like network.radars
+  std::vector<ImportedDetection, LargeBlockAllocator<ImportedDetection>>
+      detections;                      // sorted by time (stable)
+  std::vector<std::string> track_ids;  // the source's track / object ids
+
+  // The detections as a flight log for the estimators (rows in time order).
+  FlightLog ToFlightLog() const;
 
   // Report.
   std::string time_origin_utc;  // what time_s = 0 is, ISO 8601 (or time of day)
@@ -105,15 +149,19 @@ class ImportBuilder {
   // is not in --network.
   int RadarForKey(const std::string& key, bool may_add);
 
-  // Counts a skipped detection.
-  void Skip(const std::string& reason) { ++log_.skipped_by_reason[reason]; }
+  // Counts a skipped detection; `reason` is a string literal (counted by
+  // address on the hot path, by text in the log after Finish).
+  void Skip(const char* reason);
 
   // True (and the detection counted as skipped) when time_s lies outside
   // --time_window.
   bool OutsideWindow(double time_s);
 
-  // Adds a detection (its measurement.radar set).
-  void Add(ImportedDetection detection);
+  // Adds a detection (its radar set).
+  void Add(const ImportedDetection& detection);
+
+  // The index of a track id in ImportedLog::track_ids, added when new.
+  int TrackIndex(const std::string& track_id);
 
   // Sorts the detections by time, drops radars that are neither in --network
   // nor seen, and checks that something is left.
@@ -127,6 +175,8 @@ class ImportBuilder {
   ImportOptions options_;
   ImportedLog log_;
   std::unordered_map<std::string, int> radar_by_key_;
+  std::unordered_map<std::string, int> track_by_id_;
+  std::vector<std::pair<const char*, std::int64_t>> skips_;
   int network_radars_ = 0;
 };
 
