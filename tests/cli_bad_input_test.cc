@@ -327,10 +327,14 @@ TEST_F(CliGoodCompanionsTest, AreAcceptedByEveryCommand) {
           "--measurements={good}/measurements.csv "
           "--output={out}/corrected.csv");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  r =
+      Run("import --format=asterix048 --input={good}/flight_asterix.ast "
+          "--network={good}/network_asterix.json --output_dir={out}/imp");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string entries = ListEntries(out_dir_);
   for (const char* file :
        {"sim/network.json", "sim/measurements.csv", "sim/truth.json",
-        "run/calibration.json", "corrected.csv"}) {
+        "run/calibration.json", "corrected.csv", "imp/measurements.csv"}) {
     EXPECT_NE(entries.find(std::string(file) + "\n"), std::string::npos)
         << file << " missing from:\n"
         << entries;
