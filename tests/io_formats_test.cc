@@ -8,6 +8,7 @@
 #include <GeographicLib/UTMUPS.hpp>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -649,6 +650,28 @@ TEST_F(FormatRoundTrip, AsterixAcrossMidnightWithinItsQuantisation) {
   const std::string pcap_origin = nlohmann::json::parse(
       Slurp(Dir("imported_flight.pcap/import_report.json")))["time_origin_utc"];
   EXPECT_EQ(pcap_origin.rfind("2024-06-01T23:55:00.", 0), 0u) << pcap_origin;
+}
+
+TEST_F(FormatRoundTrip, CalibrateSaysAMagneticBiasIncludesTheDeclination) {
+  Simulate("csv", Dir("csv"));
+  nlohmann::json network =
+      nlohmann::json::parse(Slurp(Dir("csv/network.json")));
+  network["radars"][1]["north_datum"] = "magnetic";
+  network["radars"][2]["north_datum"] = "platform";
+  std::ofstream(Dir("csv/network.json")) << network.dump(2);
+  Calibrate(Dir("csv"));
+  const nlohmann::json calibration =
+      nlohmann::json::parse(Slurp(Dir("csv/cal/calibration.json")));
+  for (const auto& result : calibration["results"]) {
+    const std::string warnings = result["warnings"].dump();
+    EXPECT_NE(warnings.find("radar R2: north datum is magnetic, so the "
+                            "correction includes the magnetic declination"),
+              std::string::npos)
+        << warnings;
+    EXPECT_NE(warnings.find("radar R3: north datum is the platform heading"),
+              std::string::npos)
+        << warnings;
+  }
 }
 
 }  // namespace

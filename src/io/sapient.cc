@@ -185,6 +185,15 @@ bool ParseUtmZone(const std::string& text, int* zone, bool* north) {
   return true;
 }
 
+// An id radarcal can write into CSV and JSON as it is: printable ASCII
+// without comma or quote (UUIDs and ULIDs are letters, digits and '-').
+bool WritableId(const std::string& id) {
+  for (unsigned char c : id) {
+    if (c < 0x21 || c > 0x7E || c == ',' || c == '"' || c == '\\') return false;
+  }
+  return true;
+}
+
 // What the reader keeps per node (by node UUID) while it reads.
 struct NodeState {
   bool has_position = false;
@@ -316,7 +325,8 @@ bool Reader::Message(const Frame& frame, std::string* error) {
   ++state_->by_content[message_.content_case()];
   if (!message_.has_timestamp()) return Fail(frame, "no timestamp", error);
   const auto& stamp = message_.timestamp();
-  if (stamp.seconds() < 0 || stamp.seconds() > 253402300799LL ||
+  // Seconds up to 2200-01-01, so that nanoseconds fit in 64 bits.
+  if (stamp.seconds() < 0 || stamp.seconds() > 7258118400LL ||
       stamp.nanos() < 0 || stamp.nanos() >= 1000000000) {
     return Fail(frame, "timestamp out of range", error);
   }
@@ -336,6 +346,12 @@ bool Reader::Message(const Frame& frame, std::string* error) {
     return true;
   }
   if (message_.node_id().empty()) return Fail(frame, "no node_id", error);
+  if (!WritableId(message_.node_id())) {
+    return Fail(frame,
+                "node_id holds a space, comma, quote, backslash, control or "
+                "non-ASCII character",
+                error);
+  }
   NodeState& node = state_->nodes[message_.node_id()];
   if (content == pb::SapientMessage::kRegistration) {
     const auto& definition =
@@ -390,6 +406,12 @@ bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
   ImportedDetection& m = d;
   m.time_s = time_s;
   m.radar = node.radar;
+  if (!WritableId(report.object_id())) {
+    return Fail(frame,
+                "object_id holds a space, comma, quote, backslash, control or "
+                "non-ASCII character",
+                error);
+  }
   if (!report.object_id().empty()) {
     if (report.object_id() != node.last_object_id || node.last_track < 0) {
       node.last_object_id = report.object_id();

@@ -70,13 +70,14 @@ def status(loc):
                    seconds=1717243200)
 
 
-def detection(rng, az, cs=1, datum=1, seconds=1717243201, el=None):
+def detection(rng, az, cs=1, datum=1, seconds=1717243201, el=None,
+              object_id="01HZ9TQGG00000000000000003"):
     rb = b""
     if el is not None:
         rb += f_double(1, el)
     rb += f_double(2, az) + f_double(3, rng) + f_varint(7, cs) + f_varint(8, datum)
     body = (f_bytes(1, "01HZ9TQGG00000000000000002") +
-            f_bytes(2, "01HZ9TQGG00000000000000003") + f_bytes(5, rb))
+            f_bytes(2, object_id) + f_bytes(5, rb))
     return message(7, body, seconds=seconds)
 
 
@@ -196,6 +197,15 @@ def main():
     bad("sapient_elevation_out_of_range.sapient",
         prefix32([GOOD_STATUS, detection(1000.0, 45.0, el=95.0)]), sap,
         "%d: message 1: range_bearing.elevation beyond +-90 degrees" % len(one))
+
+    bad("sapient_object_id_comma.sapient",
+        prefix32([GOOD_STATUS, detection(1000.0, 45.0, object_id="T1,T2")]), sap,
+        "%d: message 1: object_id holds a space, comma, quote" % len(one))
+    bad("sapient_node_id_not_ascii.sapient",
+        prefix32([
+            message(6, f_bytes(7, location(18.6466, 54.3520, 2.0)),
+                          node="n\xc3\x28")]), sap + " --sapient_framing=prefix32le",
+        "0: message 0: node_id holds a space, comma, quote")
 
     good_block = block(48, record(25, 1, 43200.0, 1000.0, 45.0, 7))
     bad("asterix_unknown_category.ast", good_block + block(62, b"\x80\x19\x01"), ast,

@@ -41,7 +41,8 @@ const std::vector<Command>& Commands() {
        RunDemo},
       {"simulate",
        "simulate one calibration flight of a problem file into network.json, "
-       "measurements.csv, truth.json and trajectory_truth.csv",
+       "measurements.csv (or a SAPIENT or ASTERIX log), truth.json and "
+       "trajectory_truth.csv",
        "--problem=F --seed=N --output_dir=D [--format=csv|sapient|asterix048] "
        "[--start_time_utc=T]",
        {"problem", "seed", "output_dir", "write_sigmas", "format",
@@ -98,7 +99,7 @@ const std::vector<Command>& Commands() {
        RunCrlb},
       {"bench",
        "time the batch solver on simulated flights (linear solvers, "
-       "derivatives, scale)",
+       "derivatives, scale) and the SAPIENT import",
        "[--suite=paper|solvers|derivatives|scale|import|all] "
        "[--repetitions=N]",
        Concat({{"suite", "repetitions", "seed"}, kBatchFlags}), RunBench},

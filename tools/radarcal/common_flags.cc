@@ -18,7 +18,8 @@ DEFINE_uint64(seed, 1,
 DEFINE_string(output_dir, "", "folder for the outputs (created if missing)");
 DEFINE_string(network, "",
               "network.json: radar ids, positions (ENU m or WGS-84), "
-              "optional sigmas");
+              "optional sigmas; for import also each radar's sapient_node_id "
+              "or asterix_sac_sic and the ENU origin");
 DEFINE_string(measurements, "",
               "measurements.csv: time_s,radar_id,range_m,azimuth_deg"
               "[,elevation_deg][,track_id]");
