@@ -121,8 +121,11 @@ int RunStudy() {
                     FLAGS_shard + "'");
   }
   Network ids;
-  for (const ProblemRadar& radar : problem.radars)
-    ids.radars.push_back({radar.id});
+  for (const ProblemRadar& radar : problem.radars) {
+    RadarSite site;
+    site.id = radar.id;
+    ids.radars.push_back(site);
+  }
   if (!BatchOptionsFromFlags(&options.batch, &error) ||
       !EpochAverageOptionsFromFlags(ids, problem.route.height_m,
                                     &options.baseline, &error)) {
