@@ -87,6 +87,35 @@ TEST_F(IoTest, NetworkRoundTrip) {
               network.radars[0].azimuth_sigma_rad, 1e-15);
 }
 
+TEST_F(IoTest, NetworkFieldFormatKeysRoundTrip) {
+  const std::string text = R"({"radars": [
+    {"id": "R1", "east_m": 0, "north_m": 0, "up_m": 2, "north_datum": "magnetic",
+     "asterix_sac_sic": "25/10"},
+    {"id": "R2", "east_m": 9, "north_m": 0, "up_m": 2, "north_datum": "platform",
+     "sapient_node_id": "0b9d6b8e-4c1f-4f7a-9c39-2f1d3e5a7b01"}]})";
+  Network network;
+  std::string error;
+  ASSERT_TRUE(ReadNetwork(Write("network.json", text), &network, &error))
+      << error;
+  EXPECT_EQ(network.radars[0].north_datum, "magnetic");
+  EXPECT_EQ(network.radars[0].asterix_sac, 25);
+  EXPECT_EQ(network.radars[0].asterix_sic, 10);
+  EXPECT_EQ(network.radars[1].asterix_sac, -1);
+  EXPECT_EQ(network.radars[1].sapient_node_id,
+            "0b9d6b8e-4c1f-4f7a-9c39-2f1d3e5a7b01");
+  const std::string out = (dir_ / "copy.json").string();
+  ASSERT_TRUE(WriteNetwork(out, network, &error)) << error;
+  Network copy;
+  ASSERT_TRUE(ReadNetwork(out, &copy, &error)) << error;
+  EXPECT_EQ(copy.radars[0].north_datum, "magnetic");
+  EXPECT_EQ(copy.radars[0].asterix_sic, 10);
+  EXPECT_EQ(copy.radars[1].north_datum, "platform");
+  EXPECT_EQ(copy.radars[1].sapient_node_id, network.radars[1].sapient_node_id);
+  const std::vector<std::string> warnings = NorthDatumWarnings(copy);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("declination"), std::string::npos);
+}
+
 TEST_F(IoTest, MeasurementsAnyColumnOrderBomCrlfCommentsUnsorted) {
   Network network;
   std::string error;
