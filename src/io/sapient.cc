@@ -633,7 +633,13 @@ bool ReadSapientFile(const std::string& path, SapientFraming framing,
     return false;
   }
   struct stat info;
-  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+  if (::fstat(fd, &info) != 0) {
+    ::close(fd);
+    *error = InputError(path, 0,
+                        std::string("cannot stat: ") + std::strerror(errno));
+    return false;
+  }
+  if (!S_ISREG(info.st_mode)) {
     ::close(fd);
     *error = InputError(path, 0,
                         S_ISDIR(info.st_mode) ? "is a directory, not a file"
@@ -709,7 +715,8 @@ bool FinishSapient(ImportBuilder* builder, ImportedLog* out,
     double motion = 0.0;
     for (const auto& used : node.used)
       motion = std::max(motion, (used.first - mean).norm());
-    if (node.radar < given) {
+    // --network positions compare only in the frame of its own origin.
+    if (node.radar < given && options.network->origin) {
       const double moved = (site.position_enu_m - mean).norm();
       if (moved > options.max_node_motion_m) {
         log.Warn("radar " + site.id + ": the log puts the node " +
