@@ -44,6 +44,7 @@ add_library(radarcal
   src/io/calibration_io.cc
   src/io/csv.cc
   src/io/file_util.cc
+  src/io/format.cc
   src/io/import_log.cc
   src/io/json.cc
   src/io/measurements_io.cc
@@ -83,16 +84,16 @@ add_executable(radarcal_cli
   tools/radarcal/cli.cc
   tools/radarcal/common_flags.cc
   tools/radarcal/report.cc
-  tools/radarcal/apply.cc
-  tools/radarcal/bench.cc
-  tools/radarcal/calibrate.cc
-  tools/radarcal/crlb.cc
-  tools/radarcal/demo.cc
+  tools/radarcal/apply_command.cc
+  tools/radarcal/bench_command.cc
+  tools/radarcal/calibrate_command.cc
+  tools/radarcal/crlb_command.cc
+  tools/radarcal/demo_command.cc
   tools/radarcal/import_command.cc
-  tools/radarcal/merge.cc
+  tools/radarcal/merge_command.cc
   tools/radarcal/output_folder.cc
-  tools/radarcal/simulate.cc
-  tools/radarcal/study.cc
+  tools/radarcal/simulate_command.cc
+  tools/radarcal/study_command.cc
 )
 set_target_properties(radarcal_cli PROPERTIES
   OUTPUT_NAME radarcal RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -9,7 +9,6 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/radar_series.h"
-#include "radarcal/io/measurements_io.h"
 
 namespace radarcal {
 
@@ -265,21 +264,6 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   for (std::string& w : NorthDatumWarnings(log.network))
     c.warnings.push_back(std::move(w));
   return result;
-}
-
-std::string EpochDeltasToCsv(const Network& network,
-                             const std::vector<EpochSolution>& epochs) {
-  std::string csv = "time_s,radar_id,delta_deg,east_m,north_m,iterations\n";
-  for (const EpochSolution& e : epochs) {
-    for (size_t r = 0; r < e.delta_rad.size(); ++r) {
-      csv += FormatFixed(e.time_s, 6) + "," + network.radars[r].id + "," +
-             FormatFixed(RadToDeg(e.delta_rad[r]), 6) + "," +
-             FormatFixed(e.position_en_m.x(), 3) + "," +
-             FormatFixed(e.position_en_m.y(), 3) + "," +
-             std::to_string(e.iterations) + "\n";
-    }
-  }
-  return csv;
 }
 
 }  // namespace radarcal

@@ -11,6 +11,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/io/file_util.h"
+#include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"

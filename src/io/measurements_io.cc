@@ -10,6 +10,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
+#include "radarcal/io/format.h"
 #include "radarcal/io/network_io.h"
 
 namespace radarcal {
@@ -198,17 +199,6 @@ bool ReadFlightLog(const std::string& network_path,
   return ReadNetwork(network_path, &log->network, error) &&
          ReadMeasurements(measurements_path, log->network, &log->measurements,
                           error);
-}
-
-std::string FormatFixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  std::string text = buffer;
-  // "-0.000" reads as a sign error; print it as zero.
-  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) {
-    text.erase(0, 1);
-  }
-  return text;
 }
 
 std::string FormatAzimuthDeg(double azimuth_rad) {

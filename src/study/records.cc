@@ -5,18 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
-#include "radarcal/io/measurements_io.h"
 
 namespace radarcal {
 namespace {
 
 double NumberFrom(const nlohmann::json& j) {
   return j.is_number() ? j.get<double>() : kNaN;
-}
-
-std::string Cell(double value, int decimals) {
-  return std::isfinite(value) ? FormatFixed(value, decimals) : std::string();
 }
 
 }  // namespace
@@ -117,10 +113,11 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
                FormatFixed(RadToDeg(t.azimuth_sigma_rad), 3) + "," +
                FormatFixed(t.scan_rate_hz, 3) + "," +
                FormatFixed(RadToDeg(t.azimuth_bias_rad), 6) + "," +
-               Cell(RadToDeg(after), 6) + "," +
-               Cell(o.converged ? RadToDeg(o.sigma_rad[r]) : kNaN, 6) + "," +
-               Cell(ImprovementPercent(t.azimuth_bias_rad, after), 3) + "," +
-               Cell(RadToDeg(record.crlb_rad[r]), 6) + "," +
+               FormatCell(RadToDeg(after), 6) + "," +
+               FormatCell(o.converged ? RadToDeg(o.sigma_rad[r]) : kNaN, 6) +
+               "," +
+               FormatCell(ImprovementPercent(t.azimuth_bias_rad, after), 3) +
+               "," + FormatCell(RadToDeg(record.crlb_rad[r]), 6) + "," +
                (o.converged ? "converged" : "failed") + "," +
                std::to_string(o.iterations) + "\n";
       }

@@ -7,8 +7,8 @@
 #include <map>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
-#include "radarcal/io/measurements_io.h"
 
 namespace radarcal {
 namespace {

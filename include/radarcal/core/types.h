@@ -164,6 +164,15 @@ struct ResidualRecord {
   bool excluded = false;
 };
 
+// One epoch's solution of the paper's estimator (epoch_deltas.csv).
+struct EpochSolution {
+  double time_s = 0.0;
+  Eigen::Vector2d position_en_m = Eigen::Vector2d::Zero();
+  std::vector<double> delta_rad;  // per radar: azimuth error at this epoch
+  int iterations = 0;
+  bool singular = false;  // the epoch's geometry does not determine it
+};
+
 // What the simulator drew for one radar (truth.json).
 struct RadarTruth {
   std::string id;

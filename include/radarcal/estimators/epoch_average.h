@@ -58,15 +58,6 @@ struct EpochAverageOptions {
   bool Check(std::string* why) const;
 };
 
-// One epoch's solution (epoch_deltas.csv).
-struct EpochSolution {
-  double time_s = 0.0;
-  Eigen::Vector2d position_en_m = Eigen::Vector2d::Zero();
-  std::vector<double> delta_rad;  // per radar: azimuth error at this epoch
-  int iterations = 0;
-  bool singular = false;  // the epoch's geometry does not determine it
-};
-
 struct EpochAverageResult {
   Calibration calibration;
   std::vector<EpochSolution> epochs;  // the epochs kept, in time order
@@ -83,11 +74,6 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
 
 EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
                                          const EpochAverageOptions& options);
-
-// Tidy CSV of the per-epoch deltas:
-// time_s,radar_id,delta_deg,east_m,north_m,iterations.
-std::string EpochDeltasToCsv(const Network& network,
-                             const std::vector<EpochSolution>& epochs);
 
 }  // namespace radarcal
 

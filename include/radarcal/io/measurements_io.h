@@ -44,9 +44,6 @@ std::string CorrectedMeasurementsCsv(const CsvTable& table,
 // a value that rounds up to 360 prints as 0.
 std::string FormatAzimuthDeg(double azimuth_rad);
 
-// Formats with a fixed number of decimals ("%.*f"), without a negative zero.
-std::string FormatFixed(double value, int decimals);
-
 }  // namespace radarcal
 
 #endif  // RADARCAL_IO_MEASUREMENTS_IO_H_

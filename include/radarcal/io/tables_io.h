@@ -19,6 +19,11 @@ std::string TrajectoryToCsv(const std::vector<TrajectorySample>& samples);
 std::string ResidualsToCsv(const Network& network,
                            const std::vector<ResidualRecord>& residuals);
 
+// epoch_deltas.csv, the paper estimator's per-epoch deltas (tidy):
+// time_s,radar_id,delta_deg,east_m,north_m,iterations.
+std::string EpochDeltasToCsv(const Network& network,
+                             const std::vector<EpochSolution>& epochs);
+
 }  // namespace radarcal
 
 #endif  // RADARCAL_IO_TABLES_IO_H_
