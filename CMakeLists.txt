@@ -39,6 +39,7 @@ target_link_libraries(radarcal_sapient_proto PUBLIC protobuf::libprotobuf)
 add_library(radarcal
   src/core/angles.cc
   src/core/geodesy.cc
+  src/core/median.cc
   src/core/types.cc
   src/io/asterix048.cc
   src/io/calibration_io.cc
@@ -66,6 +67,7 @@ add_library(radarcal
   src/estimators/radar_series.cc
   src/estimators/robust_loss.cc
   src/estimators/noise.cc
+  src/estimators/option_table.cc
   src/estimators/initialization.cc
   src/study/records.cc
   src/study/simulated_crlb.cc

@@ -26,6 +26,7 @@ radarcal_test(batch_test)
 radarcal_test(crlb_test)
 radarcal_test(study_test)
 radarcal_test(cli_test)
+radarcal_test(option_table_test)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke

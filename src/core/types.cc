@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "radarcal/core/angles.h"
+
 namespace radarcal {
 
 int Network::FindRadar(const std::string& id) const {
@@ -54,6 +56,27 @@ std::vector<std::string> NorthDatumWarnings(const Network& network) {
     }
   }
   return warnings;
+}
+
+double CorrectionFromBias(double bias_rad) { return WrapToPi(-bias_rad); }
+
+double BiasFromCorrection(double correction_rad) {
+  return WrapToPi(-correction_rad);
+}
+
+Calibration FailedCalibration(const Network& network,
+                              const std::string& estimator,
+                              const std::string& message) {
+  Calibration c;
+  c.estimator = estimator;
+  c.status = CalibrationStatus::kFailed;
+  c.message = message;
+  for (const RadarSite& radar : network.radars) {
+    RadarCalibration r;
+    r.id = radar.id;
+    c.radars.push_back(r);
+  }
+  return c;
 }
 
 const char* CalibrationStatusName(CalibrationStatus status) {

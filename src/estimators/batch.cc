@@ -1,6 +1,8 @@
-// Batch calibration: initialise without the compass, solve robustly, refine
-// estimated azimuth sigmas from the fit, classify outliers, and take each
-// unknown's sigma from the Schur complement of the inlier information.
+// Batch calibration in named steps (CalibrateBatch at the end reads as the
+// list): select the rows and the knot grid, initialise without the compass,
+// build the problem, solve robustly, refine estimated azimuth sigmas and
+// classify outliers, take each unknown's sigma from the Schur complement of
+// the inlier information, report per radar and for the flight.
 #include "radarcal/estimators/batch.h"
 
 #include <glog/logging.h>
@@ -12,6 +14,7 @@
 #include <sstream>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/median.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/estimators/noise.h"
@@ -53,19 +56,6 @@ std::string FormatDeg(double angle_rad) {
   out.precision(3);
   out << RadToDeg(angle_rad) << " deg";
   return out.str();
-}
-
-BatchResult Failed(const FlightLog& log, const std::string& message) {
-  BatchResult result;
-  result.calibration.estimator = "batch";
-  result.calibration.status = CalibrationStatus::kFailed;
-  result.calibration.message = message;
-  for (const RadarSite& radar : log.network.radars) {
-    RadarCalibration r;
-    r.id = radar.id;
-    result.calibration.radars.push_back(r);
-  }
-  return result;
 }
 
 // One built problem over `parameters` with its residual block ids.
@@ -182,13 +172,8 @@ std::vector<double> MedianRangeResiduals(
   for (const ResidualRecord& r : residuals) {
     if (!r.outlier) per_radar[r.radar].push_back(r.range_residual_m);
   }
-  std::vector<double> medians(num_radars, kNaN);
-  for (int r = 0; r < num_radars; ++r) {
-    std::vector<double>& v = per_radar[r];
-    if (v.empty()) continue;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    medians[r] = v[v.size() / 2];
-  }
+  std::vector<double> medians(num_radars);
+  for (int r = 0; r < num_radars; ++r) medians[r] = Median(per_radar[r]);
   return medians;
 }
 
@@ -270,6 +255,271 @@ void ReportExcludedRows(const FlightLog& log, Calibration* c,
   c->warnings.push_back(warning.str());
 }
 
+// One calibration's state, as its steps build it up.
+struct BatchFit {
+  const FlightLog* log = nullptr;  // the rows the fit uses, in time order
+  FlightLog working;               // their storage when not the caller's log
+  std::vector<int> kept;           // their indices in the caller's log
+  bool reordered = false;          // `kept` is not the identity
+  KnotGrid grid;
+  std::vector<NoiseSigmas> sigmas;
+  std::vector<int> counts;  // measurements per radar
+  int knot_dim = 2;
+  InitialGuess guess;
+  BatchParameters parameters;
+  std::unique_ptr<ceres::LossFunction> loss;
+  BuiltProblem built;
+  // The measurement blocks within the loss scale, then every prior block.
+  std::vector<ceres::ResidualBlockId> inliers;
+
+  int num_radars() const {
+    return static_cast<int>(log->network.radars.size());
+  }
+};
+
+// Step 1: the rows and the knot grid. Rows isolated in segments too short to
+// fix the drone are left out; the fit works on a copy only when rows are left
+// out or out of order.
+bool SelectRows(const FlightLog& log, const BatchModel& model, BatchFit* fit,
+                std::string* why) {
+  if (!FitRows(log, model, &fit->kept, why)) return false;
+  fit->reordered = fit->kept.size() != log.measurements.size();
+  for (size_t i = 0; !fit->reordered && i < fit->kept.size(); ++i)
+    fit->reordered = fit->kept[i] != static_cast<int>(i);
+  fit->log = &log;
+  if (fit->reordered) {
+    fit->working.network = log.network;
+    fit->working.measurements.reserve(fit->kept.size());
+    for (int i : fit->kept)
+      fit->working.measurements.push_back(log.measurements[i]);
+    fit->log = &fit->working;
+  }
+  if (fit->log->RadarsSeen() < 2) {
+    *why = "no stretch of the flight (between gaps longer than " +
+           FormatSeconds(model.segment_gap_s) +
+           ") holds 10 measurements of 2 radars or more";
+    return false;
+  }
+  return BatchGrid(*fit->log, model, &fit->grid, why);
+}
+
+// Step 2: noise sigmas and a compass-free starting point in `parameters`.
+bool Initialize(const BatchModel& model, BatchFit* fit, std::string* why) {
+  const FlightLog& log = *fit->log;
+  const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
+  fit->sigmas = NoiseSigmasFor(log, series);
+  fit->counts = log.CountPerRadar();
+  fit->knot_dim = log.HasElevation() ? 3 : 2;
+  const double height_guess =
+      model.target_height_m.value_or(HeightPriorMean(log.network, model));
+  if (!InitializeBatch(log, series, fit->grid, height_guess, &fit->guess,
+                       why)) {
+    *why = "initialisation failed: " + *why;
+    return false;
+  }
+  BatchParameters& p = fit->parameters;
+  p = BatchParameters(fit->grid.count, fit->knot_dim, fit->num_radars());
+  for (int k = 0; k < fit->grid.count; ++k) {
+    for (int c = 0; c < fit->knot_dim; ++c)
+      p.knot(k)[c] = fit->guess.knots[k][c];
+  }
+  *p.height() = fit->knot_dim == 2 ? height_guess : fit->guess.height_m;
+  for (int r = 0; r < fit->num_radars(); ++r)
+    *p.azimuth_bias(r) = fit->guess.azimuth_bias_rad[r];
+  return true;
+}
+
+// Step 3: the Ceres problem over `parameters`, with the robust loss.
+void BuildProblem(const BatchOptions& options, BatchFit* fit) {
+  fit->loss = MakeLoss(options.loss, options.loss_scale);
+  fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                     fit->loss.get(), &fit->parameters);
+}
+
+// Step 4: Levenberg-Marquardt, stopped once no reported unknown moves.
+void Solve(const BatchOptions& options, BatchFit* fit,
+           ceres::Solver::Summary* summary) {
+  const BatchModel& model = options.model;
+  BatchParameters& p = fit->parameters;
+  ceres::Solver::Options solver = options.solver;
+  ReportedUnknownsConverged converged;
+  if (options.stop_on_reported_unknowns) {
+    for (int r = 0; r < fit->num_radars(); ++r) {
+      if (fit->counts[r] == 0) continue;
+      converged.Watch(p.azimuth_bias(r), kBiasToleranceRad);
+      if (model.estimate_range_bias)
+        converged.Watch(p.range_bias(r), kRangeBiasToleranceM);
+      if (model.estimate_time_offset)
+        converged.Watch(p.time_offset(r), kTimeOffsetToleranceS);
+    }
+    if (fit->knot_dim == 2 && !model.target_height_m)
+      converged.Watch(p.height(), kHeightToleranceM);
+    solver.callbacks.push_back(&converged);
+    solver.update_state_every_iteration = true;
+  }
+  ceres::Solve(solver, fit->built.problem.get(), summary);
+  VLOG(1) << summary->FullReport();
+}
+
+// Step 5: each measurement's residual and outlier flag. Estimated azimuth
+// sigmas are refined from the inlier residuals first: that changes the
+// estimate only to second order in their change, but the reported uncertainty
+// and the outlier test to first order, so the residuals are rebuilt with them
+// (no second solve) before they are classified.
+std::vector<ResidualRecord> RefineSigmasAndClassify(const BatchOptions& options,
+                                                    BatchFit* fit) {
+  std::vector<ResidualRecord> residuals =
+      ClassifyResiduals(*fit->log, fit->sigmas, fit->built, fit->loss.get(),
+                        options.loss_scale, &fit->inliers);
+  if (RefineAzimuthSigmas(residuals, &fit->sigmas)) {
+    fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                       fit->loss.get(), &fit->parameters);
+    residuals =
+        ClassifyResiduals(*fit->log, fit->sigmas, fit->built, fit->loss.get(),
+                          options.loss_scale, &fit->inliers);
+  }
+  fit->inliers.insert(fit->inliers.end(), fit->built.blocks.priors.begin(),
+                      fit->built.blocks.priors.end());
+  return residuals;
+}
+
+// Step 6: the Schur complement of the inlier information onto the radar
+// unknowns (and the height), the knots eliminated.
+bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
+                        ReducedInformation* information) {
+  if (!options.compute_uncertainty) return false;
+  const BatchParameters& p = fit.parameters;
+  return information->Compute(
+      fit.built.problem.get(), fit.inliers,
+      fit.built.blocks.variable_parameters,
+      [&p](const double* block) { return p.IsKnot(block); });
+}
+
+// The warnings about one radar's correction and data.
+void WarnAboutRadar(const BatchOptions& options, const BatchFit& fit, int r,
+                    double range_offset_m, const RadarCalibration& rc,
+                    std::vector<std::string>* warnings) {
+  const std::string& id = rc.id;
+  if (!fit.guess.bias_observed[r]) {
+    warnings->push_back("radar " + id +
+                        ": never sees the drone together with another radar; "
+                        "its correction rests on the motion prior alone");
+  }
+  if (!options.model.estimate_range_bias &&
+      std::abs(range_offset_m) >
+          std::max(kRangeOffsetWarningM,
+                   kRangeOffsetWarningSigmas * fit.sigmas[r].range_m)) {
+    std::ostringstream warning;
+    warning.precision(2);
+    warning << "radar " << id << ": range residuals are offset (median "
+            << range_offset_m
+            << " m): a range bias or clock offset? try --estimate_range_bias "
+               "or --estimate_time_offset";
+    warnings->push_back(warning.str());
+  }
+  if (!options.compute_uncertainty) return;
+  if (std::isnan(rc.azimuth_correction_sigma_rad)) {
+    warnings->push_back("radar " + id +
+                        ": azimuth bias is not observable (singular "
+                        "information)");
+  } else if (rc.azimuth_correction_sigma_rad >
+             DegToRad(options.warn_sigma_deg)) {
+    warnings->push_back("radar " + id +
+                        ": azimuth bias poorly observable (sigma " +
+                        FormatDeg(rc.azimuth_correction_sigma_rad) + ")");
+  }
+}
+
+// Step 7: the calibration, radar by radar, with its warnings.
+void ReportRadars(const BatchOptions& options, const BatchFit& fit,
+                  const ReducedInformation& information,
+                  const std::vector<ResidualRecord>& residuals,
+                  Calibration* c) {
+  const BatchModel& model = options.model;
+  const BatchParameters& p = fit.parameters;
+  const int n = fit.num_radars();
+  std::vector<int> used(n, 0), outliers(n, 0);
+  for (const ResidualRecord& r : residuals)
+    ++(r.outlier ? outliers : used)[r.radar];
+  const std::vector<double> range_offsets = MedianRangeResiduals(residuals, n);
+  for (int r = 0; r < n; ++r) {
+    RadarCalibration rc;
+    rc.id = fit.log->network.radars[r].id;
+    rc.measurements_used = used[r];
+    rc.outliers = outliers[r];
+    rc.range_sigma_m = fit.sigmas[r].range_m;
+    rc.azimuth_sigma_rad = fit.sigmas[r].azimuth_rad;
+    if (fit.knot_dim == 3) rc.elevation_sigma_rad = fit.sigmas[r].elevation_rad;
+    rc.sigmas_estimated = fit.sigmas[r].estimated;
+    if (fit.counts[r] == 0) {
+      c->warnings.push_back("radar " + rc.id +
+                            ": no measurements; no correction");
+      c->radars.push_back(rc);
+      continue;
+    }
+    rc.azimuth_correction_rad = CorrectionFromBias(*p.azimuth_bias(r));
+    rc.azimuth_correction_sigma_rad = information.Sigma(p.azimuth_bias(r));
+    if (model.estimate_range_bias) {
+      rc.range_bias_m = *p.range_bias(r);
+      rc.range_bias_sigma_m = information.Sigma(p.range_bias(r));
+    }
+    if (model.estimate_time_offset) {
+      rc.time_offset_s = *p.time_offset(r);
+      rc.time_offset_sigma_s = information.Sigma(p.time_offset(r));
+    }
+    WarnAboutRadar(options, fit, r, range_offsets[r], rc, &c->warnings);
+    c->radars.push_back(rc);
+  }
+}
+
+// Step 8: what concerns the whole flight: the height, the trajectory and its
+// segments, and the warnings about them.
+void ReportFlight(const BatchOptions& options, const BatchFit& fit,
+                  const ReducedInformation& information, bool have_uncertainty,
+                  BatchResult* result) {
+  const BatchModel& model = options.model;
+  const KnotGrid& grid = fit.grid;
+  const BatchParameters& p = fit.parameters;
+  Calibration& c = result->calibration;
+  if (model.estimate_time_offset) {
+    c.warnings.push_back(
+        "clock offsets are relative: an offset common to all radars only "
+        "shifts the drone's track in time and is not observable, so their "
+        "mean is held at 0 s and the track's times carry that common offset");
+  }
+  if (have_uncertainty && information.marginal().singular) {
+    c.warnings.push_back(
+        "the information about the radar unknowns is near-singular (scaled "
+        "eigenvalue " +
+        std::to_string(information.marginal().min_scaled_eigenvalue) +
+        "): some combination is not determined by this flight");
+  }
+  if (fit.knot_dim == 2) {
+    c.target_height_m = *p.height();
+    if (!model.target_height_m)
+      c.target_height_sigma_m = information.Sigma(p.height());
+  }
+  for (std::string& w : NorthDatumWarnings(fit.log->network))
+    c.warnings.push_back(std::move(w));
+  result->trajectory.reserve(grid.count);
+  for (int k = 0; k < grid.count; ++k)
+    result->trajectory.push_back({grid.Time(k), p.KnotPosition(k)});
+  for (const KnotGrid::Segment& segment : grid.segments) {
+    c.segments.push_back({segment.start_s,
+                          grid.Time(segment.first_knot + segment.count - 1),
+                          segment.count, segment.measurements});
+  }
+  if (grid.segments.size() > 1) {
+    c.warnings.push_back(
+        "the flight falls into " + std::to_string(grid.segments.size()) +
+        " segments separated by gaps longer than " +
+        FormatSeconds(model.segment_gap_s) +
+        " in which no radar saw the drone; each has its own trajectory, the "
+        "biases are shared (calibration.json: segments)");
+  }
+  result->grid = grid;
+}
+
 }  // namespace
 
 BatchOptions::BatchOptions() {
@@ -296,263 +546,65 @@ bool BatchOptions::Check(std::string* why) const {
   return solver.IsValid(why);
 }
 
-BatchResult CalibrateBatch(const FlightLog& full_log,
-                           const BatchOptions& options) {
+BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  std::string why;
-  if (!options.Check(&why)) return Failed(full_log, "invalid options: " + why);
-  if (full_log.RadarsSeen() < 2)
-    return Failed(full_log, "fewer than 2 radars have measurements");
-
-  // 1. The knot grid, without rows isolated in segments too short to fix the
-  //    drone; noise; a compass-free starting point.
-  const BatchModel& model = options.model;
-  std::vector<int> kept;
-  if (!FitRows(full_log, model, &kept, &why)) return Failed(full_log, why);
-  // Work on a copy only when rows are left out or out of order.
-  bool identity = kept.size() == full_log.measurements.size();
-  for (size_t i = 0; identity && i < kept.size(); ++i)
-    identity = kept[i] == static_cast<int>(i);
-  FlightLog working;
-  if (!identity) {
-    working.network = full_log.network;
-    working.measurements.reserve(kept.size());
-    for (int i : kept) working.measurements.push_back(full_log.measurements[i]);
-  }
-  const FlightLog& log = identity ? full_log : working;
-  KnotGrid grid;
-  if (log.RadarsSeen() < 2 || !BatchGrid(log, model, &grid, &why)) {
-    return Failed(full_log,
-                  "no stretch of the flight (between gaps longer than " +
-                      FormatSeconds(model.segment_gap_s) +
-                      ") holds 10 measurements of 2 radars or more");
-  }
-  const int num_radars = static_cast<int>(log.network.radars.size());
-  const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
-  std::vector<NoiseSigmas> sigmas = NoiseSigmasFor(log, series);
-  const std::vector<int> counts = log.CountPerRadar();
-  const int knot_dim = log.HasElevation() ? 3 : 2;
-  const double height_guess =
-      model.target_height_m.value_or(HeightPriorMean(log.network, model));
-  InitialGuess guess;
-  if (!InitializeBatch(log, series, grid, height_guess, &guess, &why)) {
-    return Failed(log, "initialisation failed: " + why);
-  }
-  BatchParameters parameters(grid.count, knot_dim, num_radars);
-  for (int k = 0; k < grid.count; ++k) {
-    for (int c = 0; c < knot_dim; ++c)
-      parameters.knot(k)[c] = guess.knots[k][c];
-  }
-  *parameters.height() = knot_dim == 2 ? height_guess : guess.height_m;
-  for (int r = 0; r < num_radars; ++r)
-    *parameters.azimuth_bias(r) = guess.azimuth_bias_rad[r];
-  BatchTimings timings;
-  timings.initialization_s = SecondsSince(start);
-
-  // 2. Solve; solve again from there if the fit moves an estimated sigma.
-  const std::unique_ptr<ceres::LossFunction> loss =
-      MakeLoss(options.loss, options.loss_scale);
-  BuiltProblem built = Build(log, model, sigmas, grid, loss.get(), &parameters);
-  timings.build_s = SecondsSince(start) - timings.initialization_s;
   BatchResult result;
-  ceres::Solver::Options solver = options.solver;
-  ReportedUnknownsConverged converged;
-  if (options.stop_on_reported_unknowns) {
-    for (int r = 0; r < num_radars; ++r) {
-      if (counts[r] == 0) continue;
-      converged.Watch(parameters.azimuth_bias(r), kBiasToleranceRad);
-      if (model.estimate_range_bias)
-        converged.Watch(parameters.range_bias(r), kRangeBiasToleranceM);
-      if (model.estimate_time_offset)
-        converged.Watch(parameters.time_offset(r), kTimeOffsetToleranceS);
-    }
-    if (knot_dim == 2 && !model.target_height_m)
-      converged.Watch(parameters.height(), kHeightToleranceM);
-    solver.callbacks.push_back(&converged);
-    solver.update_state_every_iteration = true;
+  Calibration& c = result.calibration;
+  auto fail = [&](const std::string& message) {
+    const Calibration failed = FailedCalibration(log.network, "batch", message);
+    c.status = failed.status;
+    c.message = failed.message;
+    c.radars = failed.radars;
+    c.warnings.clear();
+    result.timings.total_s = c.solve_time_s = SecondsSince(start);
+    return result;
+  };
+  c.estimator = "batch";
+  std::string why;
+  if (!options.Check(&why)) return fail("invalid options: " + why);
+  if (log.RadarsSeen() < 2)
+    return fail("fewer than 2 radars have measurements");
+
+  BatchFit fit;
+  if (!SelectRows(log, options.model, &fit, &why) ||
+      !Initialize(options.model, &fit, &why)) {
+    return fail(why);
   }
-  ceres::Solve(solver, built.problem.get(), &result.summary);
-  int iterations = static_cast<int>(result.summary.iterations.size()) - 1;
-  std::vector<ceres::ResidualBlockId> inliers;
-  result.residuals = ClassifyResiduals(log, sigmas, built, loss.get(),
-                                       options.loss_scale, &inliers);
-  // Refined sigmas change the estimate only to second order in their change,
-  // but the reported uncertainty and the outlier test to first order: rebuild
-  // the residuals with them (no second solve) before classifying and
-  // marginalising.
-  if (result.summary.IsSolutionUsable() &&
-      RefineAzimuthSigmas(result.residuals, &sigmas)) {
-    built = Build(log, model, sigmas, grid, loss.get(), &parameters);
-    result.residuals = ClassifyResiduals(log, sigmas, built, loss.get(),
-                                         options.loss_scale, &inliers);
-  }
-  VLOG(1) << result.summary.FullReport();
+  BatchTimings& timings = result.timings;
+  timings.initialization_s = SecondsSince(start);
+  BuildProblem(options, &fit);
+  timings.build_s = SecondsSince(start) - timings.initialization_s;
+  Solve(options, &fit, &result.summary);
+  c.iterations = static_cast<int>(result.summary.iterations.size()) - 1;
+  c.termination =
+      ceres::TerminationTypeToString(result.summary.termination_type);
+  c.knots = fit.grid.count;
+  const bool converged =
+      (result.summary.termination_type == ceres::CONVERGENCE ||
+       result.summary.termination_type == ceres::USER_SUCCESS) &&
+      result.summary.IsSolutionUsable();
+  if (!converged)
+    return fail("solver did not converge: " + result.summary.message);
+  result.residuals = RefineSigmasAndClassify(options, &fit);
   timings.solve_s =
       SecondsSince(start) - timings.initialization_s - timings.build_s;
 
-  Calibration& c = result.calibration;
-  c.estimator = "batch";
-  c.iterations = iterations;
-  c.termination =
-      ceres::TerminationTypeToString(result.summary.termination_type);
-  c.knots = grid.count;
-  const bool converged_ok =
-      result.summary.termination_type == ceres::CONVERGENCE ||
-      result.summary.termination_type == ceres::USER_SUCCESS;
-  if (!converged_ok || !result.summary.IsSolutionUsable()) {
-    BatchResult failed =
-        Failed(log, "solver did not converge: " + result.summary.message);
-    failed.calibration.iterations = c.iterations;
-    failed.calibration.termination = c.termination;
-    failed.calibration.knots = c.knots;
-    failed.summary = result.summary;
-    failed.timings = timings;
-    failed.timings.total_s = SecondsSince(start);
-    failed.calibration.solve_time_s = failed.timings.total_s;
-    return failed;
-  }
-
-  // 3. Uncertainty: Schur complement of the inlier information onto the radar
-  //    unknowns (and the height), the knots eliminated.
-  std::vector<double*> nuisance, interest;
-  for (double* block : built.blocks.variable_parameters) {
-    const bool is_knot =
-        block >= parameters.knot(0) && block <= parameters.knot(grid.count - 1);
-    (is_knot ? nuisance : interest).push_back(block);
-  }
-  inliers.insert(inliers.end(), built.blocks.priors.begin(),
-                 built.blocks.priors.end());
-  MarginalInformation marginal;
-  const bool have_uncertainty = options.compute_uncertainty &&
-                                MarginalizeOnto(built.problem.get(), inliers,
-                                                nuisance, interest, &marginal);
-  auto sigma_of = [&](const double* block) {
-    if (!have_uncertainty) return kNaN;
-    const auto it = std::find(interest.begin(), interest.end(), block);
-    if (it == interest.end()) return kNaN;
-    const int index = static_cast<int>(it - interest.begin());
-    const double variance = marginal.covariance(index, index);
-    return variance > 0.0 ? std::sqrt(variance) : kNaN;
-  };
-
-  // 4. The calibration, radar by radar.
-  std::vector<int> used(num_radars, 0), outliers(num_radars, 0);
-  for (const ResidualRecord& r : result.residuals)
-    ++(r.outlier ? outliers : used)[r.radar];
-  const std::vector<double> range_offsets =
-      MedianRangeResiduals(result.residuals, num_radars);
+  ReducedInformation information;
+  const bool have_uncertainty = ComputeUncertainty(options, fit, &information);
   c.status = CalibrationStatus::kConverged;
-  for (int r = 0; r < num_radars; ++r) {
-    const RadarSite& radar = log.network.radars[r];
-    RadarCalibration rc;
-    rc.id = radar.id;
-    rc.measurements_used = used[r];
-    rc.outliers = outliers[r];
-    rc.range_sigma_m = sigmas[r].range_m;
-    rc.azimuth_sigma_rad = sigmas[r].azimuth_rad;
-    if (knot_dim == 3) rc.elevation_sigma_rad = sigmas[r].elevation_rad;
-    rc.sigmas_estimated = sigmas[r].estimated;
-    if (counts[r] == 0) {
-      c.warnings.push_back("radar " + radar.id +
-                           ": no measurements; no correction");
-      c.radars.push_back(rc);
-      continue;
-    }
-    if (!guess.bias_observed[r]) {
-      c.warnings.push_back(
-          "radar " + radar.id +
-          ": never sees the drone together with another radar; its "
-          "correction rests on the motion prior alone");
-    }
-    rc.azimuth_correction_rad =
-        -WrapToPi(*parameters.azimuth_bias(r));  // Eq. (23)
-    rc.azimuth_correction_sigma_rad = sigma_of(parameters.azimuth_bias(r));
-    if (model.estimate_range_bias) {
-      rc.range_bias_m = *parameters.range_bias(r);
-      rc.range_bias_sigma_m = sigma_of(parameters.range_bias(r));
-    }
-    if (model.estimate_time_offset) {
-      rc.time_offset_s = *parameters.time_offset(r);
-      rc.time_offset_sigma_s = sigma_of(parameters.time_offset(r));
-    }
-    if (!model.estimate_range_bias &&
-        std::abs(range_offsets[r]) >
-            std::max(kRangeOffsetWarningM,
-                     kRangeOffsetWarningSigmas * sigmas[r].range_m)) {
-      std::ostringstream warning;
-      warning.precision(2);
-      warning
-          << "radar " << radar.id << ": range residuals are offset (median "
-          << range_offsets[r]
-          << " m): a range bias or clock offset? try --estimate_range_bias or "
-             "--estimate_time_offset";
-      c.warnings.push_back(warning.str());
-    }
-    if (options.compute_uncertainty) {
-      if (std::isnan(rc.azimuth_correction_sigma_rad)) {
-        c.warnings.push_back(
-            "radar " + radar.id +
-            ": azimuth bias is not observable (singular information)");
-      } else if (rc.azimuth_correction_sigma_rad >
-                 DegToRad(options.warn_sigma_deg)) {
-        c.warnings.push_back("radar " + radar.id +
-                             ": azimuth bias poorly observable (sigma " +
-                             FormatDeg(rc.azimuth_correction_sigma_rad) + ")");
-      }
-    }
-    c.radars.push_back(rc);
-  }
-  if (model.estimate_time_offset) {
-    c.warnings.push_back(
-        "clock offsets are relative: an offset common to all radars only "
-        "shifts the drone's track in time and is not observable, so their mean "
-        "is held at 0 s and the track's times carry that common offset");
-  }
-  if (have_uncertainty && marginal.singular) {
-    c.warnings.push_back(
-        "the information about the radar unknowns is near-singular (scaled "
-        "eigenvalue " +
-        std::to_string(marginal.min_scaled_eigenvalue) +
-        "): some combination is not determined by this flight");
-  }
-  if (knot_dim == 2) {
-    c.target_height_m = *parameters.height();
-    if (!model.target_height_m)
-      c.target_height_sigma_m = sigma_of(parameters.height());
-  }
+  ReportRadars(options, fit, information, result.residuals, &c);
+  ReportFlight(options, fit, information, have_uncertainty, &result);
   std::ostringstream summary;
-  summary << grid.count << " knots, " << log.measurements.size()
+  summary << fit.grid.count << " knots, " << fit.log->measurements.size()
           << " measurements, " << c.iterations << " iterations";
   c.message = summary.str();
-  for (std::string& w : NorthDatumWarnings(log.network))
-    c.warnings.push_back(std::move(w));
-
-  result.trajectory.reserve(grid.count);
-  for (int k = 0; k < grid.count; ++k) {
-    result.trajectory.push_back({grid.Time(k), parameters.KnotPosition(k)});
+  if (fit.reordered) {
+    result.residuals = InLogOrder(log, fit.kept, std::move(result.residuals));
+    ReportExcludedRows(log, &c, result.residuals);
   }
-  for (const KnotGrid::Segment& segment : grid.segments) {
-    c.segments.push_back({segment.start_s,
-                          grid.Time(segment.first_knot + segment.count - 1),
-                          segment.count, segment.measurements});
-  }
-  if (grid.segments.size() > 1) {
-    c.warnings.push_back(
-        "the flight falls into " + std::to_string(grid.segments.size()) +
-        " segments separated by gaps longer than " +
-        FormatSeconds(model.segment_gap_s) +
-        " in which no radar saw the drone; each has its own trajectory, the "
-        "biases are shared (calibration.json: segments)");
-  }
-  if (!identity) {
-    result.residuals = InLogOrder(full_log, kept, std::move(result.residuals));
-    ReportExcludedRows(full_log, &c, result.residuals);
-  }
-  result.grid = grid;
   timings.total_s = SecondsSince(start);
   timings.uncertainty_s = timings.total_s - timings.initialization_s -
                           timings.build_s - timings.solve_s;
-  result.timings = timings;
   c.solve_time_s = timings.total_s;
   return result;
 }

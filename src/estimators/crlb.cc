@@ -42,37 +42,27 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
   BuildBatchProblem(log, model, sigmas, grid, nullptr, &parameters, &problem,
                     &blocks);
 
-  std::vector<double*> nuisance, interest;
-  for (double* block : blocks.variable_parameters) {
-    const bool is_knot =
-        block >= parameters.knot(0) && block <= parameters.knot(grid.count - 1);
-    (is_knot ? nuisance : interest).push_back(block);
-  }
   std::vector<ceres::ResidualBlockId> residual_blocks = blocks.measurements;
   residual_blocks.insert(residual_blocks.end(), blocks.priors.begin(),
                          blocks.priors.end());
-  MarginalInformation marginal;
-  if (!MarginalizeOnto(&problem, residual_blocks, nuisance, interest,
-                       &marginal)) {
+  ReducedInformation information;
+  if (!information.Compute(
+          &problem, residual_blocks, blocks.variable_parameters,
+          [&](const double* block) { return parameters.IsKnot(block); })) {
     result.singular = true;
     return result;
   }
-  result.singular = marginal.singular;
-  result.min_scaled_eigenvalue = marginal.min_scaled_eigenvalue;
-  auto sigma_of = [&](const double* block) {
-    const auto it = std::find(interest.begin(), interest.end(), block);
-    if (it == interest.end()) return kNaN;
-    const int i = static_cast<int>(it - interest.begin());
-    return marginal.covariance(i, i) > 0.0
-               ? std::sqrt(marginal.covariance(i, i))
-               : kNaN;
-  };
+  result.singular = information.marginal().singular;
+  result.min_scaled_eigenvalue = information.marginal().min_scaled_eigenvalue;
   for (int r = 0; r < num_radars; ++r) {
-    result.azimuth_bias_sigma_rad[r] = sigma_of(parameters.azimuth_bias(r));
+    result.azimuth_bias_sigma_rad[r] =
+        information.Sigma(parameters.azimuth_bias(r));
     if (model.estimate_range_bias)
-      result.range_bias_sigma_m[r] = sigma_of(parameters.range_bias(r));
+      result.range_bias_sigma_m[r] =
+          information.Sigma(parameters.range_bias(r));
     if (model.estimate_time_offset) {
-      result.time_offset_sigma_s[r] = sigma_of(parameters.time_offset(r));
+      result.time_offset_sigma_s[r] =
+          information.Sigma(parameters.time_offset(r));
     }
   }
   return result;
@@ -98,9 +88,10 @@ CrlbResult CrlbAtEstimate(const FlightLog& log, const BatchModel& model,
                           ? r.elevation_sigma_rad
                           : DegToRad(1.0);
     sigmas.push_back(s);
-    state.azimuth_bias_rad.push_back(std::isfinite(r.azimuth_correction_rad)
-                                         ? -r.azimuth_correction_rad
-                                         : 0.0);
+    state.azimuth_bias_rad.push_back(
+        std::isfinite(r.azimuth_correction_rad)
+            ? BiasFromCorrection(r.azimuth_correction_rad)
+            : 0.0);
     state.range_bias_m.push_back(std::isfinite(r.range_bias_m) ? r.range_bias_m
                                                                : 0.0);
     state.time_offset_s.push_back(

@@ -136,14 +136,8 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   const int n = static_cast<int>(log.network.radars.size());
   EpochAverageResult result;
   Calibration& c = result.calibration;
-  c.estimator = "epoch_average";
-  c.status = CalibrationStatus::kFailed;
+  c = FailedCalibration(log.network, "epoch_average", "");
   c.termination = "NO_EPOCHS";
-  for (const RadarSite& radar : log.network.radars) {
-    RadarCalibration r;
-    r.id = radar.id;
-    c.radars.push_back(r);
-  }
   std::string why;
   if (!options.Check(&why)) {
     c.message = "invalid options: " + why;
@@ -233,7 +227,7 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
     double spread2 = 0.0;
     for (double d : deltas[r]) spread2 += std::pow(WrapToPi(d - delta), 2);
     RadarCalibration& rc = c.radars[r];
-    rc.azimuth_correction_rad = -delta;
+    rc.azimuth_correction_rad = CorrectionFromBias(delta);
     // Standard error of the mean, treating epochs as independent.
     rc.azimuth_correction_sigma_rad =
         m > 1 ? std::sqrt(spread2 / (m - 1) / m) : kNaN;

@@ -8,10 +8,13 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 namespace radarcal {
 namespace {
+
+double kNaN() { return std::numeric_limits<double>::quiet_NaN(); }
 
 // Where a parameter block's columns sit in H.
 struct Column {
@@ -182,6 +185,27 @@ bool MarginalizeOnto(ceres::Problem* problem,
         s.ldlt().solve(Eigen::MatrixXd::Identity(num_interest, num_interest));
   }
   return true;
+}
+
+bool ReducedInformation::Compute(
+    ceres::Problem* problem,
+    const std::vector<ceres::ResidualBlockId>& residual_blocks,
+    const std::vector<double*>& variable_blocks,
+    const std::function<bool(const double*)>& is_nuisance) {
+  std::vector<double*> nuisance;
+  interest_.clear();
+  for (double* block : variable_blocks)
+    (is_nuisance(block) ? nuisance : interest_).push_back(block);
+  return MarginalizeOnto(problem, residual_blocks, nuisance, interest_,
+                         &marginal_);
+}
+
+double ReducedInformation::Sigma(const double* block) const {
+  const auto it = std::find(interest_.begin(), interest_.end(), block);
+  if (it == interest_.end() || marginal_.covariance.size() == 0) return kNaN();
+  const int i = static_cast<int>(it - interest_.begin());
+  const double variance = marginal_.covariance(i, i);
+  return variance > 0.0 ? std::sqrt(variance) : kNaN();
 }
 
 }  // namespace radarcal

@@ -200,7 +200,8 @@ std::string TruthToJson(const SimulationTruth& truth) {
     OrderedJson j;
     j["id"] = r.id;
     j["azimuth_bias_deg"] = RadToDeg(r.azimuth_bias_rad);
-    j["expected_correction_deg"] = -RadToDeg(r.azimuth_bias_rad);
+    j["expected_correction_deg"] =
+        RadToDeg(CorrectionFromBias(r.azimuth_bias_rad));
     j["range_bias_m"] = r.range_bias_m;
     j["time_offset_s"] = r.time_offset_s;
     j["range_sigma_m"] = r.range_sigma_m;

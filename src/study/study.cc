@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 #include "radarcal/sim/simulator.h"
@@ -38,8 +39,33 @@ std::string Fingerprint(const std::string& text) {
   return buffer;
 }
 
-nlohmann::ordered_json OptionalNumber(const std::optional<double>& v) {
-  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+// The settings of `table` as typed JSON values, in table order.
+template <typename Options>
+nlohmann::ordered_json OptionsJson(const OptionTable<Options>& table,
+                                   const Options& options) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const OptionField<Options>& field : table) {
+    const std::string text = field.get(options);
+    switch (field.type) {
+      case OptionType::kDouble:
+        j[field.name] = std::stod(text);
+        break;
+      case OptionType::kInt:
+        j[field.name] = std::stoi(text);
+        break;
+      case OptionType::kBool:
+        j[field.name] = text == "true";
+        break;
+      case OptionType::kString:
+        j[field.name] = text;
+        break;
+      case OptionType::kOptionalDouble:
+        j[field.name] = text.empty() ? nlohmann::ordered_json(nullptr)
+                                     : nlohmann::ordered_json(std::stod(text));
+        break;
+    }
+  }
+  return j;
 }
 
 EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
@@ -50,10 +76,10 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
   o.solve_ms = 1e3 * c.solve_time_s;
   for (size_t r = 0; r < truth.radars.size(); ++r) {
     const RadarCalibration& rc = c.radars[r];
-    // The estimated bias is -correction (Eq. 23); the error is estimate -
-    // truth.
+    // The error is estimated - true bias.
     const double error =
-        WrapToPi(-rc.azimuth_correction_rad - truth.radars[r].azimuth_bias_rad);
+        WrapToPi(BiasFromCorrection(rc.azimuth_correction_rad) -
+                 truth.radars[r].azimuth_bias_rad);
     o.error_after_rad.push_back(
         o.converged && std::isfinite(rc.azimuth_correction_rad) ? error : kNaN);
     o.sigma_rad.push_back(o.converged ? rc.azimuth_correction_sigma_rad : kNaN);
@@ -131,7 +157,9 @@ bool StudyOptions::Check(std::string* why) const {
     return fail("shard must be k/N with 0 <= k < N");
   }
   if (shard_count > runs) return fail("more shards than runs");
-  if (threads < 1 || threads > 256) return fail("threads must lie in [1, 256]");
+  if (threads < 0 || threads > 256) {
+    return fail("threads must lie in [0, 256] (0: one per core)");
+  }
   if (!batch.Check(why)) return false;
   return baseline.Check(why);
 }
@@ -167,10 +195,8 @@ RunRecord RunOneFlight(const Problem& problem, const StudyOptions& options,
 std::string StudyConfigJson(const std::string& problem_text,
                             const Problem& problem,
                             const StudyOptions& options) {
-  const BatchModel& m = options.batch.model;
-  const EpochAverageOptions& b = options.baseline;
   nlohmann::ordered_json j;
-  j["format_version"] = 1;
+  j["format_version"] = 2;
   j["problem"] = problem.name;
   j["problem_fnv1a64"] = Fingerprint(problem_text);
   j["runs"] = options.runs;
@@ -178,36 +204,14 @@ std::string StudyConfigJson(const std::string& problem_text,
   j["shard"] = std::to_string(options.shard_index) + "/" +
                std::to_string(options.shard_count);
   j["with_crlb"] = options.with_crlb;
-  j["batch"] = {{"knot_interval_s", m.knot_interval_s},
-                {"segment_gap_s", m.segment_gap_s},
-                {"accel_sigma_mps2", m.accel_sigma_mps2},
-                {"target_height_m", OptionalNumber(m.target_height_m)},
-                {"height_above_antennas_m", m.height_above_antennas_m},
-                {"height_prior_sigma_m", m.height_prior_sigma_m},
-                {"estimate_range_bias", m.estimate_range_bias},
-                {"range_bias_prior_sigma_m", m.range_bias_prior_sigma_m},
-                {"estimate_time_offset", m.estimate_time_offset},
-                {"time_offset_prior_sigma_s", m.time_offset_prior_sigma_s},
-                {"analytic_derivatives", m.analytic_derivatives},
-                {"loss", LossKindName(options.batch.loss)},
-                {"loss_scale", options.batch.loss_scale},
-                {"linear_solver", ceres::LinearSolverTypeToString(
-                                      options.batch.solver.linear_solver_type)},
-                {"max_iterations", options.batch.solver.max_num_iterations}};
-  j["epoch_average"] = {
-      {"max_gap_s", b.max_gap_s},
-      {"assumed_elevation_deg", b.assumed_elevation_deg},
-      {"height_model", b.height_model == BaselineHeightModel::kKnownHeight
-                           ? "known_height"
-                           : "assumed_elevation"},
-      {"target_height_m", std::isfinite(b.target_height_m)
-                              ? nlohmann::ordered_json(b.target_height_m)
-                              : nlohmann::ordered_json(nullptr)},
-      {"approximation_radar", b.approximation_radar},
-      {"convergence_m", b.convergence_m},
-      {"max_iterations", b.max_iterations},
-      {"eq14_as_printed", b.eq14_as_printed},
-      {"keep_capped_epochs", b.keep_capped_epochs}};
+  // Every setting of each estimator, from its option table, so none can be
+  // missing; plus the baseline's two settings that the study derives.
+  j["batch"] = OptionsJson(BatchOptionTable(), options.batch);
+  j["epoch_average"] = OptionsJson(EpochAverageOptionTable(), options.baseline);
+  j["epoch_average"]["target_height_m"] =
+      JsonNumberOrNull(options.baseline.target_height_m);
+  j["epoch_average"]["approximation_radar"] =
+      options.baseline.approximation_radar;
   return j.dump(2) + "\n";
 }
 
@@ -336,7 +340,11 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
     }
   };
   std::vector<std::thread> threads;
-  for (int t = 0; t < options.threads; ++t) threads.emplace_back(worker);
+  const int workers =
+      options.threads > 0
+          ? options.threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  for (int t = 0; t < workers; ++t) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   if (std::fclose(checkpoint) != 0 || write_failed) {
     *error = records_path + ": write failed";

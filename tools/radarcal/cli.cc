@@ -14,6 +14,8 @@
 
 #include "commands.h"
 #include "common_flags.h"
+#include "radarcal/estimators/option_table.h"
+#include "radarcal/io/file_util.h"
 
 namespace radarcal::cli {
 namespace {
@@ -131,6 +133,32 @@ void PrintUsage(FILE* out) {
       "logging: --v=1 verbose (solver reports), --logtostderr (default on)\n");
 }
 
+// The type a flag is documented with: the option table's (a number flag that
+// may be left empty is a gflags string), else gflags' own.
+std::string OptionTypeNameOf(const std::string& name,
+                             const std::string& gflags_type) {
+  if (const auto* field = FindOption(BatchOptionTable(), name))
+    return OptionTypeName(field->type);
+  if (const auto* field = FindOption(EpochAverageOptionTable(), name))
+    return OptionTypeName(field->type);
+  return gflags_type;
+}
+
+// False (with why) when `name` is a setting of an option table and `value`
+// does not parse as it; true for every other flag (gflags checks those).
+bool OptionValueParses(const std::string& name, const std::string& value,
+                       std::string* why) {
+  if (const auto* field = FindOption(BatchOptionTable(), name)) {
+    BatchOptions options;
+    return field->set(value, &options, why);
+  }
+  if (const auto* field = FindOption(EpochAverageOptionTable(), name)) {
+    EpochAverageOptions options;
+    return field->set(value, &options, why);
+  }
+  return true;
+}
+
 void PrintCommandHelp(const Command& command) {
   std::printf("usage: radarcal %s %s\n\n%s\n\nflags:\n", command.name,
               command.usage, command.summary);
@@ -139,7 +167,7 @@ void PrintCommandHelp(const Command& command) {
     CHECK(gflags::GetCommandLineFlagInfo(name.c_str(), &info)) << name;
     std::printf(
         "  --%s (%s, default: %s)\n      %s\n", info.name.c_str(),
-        info.type.c_str(),
+        OptionTypeNameOf(name, info.type).c_str(),
         info.default_value.empty() ? "\"\"" : info.default_value.c_str(),
         info.description.c_str());
   }
@@ -205,10 +233,13 @@ int SetFlags(const Command& command, int argc, char** argv) {
         return UsageError("flag --" + name + " needs a value", &command);
       }
     }
-    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
-      return UsageError(
-          "bad value '" + value + "' for --" + name + " (" + info.type + ")",
-          &command);
+    std::string why;
+    if (!OptionValueParses(name, value, &why) ||
+        gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+      return UsageError("bad value '" + Printable(value) + "' for --" + name +
+                            " (" + OptionTypeNameOf(name, info.type) + ")" +
+                            (why.empty() ? "" : ": " + why),
+                        &command);
     }
   }
   return kExitOk;
@@ -219,11 +250,6 @@ int SetFlags(const Command& command, int argc, char** argv) {
 int BadInput(const std::string& message) {
   std::fprintf(stderr, "%s\n", message.c_str());
   return kExitBadInput;
-}
-
-bool FlagWasSet(const char* name) {
-  gflags::CommandLineFlagInfo info;
-  return gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default;
 }
 
 int Main(int argc, char** argv) {

@@ -28,9 +28,6 @@ int Main(int argc, char** argv);
 // kExitBadInput.
 int BadInput(const std::string& message);
 
-// True when the flag was given on the command line (not left at its default).
-bool FlagWasSet(const char* name);
-
 }  // namespace radarcal::cli
 
 #endif  // RADARCAL_TOOLS_CLI_H_

@@ -21,11 +21,12 @@ DECLARE_string(network);
 DECLARE_string(measurements);
 DECLARE_string(estimator);
 DECLARE_string(track_id);
-DECLARE_double(target_height_m);
 
 namespace radarcal::cli {
 
-// The batch estimator's flags and the baseline's flags (for command tables).
+// The batch estimator's flags and the baseline's flags (for command tables):
+// one gflags flag per field of the option tables (estimators/option_table.h),
+// registered at start-up with the struct's default.
 extern const std::vector<std::string> kBatchFlags;
 extern const std::vector<std::string> kBaselineFlags;
 

@@ -1,8 +1,6 @@
 // radarcal crlb: the Cramer-Rao lower bound of each radar's bias, under the
 // batch estimator's model: at the truth of a simulated problem flight, or at
 // the batch estimate of a logged flight.
-#include "radarcal/estimators/crlb.h"
-
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -13,6 +11,7 @@
 #include "output_folder.h"
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/crlb.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"

@@ -38,7 +38,8 @@ std::string CalibrationTable(const Network& network,
     out += Pad(network.radars[r].id, 8);
     double expected = kNaN;
     if (truth != nullptr) {
-      expected = -RadToDeg(truth->radars[r].azimuth_bias_rad);
+      expected =
+          RadToDeg(CorrectionFromBias(truth->radars[r].azimuth_bias_rad));
       out += Pad(Printf("%.4f", expected), 12);
     }
     if (crlb_rad != nullptr) {

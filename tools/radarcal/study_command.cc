@@ -1,7 +1,5 @@
 // radarcal study: the Monte Carlo comparison of both estimators on one problem
 // (the paper's Section 4), resumable, shardable, independent of --threads.
-#include "radarcal/study/study.h"
-
 #include <unistd.h>
 
 #include <chrono>
@@ -12,10 +10,11 @@
 #include "commands.h"
 #include "common_flags.h"
 #include "radarcal/io/file_util.h"
+#include "radarcal/study/study.h"
 
-DEFINE_int64(runs, 1000,
+DEFINE_int64(runs, radarcal::StudyOptions().runs,
              "study: simulated flights (the paper: 95000 per network)");
-DEFINE_int32(threads, 0,
+DEFINE_int32(threads, radarcal::StudyOptions().threads,
              "study: worker threads (0: one per core); results do not "
              "depend on it");
 DEFINE_bool(resume, false,
@@ -27,7 +26,7 @@ DEFINE_string(
 DEFINE_string(progress, "auto",
               "study: auto (a bar on a terminal, lines otherwise) | "
               "bar | lines | none");
-DEFINE_bool(with_crlb, true,
+DEFINE_bool(with_crlb, radarcal::StudyOptions().with_crlb,
             "study: compute each run's Cramer-Rao bound (crlb_deg)");
 
 namespace radarcal::cli {
@@ -112,10 +111,7 @@ int RunStudy() {
   options.runs = FLAGS_runs;
   options.seed = FLAGS_seed;
   options.with_crlb = FLAGS_with_crlb;
-  options.threads =
-      FLAGS_threads > 0
-          ? FLAGS_threads
-          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  options.threads = FLAGS_threads;
   if (!ParseShard(FLAGS_shard, &options.shard_index, &options.shard_count)) {
     return BadInput("study: --shard must be k/N with 0 <= k < N, got '" +
                     FLAGS_shard + "'");

@@ -97,6 +97,12 @@ enum class CalibrationStatus { kConverged, kFailed };
 // "converged" / "failed", the strings used in calibration.json.
 const char* CalibrationStatusName(CalibrationStatus status);
 
+// Eq. (23): the correction of a radar is the negative of its azimuth bias
+// (measured = true + bias; corrected = measured + correction), wrapped to
+// (-pi, pi]; and back.
+double CorrectionFromBias(double bias_rad);
+double BiasFromCorrection(double correction_rad);
+
 // The result for one radar. Optional estimates are NaN when not estimated.
 struct RadarCalibration {
   std::string id;
@@ -141,6 +147,12 @@ struct Calibration {
 
   bool IsUsable() const { return status == CalibrationStatus::kConverged; }
 };
+
+// A failed result of `estimator`: one entry per radar of the network, with its
+// id and no numbers, and the reason in `message`.
+Calibration FailedCalibration(const Network& network,
+                              const std::string& estimator,
+                              const std::string& message);
 
 // A drone position at one time (trajectory.csv, trajectory_truth.csv). Sigmas
 // are NaN when unknown.

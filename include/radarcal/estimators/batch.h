@@ -22,12 +22,12 @@ struct BatchOptions {
   BatchOptions();
 
   BatchModel model;
-  // Robust loss on each measurement's whitened residual norm. Cauchy at 3 sigma
-  // by default: gross clutter gets nearly zero weight while Gaussian data keep
-  // ~97% of their information (see README, "Choosing the loss").
-  LossKind loss = LossKind::kCauchy;
-  double loss_scale =
-      3.0;  // in sigmas; beyond it a measurement counts as an outlier
+  // Robust loss on each measurement's whitened residual norm: quad_log at 3
+  // sigma, the measured choice (README, "Choosing the loss"): Gaussian weight
+  // within the scale, Cauchy's redescending influence for gross clutter.
+  LossKind loss = LossKind::kQuadLog;
+  // In sigmas; beyond it a measurement counts as an outlier.
+  double loss_scale = 3.0;
   // Ceres settings; defaults: SPARSE_NORMAL_CHOLESKY on SuiteSparse, LM, 1
   // thread, stop at a relative cost change below 1e-8 (see also below).
   ceres::Solver::Options solver;

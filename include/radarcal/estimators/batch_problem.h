@@ -136,6 +136,11 @@ class BatchParameters {
     return azimuth_bias(r) + 2 * num_radars_;
   }
 
+  // True when `block` is one of the knots.
+  bool IsKnot(const double* block) const {
+    return num_knots_ > 0 && block >= knot(0) && block <= knot(num_knots_ - 1);
+  }
+
   // Drone position (ENU) at knot k; for 2D knots the up coordinate is the
   // height.
   Eigen::Vector3d KnotPosition(int k) const;

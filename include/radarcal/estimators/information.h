@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 namespace radarcal {
@@ -33,6 +34,30 @@ bool MarginalizeOnto(ceres::Problem* problem,
                      const std::vector<double*>& nuisance,
                      const std::vector<double*>& interest,
                      MarginalInformation* result);
+
+// The information of `residual_blocks` reduced onto every variable block that
+// is not a nuisance (for the batch problem: the knots are the nuisance), with
+// each block's marginal sigma.
+class ReducedInformation {
+ public:
+  // Splits `variable_blocks` (in order) by `is_nuisance` and marginalises;
+  // false when a cost function fails to evaluate.
+  bool Compute(ceres::Problem* problem,
+               const std::vector<ceres::ResidualBlockId>& residual_blocks,
+               const std::vector<double*>& variable_blocks,
+               const std::function<bool(const double*)>& is_nuisance);
+
+  // 1-sigma of a scalar block of interest; NaN when it is not one, or the
+  // information is singular.
+  double Sigma(const double* block) const;
+
+  const MarginalInformation& marginal() const { return marginal_; }
+  const std::vector<double*>& interest() const { return interest_; }
+
+ private:
+  std::vector<double*> interest_;
+  MarginalInformation marginal_;
+};
 
 }  // namespace radarcal
 

@@ -27,7 +27,7 @@ struct StudyOptions {
   std::uint64_t seed = 1;
   int shard_index = 0;  // this process runs shard shard_index of shard_count
   int shard_count = 1;
-  int threads = 1;
+  int threads = 0;        // worker threads; 0: one per core
   bool with_crlb = true;  // the Cramer-Rao bound of every run (a few ms each)
   BatchOptions batch;
   EpochAverageOptions baseline;  // target_height_m: the problem's drone height

@@ -1,0 +1,308 @@
+// The estimators' settings tables (see option_table.h).
+#include "radarcal/estimators/option_table.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace radarcal {
+namespace {
+
+// Every field of these structs is a setting in a table below (or, for the
+// baseline's target height and start radar, derived by the caller). A new
+// field changes the size: add it to its table, then update the size here.
+static_assert(sizeof(BatchModel) == 96,
+              "BatchModel changed: add the new field to MakeBatchTable()");
+static_assert(sizeof(BatchOptions) ==
+                  sizeof(BatchModel) + sizeof(ceres::Solver::Options) + 32,
+              "BatchOptions changed: add the new field to MakeBatchTable()");
+static_assert(sizeof(EpochAverageOptions) == 72,
+              "EpochAverageOptions changed: add the new field to "
+              "MakeEpochAverageTable()");
+
+bool ParseDouble(const std::string& text, double* value, std::string* why) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (!text.empty() && *begin == '+') ++begin;
+  const auto [stop, status] =
+      std::from_chars(begin, end, *value, std::chars_format::general);
+  if (text.empty() || status != std::errc() || stop != end) {
+    *why = "'" + text + "' is not a number";
+    return false;
+  }
+  return true;
+}
+
+template <typename Options>
+OptionField<Options> Double(const char* name, const char* help,
+                            std::function<double&(Options&)> field) {
+  return {name, help, OptionType::kDouble,
+          [field](const Options& o) {
+            Options copy = o;
+            return OptionNumberText(field(copy));
+          },
+          [field](const std::string& text, Options* o, std::string* why) {
+            return ParseDouble(text, &field(*o), why);
+          }};
+}
+
+template <typename Options>
+OptionField<Options> OptionalDouble(
+    const char* name, const char* help,
+    std::function<std::optional<double>&(Options&)> field) {
+  return {name, help, OptionType::kOptionalDouble,
+          [field](const Options& o) {
+            Options copy = o;
+            const std::optional<double>& v = field(copy);
+            return v ? OptionNumberText(*v) : std::string();
+          },
+          [field](const std::string& text, Options* o, std::string* why) {
+            if (text.empty()) {
+              field(*o).reset();
+              return true;
+            }
+            double value = 0.0;
+            if (!ParseDouble(text, &value, why)) return false;
+            field(*o) = value;
+            return true;
+          }};
+}
+
+template <typename Options>
+OptionField<Options> Int(const char* name, const char* help,
+                         std::function<int&(Options&)> field) {
+  return {name, help, OptionType::kInt,
+          [field](const Options& o) {
+            Options copy = o;
+            return std::to_string(field(copy));
+          },
+          [field](const std::string& text, Options* o, std::string* why) {
+            int value = 0;
+            const auto [stop, status] =
+                std::from_chars(text.data(), text.data() + text.size(), value);
+            if (text.empty() || status != std::errc() ||
+                stop != text.data() + text.size()) {
+              *why = "'" + text + "' is not an integer";
+              return false;
+            }
+            field(*o) = value;
+            return true;
+          }};
+}
+
+template <typename Options>
+OptionField<Options> Bool(const char* name, const char* help,
+                          std::function<bool&(Options&)> field) {
+  return {name, help, OptionType::kBool,
+          [field](const Options& o) {
+            Options copy = o;
+            return std::string(field(copy) ? "true" : "false");
+          },
+          [field](const std::string& text, Options* o, std::string* why) {
+            if (text == "true" || text == "1") {
+              field(*o) = true;
+            } else if (text == "false" || text == "0") {
+              field(*o) = false;
+            } else {
+              *why = "'" + text + "' is not true or false";
+              return false;
+            }
+            return true;
+          }};
+}
+
+// A string setting stored as some other type: `get` renders it, `set` parses.
+template <typename Options>
+OptionField<Options> Named(
+    const char* name, const char* help,
+    std::function<std::string(const Options&)> get,
+    std::function<bool(const std::string&, Options*, std::string*)> set) {
+  return {name, help, OptionType::kString, std::move(get), std::move(set)};
+}
+
+std::string Lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+OptionTable<BatchOptions> MakeBatchTable() {
+  using O = BatchOptions;
+  // clang-format off
+  return {
+    Double<O>("knot_interval_s", "batch: trajectory knot spacing, seconds",
+              [](O& o) -> double& { return o.model.knot_interval_s; }),
+    Double<O>("segment_gap_s", "batch: a gap longer than this, seconds, in "
+              "which no radar sees the drone splits the trajectory into "
+              "independent segments",
+              [](O& o) -> double& { return o.model.segment_gap_s; }),
+    Double<O>("accel_sigma_mps2", "batch: motion prior, sigma of the drone's "
+              "acceleration averaged over one knot interval, m/s^2",
+              [](O& o) -> double& { return o.model.accel_sigma_mps2; }),
+    OptionalDouble<O>("target_height_m", "drone height, ENU up in metres "
+              "above the network origin; when given, batch holds it fixed "
+              "and the baseline's known_height model uses it; empty (the "
+              "default): batch estimates it",
+              [](O& o) -> std::optional<double>& {
+                return o.model.target_height_m; }),
+    Double<O>("height_above_antennas_m", "batch: prior mean of an unknown "
+              "drone height (2D radars), metres above the mean antenna",
+              [](O& o) -> double& { return o.model.height_above_antennas_m; }),
+    Double<O>("height_prior_sigma_m", "batch: prior sigma of an unknown drone "
+              "height, metres",
+              [](O& o) -> double& { return o.model.height_prior_sigma_m; }),
+    Bool<O>("estimate_range_bias", "batch: estimate a constant range bias per "
+            "radar",
+            [](O& o) -> bool& { return o.model.estimate_range_bias; }),
+    Double<O>("range_bias_prior_sigma_m", "batch: prior sigma of a range "
+              "bias, metres",
+              [](O& o) -> double& { return o.model.range_bias_prior_sigma_m; }),
+    Bool<O>("estimate_time_offset", "batch: estimate a clock offset per radar "
+            "(stamp = true time + offset); keep it below the knot interval",
+            [](O& o) -> bool& { return o.model.estimate_time_offset; }),
+    Double<O>("time_offset_prior_sigma_s", "batch: prior sigma of a clock "
+              "offset, seconds",
+              [](O& o) -> double& {
+                return o.model.time_offset_prior_sigma_s; }),
+    Bool<O>("analytic_derivatives", "batch: hand-written Jacobians for 2D "
+            "knots (false: Ceres autodiff; same model)",
+            [](O& o) -> bool& { return o.model.analytic_derivatives; }),
+    Named<O>("loss", "batch: robust loss none | huber | cauchy | quad_log "
+             "(quadratic within the scale, Cauchy-like log tail beyond)",
+             [](const O& o) { return std::string(LossKindName(o.loss)); },
+             [](const std::string& text, O* o, std::string* why) {
+               if (ParseLossKind(text, &o->loss)) return true;
+               *why = "must be none, huber, cauchy or quad_log, got '" + text +
+                      "'";
+               return false;
+             }),
+    Double<O>("loss_scale", "batch: loss scale in sigmas of the whitened "
+              "residual; beyond it a measurement counts as an outlier",
+              [](O& o) -> double& { return o.loss_scale; }),
+    Named<O>("linear_solver", "batch: Ceres linear solver: "
+             "sparse_normal_cholesky | sparse_schur | iterative_schur | cgnr "
+             "| dense_qr | dense_normal_cholesky",
+             [](const O& o) {
+               return Lower(ceres::LinearSolverTypeToString(
+                   o.solver.linear_solver_type));
+             },
+             [](const std::string& text, O* o, std::string* why) {
+               if (!ceres::StringToLinearSolverType(
+                       text, &o->solver.linear_solver_type)) {
+                 *why = "unknown solver '" + text + "'";
+                 return false;
+               }
+               // The iterative solvers need a preconditioner that exists
+               // without a Schur structure.
+               const ceres::LinearSolverType t = o->solver.linear_solver_type;
+               o->solver.preconditioner_type =
+                   t == ceres::ITERATIVE_SCHUR || t == ceres::CGNR
+                       ? ceres::JACOBI
+                       : BatchOptions().solver.preconditioner_type;
+               return true;
+             }),
+    Int<O>("max_iterations", "batch: Levenberg-Marquardt iteration cap",
+           [](O& o) -> int& { return o.solver.max_num_iterations; }),
+    Int<O>("solver_threads", "batch: Ceres threads per solve",
+           [](O& o) -> int& { return o.solver.num_threads; }),
+    Bool<O>("stop_on_reported_unknowns", "batch: also stop once an iteration "
+            "moves no reported unknown by more than ~1% of its bound",
+            [](O& o) -> bool& { return o.stop_on_reported_unknowns; }),
+    Bool<O>("compute_uncertainty", "batch: compute each correction's sigma "
+            "(the Schur complement of the inlier information)",
+            [](O& o) -> bool& { return o.compute_uncertainty; }),
+    Double<O>("warn_sigma_deg", "batch: warn when a correction's sigma "
+              "exceeds this, degrees",
+              [](O& o) -> double& { return o.warn_sigma_deg; }),
+  };
+  // clang-format on
+}
+
+OptionTable<EpochAverageOptions> MakeEpochAverageTable() {
+  using O = EpochAverageOptions;
+  // clang-format off
+  return {
+    Double<O>("max_gap_s", "epoch_average: longest interval between the two "
+              "measurements an epoch is interpolated from (Eq. 25), seconds",
+              [](O& o) -> double& { return o.max_gap_s; }),
+    Double<O>("assumed_elevation_deg", "epoch_average: elevation assumed for "
+              "2D radars in Eq. (5), degrees (half the paper's 10 deg beam)",
+              [](O& o) -> double& { return o.assumed_elevation_deg; }),
+    Named<O>("baseline_height_model", "epoch_average: assumed_elevation (the "
+             "paper) | known_height (needs the drone height)",
+             [](const O& o) {
+               return std::string(
+                   o.height_model == BaselineHeightModel::kKnownHeight
+                       ? "known_height" : "assumed_elevation");
+             },
+             [](const std::string& text, O* o, std::string* why) {
+               if (text == "assumed_elevation") {
+                 o->height_model = BaselineHeightModel::kAssumedElevation;
+               } else if (text == "known_height") {
+                 o->height_model = BaselineHeightModel::kKnownHeight;
+               } else {
+                 *why = "must be assumed_elevation or known_height, got '" +
+                        text + "'";
+                 return false;
+               }
+               return true;
+             }),
+    Double<O>("baseline_convergence_m", "epoch_average: Eq. (22) threshold "
+              "on |dx| and |dy|, metres",
+              [](O& o) -> double& { return o.convergence_m; }),
+    Int<O>("max_gn_iterations", "epoch_average: Gauss-Newton iteration cap "
+           "per epoch; epochs that hit it are dropped",
+           [](O& o) -> int& { return o.max_iterations; }),
+    Bool<O>("baseline_eq14_as_printed", "epoch_average study switch: start "
+            "Gauss-Newton from Eq. (14) as printed (cos for east, sin for "
+            "north)",
+            [](O& o) -> bool& { return o.eq14_as_printed; }),
+    Bool<O>("baseline_keep_capped_epochs", "epoch_average study switch: keep "
+            "epochs that hit --max_gn_iterations (1: a single linearised "
+            "step)",
+            [](O& o) -> bool& { return o.keep_capped_epochs; }),
+    Double<O>("baseline_warn_sigma_deg", "epoch_average: warn when a "
+              "correction's standard error exceeds this, degrees",
+              [](O& o) -> double& { return o.warn_sigma_deg; }),
+  };
+  // clang-format on
+}
+
+}  // namespace
+
+const char* OptionTypeName(OptionType type) {
+  switch (type) {
+    case OptionType::kDouble:
+      return "double";
+    case OptionType::kInt:
+      return "int32";
+    case OptionType::kBool:
+      return "bool";
+    case OptionType::kString:
+      return "string";
+    case OptionType::kOptionalDouble:
+      return "double or empty";
+  }
+  return "string";
+}
+
+std::string OptionNumberText(double value) {
+  char buffer[64];
+  const auto [end, status] =
+      std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return status == std::errc() ? std::string(buffer, end) : "nan";
+}
+
+const OptionTable<BatchOptions>& BatchOptionTable() {
+  static const OptionTable<BatchOptions> table = MakeBatchTable();
+  return table;
+}
+
+const OptionTable<EpochAverageOptions>& EpochAverageOptionTable() {
+  static const OptionTable<EpochAverageOptions> table = MakeEpochAverageTable();
+  return table;
+}
+
+}  // namespace radarcal
