@@ -27,6 +27,8 @@ radarcal_test(crlb_test)
 radarcal_test(study_test)
 radarcal_test(cli_test)
 radarcal_test(option_table_test)
+radarcal_test(noise_test)
+radarcal_test(initialization_test)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke

@@ -158,132 +158,170 @@ ceres::Problem::Options BatchProblemOptions() {
   return options;
 }
 
+namespace {
+
+// What the parts of one build share.
+struct BuildContext {
+  const FlightLog& log;
+  const BatchModel& model;
+  const std::vector<NoiseSigmas>& sigmas;
+  const KnotGrid& grid;
+  BatchParameters* p;
+  ceres::Problem* problem;
+  BatchBlocks* blocks;
+  std::vector<int> counts;  // measurements per radar
+
+  // Radar-level blocks exist only for radars that measured something.
+  bool HasData(int r) const { return counts[r] > 0; }
+  int num_radars() const { return p->num_radars(); }
+};
+
+// The trajectory: one block per knot; the motion prior over knot triples of
+// one segment (it never bridges a gap).
+void AddTrajectory(BuildContext& b) {
+  const int dim = b.p->knot_dim();
+  for (int k = 0; k < b.grid.count; ++k) {
+    b.problem->AddParameterBlock(b.p->knot(k), dim);
+    b.blocks->variable_parameters.push_back(b.p->knot(k));
+  }
+  for (int k = 1; k + 1 < b.grid.count; ++k) {
+    if (b.grid.EndsSegment(k - 1) || b.grid.EndsSegment(k)) continue;
+    ceres::CostFunction* prior =
+        dim == 2 ? MotionPriorError<2>::Create(b.grid.interval_s,
+                                               b.model.accel_sigma_mps2)
+                 : MotionPriorError<3>::Create(b.grid.interval_s,
+                                               b.model.accel_sigma_mps2);
+    b.blocks->priors.push_back(b.problem->AddResidualBlock(
+        prior, nullptr, b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)));
+  }
+}
+
+// The drone height of 2D knots: known and constant, or estimated with a weak
+// prior and held above the highest antenna.
+void AddHeight(BuildContext& b) {
+  if (b.p->knot_dim() != 2) return;
+  double* height = b.p->height();
+  b.problem->AddParameterBlock(height, 1);
+  if (b.model.target_height_m) {
+    b.problem->SetParameterBlockConstant(height);
+    return;
+  }
+  // 2D ranges see (h - antenna up)^2 only: above and below an antenna look
+  // alike. The drone is taken to fly above every antenna (give
+  // --target_height_m if not).
+  b.problem->SetParameterLowerBound(height, 0,
+                                    MaxAntennaHeight(b.log.network) + 1.0);
+  b.blocks->priors.push_back(b.problem->AddResidualBlock(
+      ScalarPriorError::Create(HeightPriorMean(b.log.network, b.model),
+                               b.model.height_prior_sigma_m),
+      nullptr, height));
+  b.blocks->variable_parameters.push_back(height);
+}
+
+// Each radar's constant azimuth bias, the quantity the calibration is for.
+void AddAzimuthBiases(BuildContext& b) {
+  for (int r = 0; r < b.num_radars(); ++r) {
+    if (!b.HasData(r)) continue;
+    b.problem->AddParameterBlock(b.p->azimuth_bias(r), 1);
+    b.blocks->variable_parameters.push_back(b.p->azimuth_bias(r));
+  }
+}
+
+// Each radar's constant range bias: estimated with a zero-mean prior, or held
+// at zero.
+void AddRangeBiases(BuildContext& b) {
+  for (int r = 0; r < b.num_radars(); ++r) {
+    if (!b.HasData(r)) continue;
+    double* bias = b.p->range_bias(r);
+    b.problem->AddParameterBlock(bias, 1);
+    if (!b.model.estimate_range_bias) {
+      b.problem->SetParameterBlockConstant(bias);
+      continue;
+    }
+    b.blocks->priors.push_back(b.problem->AddResidualBlock(
+        ScalarPriorError::Create(0.0, b.model.range_bias_prior_sigma_m),
+        nullptr, bias));
+    b.blocks->variable_parameters.push_back(bias);
+  }
+}
+
+// Each radar's clock offset: estimated with a zero-mean prior and their mean
+// held at zero (only differences are observable), or held at zero.
+void AddClockOffsets(BuildContext& b) {
+  std::vector<double*> offsets;
+  for (int r = 0; r < b.num_radars(); ++r) {
+    if (!b.HasData(r)) continue;
+    double* offset = b.p->time_offset(r);
+    b.problem->AddParameterBlock(offset, 1);
+    if (!b.model.estimate_time_offset) {
+      b.problem->SetParameterBlockConstant(offset);
+      continue;
+    }
+    offsets.push_back(offset);
+    b.blocks->priors.push_back(b.problem->AddResidualBlock(
+        ScalarPriorError::Create(0.0, b.model.time_offset_prior_sigma_s),
+        nullptr, offset));
+  }
+  if (offsets.empty()) return;
+  b.blocks->priors.push_back(b.problem->AddResidualBlock(
+      new MeanClockOffsetError(static_cast<int>(offsets.size()),
+                               kMeanClockOffsetSigmaS),
+      nullptr, offsets));
+  b.blocks->variable_parameters.insert(b.blocks->variable_parameters.end(),
+                                       offsets.begin(), offsets.end());
+}
+
+// One residual block per measurement, at its own time between two knots.
+void AddMeasurements(BuildContext& b, ceres::LossFunction* loss) {
+  BatchParameters& p = *b.p;
+  b.blocks->measurements.reserve(b.log.measurements.size());
+  for (const Measurement& m : b.log.measurements) {
+    const RadarSite& radar = b.log.network.radars[m.radar];
+    const NoiseSigmas& sigma = b.sigmas[m.radar];
+    const int a = b.grid.Bracket(m.time_s);
+    const MeasurementSample sample{
+        radar.position_enu_m, m.time_s,      b.grid.Time(a),
+        b.grid.interval_s,    m.range_m,     m.azimuth_rad,
+        m.elevation_rad,      sigma.range_m, sigma.azimuth_rad,
+        sigma.elevation_rad};
+    ceres::ResidualBlockId id;
+    if (p.knot_dim() == 2) {
+      ceres::CostFunction* cost = b.model.analytic_derivatives
+                                      ? new RangeAzimuthAnalyticCost(sample)
+                                      : RangeAzimuthError::Create(sample);
+      id = b.problem->AddResidualBlock(cost, loss, p.knot(a), p.knot(a + 1),
+                                       p.height(), p.azimuth_bias(m.radar),
+                                       p.range_bias(m.radar),
+                                       p.time_offset(m.radar));
+    } else {
+      id = b.problem->AddResidualBlock(
+          RangeAzimuthElevationError::Create(sample), loss, p.knot(a),
+          p.knot(a + 1), p.azimuth_bias(m.radar), p.range_bias(m.radar),
+          p.time_offset(m.radar));
+    }
+    b.blocks->measurements.push_back(id);
+  }
+}
+
+}  // namespace
+
 void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
                        const KnotGrid& grid, ceres::LossFunction* loss,
                        BatchParameters* parameters, ceres::Problem* problem,
                        BatchBlocks* blocks) {
-  const int dim = parameters->knot_dim();
-  const int num_radars = parameters->num_radars();
   *blocks = BatchBlocks();
-  for (int k = 0; k < grid.count; ++k)
-    problem->AddParameterBlock(parameters->knot(k), dim);
-
-  // Radar-level blocks exist only for radars that measured something.
-  const std::vector<int> counts = log.CountPerRadar();
-  for (int r = 0; r < num_radars; ++r) {
-    if (counts[r] == 0) continue;
-    problem->AddParameterBlock(parameters->azimuth_bias(r), 1);
-    problem->AddParameterBlock(parameters->range_bias(r), 1);
-    problem->AddParameterBlock(parameters->time_offset(r), 1);
-    if (!model.estimate_range_bias)
-      problem->SetParameterBlockConstant(parameters->range_bias(r));
-    if (!model.estimate_time_offset) {
-      problem->SetParameterBlockConstant(parameters->time_offset(r));
-    }
-  }
-  if (dim == 2) {
-    problem->AddParameterBlock(parameters->height(), 1);
-    if (model.target_height_m) {
-      problem->SetParameterBlockConstant(parameters->height());
-    } else {
-      // 2D ranges see (h - antenna up)^2 only: above and below an antenna look
-      // alike. The drone is taken to fly above every antenna (give
-      // --target_height_m if not).
-      problem->SetParameterLowerBound(parameters->height(), 0,
-                                      MaxAntennaHeight(log.network) + 1.0);
-    }
-  }
-
-  blocks->measurements.reserve(log.measurements.size());
-  for (const Measurement& m : log.measurements) {
-    const RadarSite& radar = log.network.radars[m.radar];
-    const NoiseSigmas& sigma = sigmas[m.radar];
-    const int a = grid.Bracket(m.time_s);
-    const MeasurementSample sample{
-        radar.position_enu_m, m.time_s,      grid.Time(a),
-        grid.interval_s,      m.range_m,     m.azimuth_rad,
-        m.elevation_rad,      sigma.range_m, sigma.azimuth_rad,
-        sigma.elevation_rad};
-    ceres::ResidualBlockId id;
-    if (dim == 2) {
-      ceres::CostFunction* cost = model.analytic_derivatives
-                                      ? new RangeAzimuthAnalyticCost(sample)
-                                      : RangeAzimuthError::Create(sample);
-      id = problem->AddResidualBlock(
-          cost, loss, parameters->knot(a), parameters->knot(a + 1),
-          parameters->height(), parameters->azimuth_bias(m.radar),
-          parameters->range_bias(m.radar), parameters->time_offset(m.radar));
-    } else {
-      id = problem->AddResidualBlock(
-          RangeAzimuthElevationError::Create(sample), loss, parameters->knot(a),
-          parameters->knot(a + 1), parameters->azimuth_bias(m.radar),
-          parameters->range_bias(m.radar), parameters->time_offset(m.radar));
-    }
-    blocks->measurements.push_back(id);
-  }
-
-  for (int k = 1; k + 1 < grid.count; ++k) {
-    // The prior acts within a segment only: it never bridges a gap.
-    if (grid.EndsSegment(k - 1) || grid.EndsSegment(k)) continue;
-    ceres::CostFunction* prior =
-        dim == 2 ? MotionPriorError<2>::Create(grid.interval_s,
-                                               model.accel_sigma_mps2)
-                 : MotionPriorError<3>::Create(grid.interval_s,
-                                               model.accel_sigma_mps2);
-    blocks->priors.push_back(problem->AddResidualBlock(
-        prior, nullptr, parameters->knot(k - 1), parameters->knot(k),
-        parameters->knot(k + 1)));
-  }
-  if (dim == 2 && !model.target_height_m) {
-    blocks->priors.push_back(problem->AddResidualBlock(
-        ScalarPriorError::Create(HeightPriorMean(log.network, model),
-                                 model.height_prior_sigma_m),
-        nullptr, parameters->height()));
-  }
-  if (model.estimate_time_offset) {
-    std::vector<double*> offsets;
-    for (int r = 0; r < num_radars; ++r) {
-      if (counts[r] > 0) offsets.push_back(parameters->time_offset(r));
-    }
-    blocks->priors.push_back(problem->AddResidualBlock(
-        new MeanClockOffsetError(static_cast<int>(offsets.size()),
-                                 kMeanClockOffsetSigmaS),
-        nullptr, offsets));
-  }
-  for (int r = 0; r < num_radars; ++r) {
-    if (counts[r] == 0) continue;
-    if (model.estimate_range_bias) {
-      blocks->priors.push_back(problem->AddResidualBlock(
-          ScalarPriorError::Create(0.0, model.range_bias_prior_sigma_m),
-          nullptr, parameters->range_bias(r)));
-    }
-    if (model.estimate_time_offset) {
-      blocks->priors.push_back(problem->AddResidualBlock(
-          ScalarPriorError::Create(0.0, model.time_offset_prior_sigma_s),
-          nullptr, parameters->time_offset(r)));
-    }
-  }
-
-  for (int k = 0; k < grid.count; ++k)
-    blocks->variable_parameters.push_back(parameters->knot(k));
-  if (dim == 2 && !model.target_height_m) {
-    blocks->variable_parameters.push_back(parameters->height());
-  }
-  for (int r = 0; r < num_radars; ++r) {
-    if (counts[r] > 0)
-      blocks->variable_parameters.push_back(parameters->azimuth_bias(r));
-  }
-  for (int r = 0; r < num_radars; ++r) {
-    if (counts[r] > 0 && model.estimate_range_bias) {
-      blocks->variable_parameters.push_back(parameters->range_bias(r));
-    }
-  }
-  for (int r = 0; r < num_radars; ++r) {
-    if (counts[r] > 0 && model.estimate_time_offset) {
-      blocks->variable_parameters.push_back(parameters->time_offset(r));
-    }
-  }
+  BuildContext b{log,        model,   sigmas, grid,
+                 parameters, problem, blocks, log.CountPerRadar()};
+  // Each term adds its blocks, priors and variable blocks; the variable
+  // blocks come in this order: knots, height, biases, range biases, clock
+  // offsets (the order of the marginal information).
+  AddTrajectory(b);
+  AddHeight(b);
+  AddAzimuthBiases(b);
+  AddRangeBiases(b);
+  AddClockOffsets(b);
+  AddMeasurements(b, loss);
 }
 
 }  // namespace radarcal

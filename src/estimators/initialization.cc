@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/median.h"
 
 namespace radarcal {
 namespace {
@@ -50,12 +51,6 @@ MultilaterationFix Refine(const std::vector<Eigen::Vector3d>& antennas,
 double Horizontal(double slant_m, double dz_m) {
   return std::sqrt(std::max(slant_m * slant_m - dz_m * dz_m, 0.0));
 }
-
-// Per knot: which radars read what, interpolated to the knot time.
-struct KnotReadings {
-  std::vector<int> radars;
-  std::vector<InterpolatedReading> readings;
-};
 
 }  // namespace
 
@@ -117,29 +112,30 @@ std::vector<MultilaterationFix> Multilaterate(
   return fixes;
 }
 
-bool InitializeBatch(const FlightLog& log,
-                     const std::vector<RadarSeries>& series,
-                     const KnotGrid& grid, double height_m, InitialGuess* guess,
-                     std::string* error) {
-  const std::vector<RadarSite>& radars = log.network.radars;
-  const int num_radars = static_cast<int>(radars.size());
-  *guess = InitialGuess();
-  guess->knots.assign(grid.count, Eigen::Vector3d::Zero());
-  guess->azimuth_bias_rad.assign(num_radars, 0.0);
-  guess->bias_observed.assign(num_radars, false);
+namespace {
 
-  // 1. Readings per knot, and the drone height there (3D radars: from
-  // elevation).
+// What the radars read at one knot (interpolated to its time), and the drone
+// height there: measured by the 3D radars' elevations, else the assumed one.
+struct KnotReadings {
+  std::vector<int> radars;
+  std::vector<InterpolatedReading> readings;
+  double height_m = 0.0;
+  bool height_measured = false;
+};
+
+// Step 1: the readings at every knot.
+std::vector<KnotReadings> ReadingsAtKnots(
+    const FlightLog& log, const std::vector<RadarSeries>& series,
+    const KnotGrid& grid, double height_m) {
+  const std::vector<RadarSite>& radars = log.network.radars;
   std::vector<KnotReadings> at(grid.count);
-  std::vector<double> knot_height(grid.count, height_m);
-  std::vector<double> heights_seen;
   for (int k = 0; k < grid.count; ++k) {
     double height_sum = 0.0;
     int height_count = 0;
-    for (int r = 0; r < num_radars; ++r) {
+    for (size_t r = 0; r < radars.size(); ++r) {
       InterpolatedReading reading;
       if (!series[r].InterpolateAt(grid.Time(k), kMaxGapS, &reading)) continue;
-      at[k].radars.push_back(r);
+      at[k].radars.push_back(static_cast<int>(r));
       at[k].readings.push_back(reading);
       if (std::isfinite(reading.elevation_rad)) {
         height_sum += radars[r].position_enu_m.z() +
@@ -147,24 +143,19 @@ bool InitializeBatch(const FlightLog& log,
         ++height_count;
       }
     }
-    if (height_count > 0) {
-      knot_height[k] = height_sum / height_count;
-      heights_seen.push_back(knot_height[k]);
-    }
+    at[k].height_measured = height_count > 0;
+    at[k].height_m = height_count > 0 ? height_sum / height_count : height_m;
   }
-  guess->height_m = height_m;
-  if (!heights_seen.empty()) {
-    std::nth_element(heights_seen.begin(),
-                     heights_seen.begin() + heights_seen.size() / 2,
-                     heights_seen.end());
-    guess->height_m = heights_seen[heights_seen.size() / 2];
-  }
+  return at;
+}
 
-  // 2. Range-only fixes; with 4+ radars a fix that fails the residual test is
-  // retried
-  //    without each radar in turn (one cluttered range).
-  std::vector<std::vector<MultilaterationFix>> candidates(grid.count);
-  for (int k = 0; k < grid.count; ++k) {
+// Step 2: range-only fixes of every knot that two or more radars see. With 4+
+// radars a fix that fails the residual test is retried without each radar in
+// turn (one cluttered range); fixes that still fail are dropped.
+std::vector<std::vector<MultilaterationFix>> RangeFixes(
+    const std::vector<RadarSite>& radars, const std::vector<KnotReadings>& at) {
+  std::vector<std::vector<MultilaterationFix>> candidates(at.size());
+  for (size_t k = 0; k < at.size(); ++k) {
     const KnotReadings& kr = at[k];
     if (kr.radars.size() < 2) continue;
     auto solve = [&](int skip) {
@@ -175,7 +166,7 @@ bool InitializeBatch(const FlightLog& log,
         antennas.push_back(radars[kr.radars[i]].position_enu_m);
         slants.push_back(kr.readings[i].range_m);
       }
-      return Multilaterate(antennas, slants, knot_height[k]);
+      return Multilaterate(antennas, slants, kr.height_m);
     };
     auto good = [](const std::vector<MultilaterationFix>& fixes) {
       return !fixes.empty() && fixes.front().rms_residual_m <= kMaxFixResidualM;
@@ -193,84 +184,59 @@ bool InitializeBatch(const FlightLog& log,
                 fixes.end());
     candidates[k] = fixes;
   }
+  return candidates;
+}
 
-  // Implied bias of radar r if the drone were at p: measured - geometric
-  // azimuth.
-  auto implied_bias = [&](int k, size_t i, const Eigen::Vector2d& p) {
-    const Eigen::Vector3d& q = radars[at[k].radars[i]].position_enu_m;
-    return WrapToPi(at[k].readings[i].azimuth_rad -
-                    std::atan2(p.x() - q.x(), p.y() - q.y()));
-  };
+// The bias radar `r` would have if the drone were at `p`: its reading minus
+// the geometric azimuth.
+double ImpliedBias(const RadarSite& radar, const InterpolatedReading& reading,
+                   const Eigen::Vector2d& p) {
+  const Eigen::Vector3d& q = radar.position_enu_m;
+  return WrapToPi(reading.azimuth_rad -
+                  std::atan2(p.x() - q.x(), p.y() - q.y()));
+}
 
-  // 3. Biases from unambiguous fixes; where there are none (a 2-radar network),
-  // the
-  //    true candidate is the one whose implied biases agree across the flight:
-  //    take each radar's densest implied bias (mirror images scatter) as the
-  //    reference.
-  std::vector<std::vector<double>> implied(num_radars);
-  for (int k = 0; k < grid.count; ++k) {
-    if (candidates[k].size() != 1) continue;
-    for (size_t i = 0; i < at[k].radars.size(); ++i) {
-      implied[at[k].radars[i]].push_back(
-          implied_bias(k, i, candidates[k][0].position_en_m));
-    }
-  }
-  std::vector<double> reference(num_radars, kNaN);
-  for (int r = 0; r < num_radars; ++r) {
-    if (implied[r].size() >= 3) reference[r] = CircularMedian(implied[r]);
-  }
-  std::vector<std::vector<double>> ambiguous(num_radars);
-  for (int k = 0; k < grid.count; ++k) {
-    if (candidates[k].size() != 2) continue;
-    for (size_t i = 0; i < at[k].radars.size(); ++i) {
-      for (const MultilaterationFix& fix : candidates[k]) {
-        ambiguous[at[k].radars[i]].push_back(
-            implied_bias(k, i, fix.position_en_m));
-      }
-    }
-  }
-  for (int r = 0; r < num_radars; ++r) {
-    if (!std::isnan(reference[r]) || ambiguous[r].empty()) continue;
-    // The densest direction: most implied biases within 2 degrees (subsampled).
-    const std::vector<double>& a = ambiguous[r];
-    const size_t stride = std::max<size_t>(1, a.size() / 400);
-    int best_count = -1;
-    for (size_t i = 0; i < a.size(); i += stride) {
-      int count = 0;
-      for (size_t j = 0; j < a.size(); j += stride) {
-        count += std::abs(WrapToPi(a[j] - a[i])) < DegToRad(2.0);
-      }
-      if (count > best_count) {
-        best_count = count;
-        reference[r] = a[i];
-      }
-    }
-  }
-  // Resolve each ambiguous knot to the candidate nearer the references.
-  for (int k = 0; k < grid.count; ++k) {
-    if (candidates[k].size() != 2) continue;
-    double misfit[2] = {0.0, 0.0};
-    for (int c = 0; c < 2; ++c) {
+// Step 3: keeps one candidate of every knot with two (ResolveMirrorImages).
+void KeepTrueImages(const std::vector<RadarSite>& radars,
+                    const std::vector<KnotReadings>& at,
+                    std::vector<std::vector<MultilaterationFix>>* candidates) {
+  std::vector<std::vector<std::vector<double>>> implied(at.size());
+  std::vector<std::vector<int>> knot_radars(at.size());
+  for (size_t k = 0; k < at.size(); ++k) {
+    knot_radars[k] = at[k].radars;
+    for (const MultilaterationFix& fix : (*candidates)[k]) {
+      std::vector<double> biases;
       for (size_t i = 0; i < at[k].radars.size(); ++i) {
-        const double ref = reference[at[k].radars[i]];
-        if (std::isnan(ref)) continue;
-        misfit[c] += std::abs(
-            WrapToPi(implied_bias(k, i, candidates[k][c].position_en_m) - ref));
+        biases.push_back(ImpliedBias(radars[at[k].radars[i]], at[k].readings[i],
+                                     fix.position_en_m));
       }
+      implied[k].push_back(std::move(biases));
     }
-    candidates[k].erase(candidates[k].begin() +
-                        (misfit[0] <= misfit[1] ? 1 : 0));
   }
-  for (int r = 0; r < num_radars; ++r) implied[r].clear();
-  std::vector<bool> fixed(grid.count, false);
-  for (int k = 0; k < grid.count; ++k) {
+  const std::vector<int> chosen = ResolveMirrorImages(
+      knot_radars, implied, static_cast<int>(radars.size()));
+  for (size_t k = 0; k < at.size(); ++k) {
+    if ((*candidates)[k].size() == 2)
+      (*candidates)[k] = {(*candidates)[k][chosen[k]]};
+  }
+}
+
+// Step 4: the fixed knots, and each radar's bias as the circular median of
+// its implied biases there.
+bool AssignFixesAndBiases(
+    const std::vector<RadarSite>& radars, const std::vector<KnotReadings>& at,
+    const std::vector<std::vector<MultilaterationFix>>& candidates,
+    InitialGuess* guess, std::vector<bool>* fixed, std::string* error) {
+  std::vector<std::vector<double>> implied(radars.size());
+  for (size_t k = 0; k < at.size(); ++k) {
     if (candidates[k].size() != 1) continue;
-    fixed[k] = true;
+    (*fixed)[k] = true;
     ++guess->fixed_knots;
     const Eigen::Vector2d& p = candidates[k][0].position_en_m;
-    guess->knots[k] = Eigen::Vector3d(p.x(), p.y(), knot_height[k]);
+    guess->knots[k] = Eigen::Vector3d(p.x(), p.y(), at[k].height_m);
     for (size_t i = 0; i < at[k].radars.size(); ++i) {
-      implied[at[k].radars[i]].push_back(implied_bias(k, i, p));
+      const int r = at[k].radars[i];
+      implied[r].push_back(ImpliedBias(radars[r], at[k].readings[i], p));
     }
   }
   if (guess->fixed_knots == 0) {
@@ -285,17 +251,21 @@ bool InitializeBatch(const FlightLog& log,
                    "the biases cannot be separated from the drone position";
     return false;
   }
-  for (int r = 0; r < num_radars; ++r) {
+  for (size_t r = 0; r < radars.size(); ++r) {
     if (implied[r].empty()) continue;
     guess->azimuth_bias_rad[r] = CircularMedian(implied[r]);
     guess->bias_observed[r] = true;
   }
+  return true;
+}
 
-  // 4. Knots without a fix: bias-corrected polar positions of the radars that
-  // see the
-  //    drone there, else linear interpolation between the nearest fixes.
-  for (int k = 0; k < grid.count; ++k) {
-    if (fixed[k]) continue;
+// Step 5: knots without a fix, from the bias-corrected polar positions of the
+// radars that see the drone there.
+void PlaceByPolarReadings(const std::vector<RadarSite>& radars,
+                          const std::vector<KnotReadings>& at,
+                          InitialGuess* guess, std::vector<bool>* fixed) {
+  for (size_t k = 0; k < at.size(); ++k) {
+    if ((*fixed)[k]) continue;
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     int count = 0;
     for (size_t i = 0; i < at[k].radars.size(); ++i) {
@@ -305,56 +275,141 @@ bool InitializeBatch(const FlightLog& log,
       const double azimuth =
           at[k].readings[i].azimuth_rad - guess->azimuth_bias_rad[r];
       const double d =
-          Horizontal(at[k].readings[i].range_m, knot_height[k] - q.z());
+          Horizontal(at[k].readings[i].range_m, at[k].height_m - q.z());
       sum += q.head<2>() +
              d * Eigen::Vector2d(std::sin(azimuth), std::cos(azimuth));
       ++count;
     }
-    if (count > 0) {
-      guess->knots[k] =
-          Eigen::Vector3d(sum.x() / count, sum.y() / count, knot_height[k]);
-      fixed[k] = true;
-    }
+    if (count == 0) continue;
+    guess->knots[k] =
+        Eigen::Vector3d(sum.x() / count, sum.y() / count, at[k].height_m);
+    (*fixed)[k] = true;
   }
-  // The rest: linear between the nearest placed knots of the same segment,
-  // held at the segment's ends (a segment without any: the overall nearest).
-  std::vector<bool> filled = fixed;
+}
+
+// Step 6: the rest, linear between the nearest placed knots of the same
+// segment and held at the segment's ends; a segment without any placed knot
+// takes the nearest placed knot of the flight.
+void FillTheRest(const KnotGrid& grid, const std::vector<bool>& placed,
+                 std::vector<Eigen::Vector3d>* knots) {
+  std::vector<bool> filled = placed;
   for (const KnotGrid::Segment& segment : grid.segments) {
     const int begin = segment.first_knot, end = begin + segment.count;
     int previous = -1;
     for (int k = begin; k < end; ++k) {
-      if (!fixed[k]) continue;
-      if (previous < 0) {
-        for (int j = begin; j < k; ++j) guess->knots[j] = guess->knots[k];
-      } else {
-        for (int j = previous + 1; j < k; ++j) {
-          const double w = static_cast<double>(j - previous) / (k - previous);
-          guess->knots[j] =
-              (1.0 - w) * guess->knots[previous] + w * guess->knots[k];
-        }
+      if (!placed[k]) continue;
+      for (int j = previous < 0 ? begin : previous + 1; j < k; ++j) {
+        const double w =
+            previous < 0 ? 1.0
+                         : static_cast<double>(j - previous) / (k - previous);
+        (*knots)[j] = previous < 0
+                          ? (*knots)[k]
+                          : (1.0 - w) * (*knots)[previous] + w * (*knots)[k];
       }
       previous = k;
     }
     if (previous < 0) continue;
-    for (int j = previous + 1; j < end; ++j)
-      guess->knots[j] = guess->knots[previous];
+    for (int j = previous + 1; j < end; ++j) (*knots)[j] = (*knots)[previous];
     std::fill(filled.begin() + begin, filled.begin() + end, true);
   }
-  int last_filled = -1;
+  const auto first = std::find(filled.begin(), filled.end(), true);
+  if (first == filled.end()) return;
+  int nearest = static_cast<int>(first - filled.begin());
   for (int k = 0; k < grid.count; ++k) {
     if (filled[k]) {
-      last_filled = k;
-    } else if (last_filled >= 0) {
-      guess->knots[k] = guess->knots[last_filled];
+      nearest = k;
+    } else {
+      (*knots)[k] = (*knots)[nearest];
     }
   }
-  for (int k = grid.count - 1; k >= 0; --k) {
-    if (filled[k]) {
-      last_filled = k;
-    } else if (!filled[k] && last_filled > k) {
-      guess->knots[k] = guess->knots[last_filled];
+}
+
+}  // namespace
+
+std::vector<int> ResolveMirrorImages(
+    const std::vector<std::vector<int>>& knot_radars,
+    const std::vector<std::vector<std::vector<double>>>& implied_bias_rad,
+    int num_radars) {
+  const size_t knots = knot_radars.size();
+  // References from the unambiguous fixes.
+  std::vector<std::vector<double>> unambiguous(num_radars);
+  std::vector<std::vector<double>> ambiguous(num_radars);
+  for (size_t k = 0; k < knots; ++k) {
+    const size_t count = implied_bias_rad[k].size();
+    for (size_t i = 0; i < knot_radars[k].size(); ++i) {
+      const int r = knot_radars[k][i];
+      for (size_t c = 0; c < count; ++c) {
+        (count == 1 ? unambiguous : ambiguous)[r].push_back(
+            implied_bias_rad[k][c][i]);
+      }
     }
   }
+  std::vector<double> reference(num_radars, kNaN);
+  for (int r = 0; r < num_radars; ++r) {
+    if (unambiguous[r].size() >= 3) {
+      reference[r] = CircularMedian(unambiguous[r]);
+      continue;
+    }
+    // None: the densest implied bias among both candidates, the most within 2
+    // degrees (subsampled): the true images agree across the flight, mirror
+    // images scatter.
+    const std::vector<double>& a = ambiguous[r];
+    const size_t stride = std::max<size_t>(1, a.size() / 400);
+    int best_count = -1;
+    for (size_t i = 0; i < a.size(); i += stride) {
+      int count = 0;
+      for (size_t j = 0; j < a.size(); j += stride)
+        count += std::abs(WrapToPi(a[j] - a[i])) < DegToRad(2.0);
+      if (count > best_count) {
+        best_count = count;
+        reference[r] = a[i];
+      }
+    }
+  }
+  // Each ambiguous knot keeps the candidate nearer the references.
+  std::vector<int> chosen(knots, implied_bias_rad.empty() ? -1 : 0);
+  for (size_t k = 0; k < knots; ++k) {
+    if (implied_bias_rad[k].empty()) chosen[k] = -1;
+    if (implied_bias_rad[k].size() != 2) continue;
+    double misfit[2] = {0.0, 0.0};
+    for (int c = 0; c < 2; ++c) {
+      for (size_t i = 0; i < knot_radars[k].size(); ++i) {
+        const double ref = reference[knot_radars[k][i]];
+        if (!std::isnan(ref))
+          misfit[c] += std::abs(WrapToPi(implied_bias_rad[k][c][i] - ref));
+      }
+    }
+    chosen[k] = misfit[0] <= misfit[1] ? 0 : 1;
+  }
+  return chosen;
+}
+
+bool InitializeBatch(const FlightLog& log,
+                     const std::vector<RadarSeries>& series,
+                     const KnotGrid& grid, double height_m, InitialGuess* guess,
+                     std::string* error) {
+  const std::vector<RadarSite>& radars = log.network.radars;
+  *guess = InitialGuess();
+  guess->knots.assign(grid.count, Eigen::Vector3d::Zero());
+  guess->azimuth_bias_rad.assign(radars.size(), 0.0);
+  guess->bias_observed.assign(radars.size(), false);
+
+  const std::vector<KnotReadings> at =
+      ReadingsAtKnots(log, series, grid, height_m);
+  std::vector<double> measured_heights;
+  for (const KnotReadings& kr : at) {
+    if (kr.height_measured) measured_heights.push_back(kr.height_m);
+  }
+  guess->height_m =
+      measured_heights.empty() ? height_m : Median(measured_heights);
+  std::vector<std::vector<MultilaterationFix>> candidates =
+      RangeFixes(radars, at);
+  KeepTrueImages(radars, at, &candidates);
+  std::vector<bool> fixed(grid.count, false);
+  if (!AssignFixesAndBiases(radars, at, candidates, guess, &fixed, error))
+    return false;
+  PlaceByPolarReadings(radars, at, guess, &fixed);
+  FillTheRest(grid, fixed, &guess->knots);
   return true;
 }
 

@@ -242,59 +242,55 @@ bool ReadRecords(const std::string& path, std::vector<RunRecord>* records,
   return true;
 }
 
-bool RunStudy(const Problem& problem, const std::string& problem_text,
-              const StudyOptions& options,
-              const nlohmann::json& paper_reference,
-              const std::string& output_dir, bool resume,
-              const StudyProgress& progress, std::string* error) {
-  if (!options.Check(error)) return false;
-  if (!EnsureDirectory(output_dir, error)) return false;
-  const std::string config = StudyConfigJson(problem_text, problem, options);
+namespace {
+
+// Starts a new checkpoint in `output_dir`, or (resume) checks that the study
+// there has these settings and reads its complete records, rewriting the
+// checkpoint without a torn tail.
+bool OpenCheckpoint(const std::string& output_dir, const std::string& config,
+                    bool resume, std::vector<RunRecord>* records,
+                    std::string* error) {
   const std::string config_path = JoinPath(output_dir, kConfigFile);
   const std::string records_path = JoinPath(output_dir, kRecordsFile);
   std::error_code ec;
-  std::vector<RunRecord> records;
+  records->clear();
   if (!resume) {
     if (std::filesystem::exists(config_path, ec) ||
         std::filesystem::exists(records_path, ec)) {
       *error = output_dir +
                ": already holds a study; pass --resume to continue it, or "
-               "choose another "
-               "folder";
+               "choose another folder";
       return false;
     }
-    if (!WriteFileAtomically(config_path, config, error) ||
-        !WriteFileAtomically(records_path, "", error)) {
-      return false;
-    }
-  } else {
-    std::string existing;
-    if (!std::filesystem::exists(config_path, ec)) {
-      *error = output_dir + ": no study to resume (no " + kConfigFile + ")";
-      return false;
-    }
-    if (!ReadFileToString(config_path, &existing, error)) return false;
-    if (existing != config) {
-      *error = config_path +
-               ":0: --resume with different settings than the study in this "
-               "folder (problem, "
-               "runs, seed, shard and estimator options must match)";
-      return false;
-    }
-    int skipped = 0;
-    if (std::filesystem::exists(records_path, ec) &&
-        !ReadRecords(records_path, &records, &skipped, error)) {
-      return false;
-    }
-    // Rewrite the checkpoint without a torn tail before appending to it.
-    if (!WriteFileAtomically(records_path, RecordsText(records), error))
-      return false;
+    return WriteFileAtomically(config_path, config, error) &&
+           WriteFileAtomically(records_path, "", error);
   }
+  std::string existing;
+  if (!std::filesystem::exists(config_path, ec)) {
+    *error = output_dir + ": no study to resume (no " + kConfigFile + ")";
+    return false;
+  }
+  if (!ReadFileToString(config_path, &existing, error)) return false;
+  if (existing != config) {
+    *error = config_path +
+             ":0: --resume with different settings than the study in this "
+             "folder (problem, runs, seed, shard and estimator options must "
+             "match)";
+    return false;
+  }
+  int skipped = 0;
+  if (std::filesystem::exists(records_path, ec) &&
+      !ReadRecords(records_path, records, &skipped, error)) {
+    return false;
+  }
+  return WriteFileAtomically(records_path, RecordsText(*records), error);
+}
 
-  long first = 0, last = 0;
-  ShardRange(options.runs, options.shard_index, options.shard_count, &first,
-             &last);
-  std::vector<char> done(last - first, 0);
+// The runs of [first, last) not yet in `records` (false for a run outside).
+bool PendingRuns(const std::vector<RunRecord>& records, long first, long last,
+                 const std::string& records_path, std::vector<char>* done,
+                 std::string* error) {
+  done->assign(last - first, 0);
   for (const RunRecord& r : records) {
     if (r.run < first || r.run >= last) {
       *error = records_path + ":0: holds run " + std::to_string(r.run) +
@@ -302,8 +298,18 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
                std::to_string(last) + ")";
       return false;
     }
-    done[r.run - first] = 1;
+    (*done)[r.run - first] = 1;
   }
+  return true;
+}
+
+// The worker pool: runs every pending run of [first, last) and appends its
+// record to the checkpoint as one flushed line, in completion order. An
+// exception in a run stops the pool and is reported.
+bool RunPool(const Problem& problem, const StudyOptions& options, long first,
+             long last, const std::vector<char>& done, long completed,
+             const std::string& records_path, const StudyProgress& progress,
+             std::string* error) {
   std::FILE* checkpoint = std::fopen(records_path.c_str(), "ab");
   if (checkpoint == nullptr) {
     *error = records_path + ": cannot append";
@@ -311,10 +317,9 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
   }
   std::atomic<long> next(first);
   std::mutex mutex;
-  long completed = static_cast<long>(records.size());
   bool write_failed = false;
-  if (progress) progress(completed, last - first);
   std::string worker_error;  // the first exception of a worker, if any
+  if (progress) progress(completed, last - first);
   auto worker = [&]() {
     for (long run = next++; run < last; run = next++) {
       if (done[run - first]) continue;
@@ -339,11 +344,11 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
       if (progress) progress(completed, last - first);
     }
   };
-  std::vector<std::thread> threads;
   const int workers =
       options.threads > 0
           ? options.threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
   for (int t = 0; t < workers; ++t) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   if (std::fclose(checkpoint) != 0 || write_failed) {
@@ -355,7 +360,35 @@ bool RunStudy(const Problem& problem, const std::string& problem_text,
              " (finished runs are kept; fix the cause and --resume)";
     return false;
   }
+  return true;
+}
 
+}  // namespace
+
+bool RunStudy(const Problem& problem, const std::string& problem_text,
+              const StudyOptions& options,
+              const nlohmann::json& paper_reference,
+              const std::string& output_dir, bool resume,
+              const StudyProgress& progress, std::string* error) {
+  if (!options.Check(error) || !EnsureDirectory(output_dir, error))
+    return false;
+  const std::string records_path = JoinPath(output_dir, kRecordsFile);
+  std::vector<RunRecord> records;
+  if (!OpenCheckpoint(output_dir,
+                      StudyConfigJson(problem_text, problem, options), resume,
+                      &records, error)) {
+    return false;
+  }
+  long first = 0, last = 0;
+  ShardRange(options.runs, options.shard_index, options.shard_count, &first,
+             &last);
+  std::vector<char> done;
+  if (!PendingRuns(records, first, last, records_path, &done, error) ||
+      !RunPool(problem, options, first, last, done,
+               static_cast<long>(records.size()), records_path, progress,
+               error)) {
+    return false;
+  }
   int skipped = 0;
   if (!ReadRecords(records_path, &records, &skipped, error)) return false;
   if (static_cast<long>(records.size()) != last - first) {

@@ -29,6 +29,20 @@ std::vector<MultilaterationFix> Multilaterate(
     const std::vector<Eigen::Vector3d>& antennas,
     const std::vector<double>& slant_m, double height_m);
 
+// The mirror-image ambiguity of range-only fixes with two radars (or radars on
+// a line): at knot k, implied_bias_rad[k][c][i] is the bias that reading i
+// (of radar knot_radars[k][i]) implies if the drone is at candidate c (0 or
+// 1; one candidate: unambiguous; none: no fix). Each radar gets a reference
+// bias: the circular median of its implied biases at unambiguous fixes, or,
+// without 3 of those, the densest of its implied biases over both candidates
+// (the true images agree across the flight, the mirror images scatter). Each
+// ambiguous knot keeps the candidate whose implied biases lie nearer the
+// references. Returns the chosen candidate per knot (-1: no candidates).
+std::vector<int> ResolveMirrorImages(
+    const std::vector<std::vector<int>>& knot_radars,
+    const std::vector<std::vector<std::vector<double>>>& implied_bias_rad,
+    int num_radars);
+
 struct InitialGuess {
   std::vector<Eigen::Vector3d> knots;  // ENU position per knot
   std::vector<double>
