@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "radarcal/core/median.h"
+
 namespace radarcal {
 
 double WrapToPi(double angle_rad) {
@@ -44,14 +46,7 @@ double MedianAbout(const std::vector<double>& angles_rad, double centre_rad) {
   for (double a : angles_rad) {
     unwrapped.push_back(centre_rad + WrapToPi(a - centre_rad));
   }
-  const size_t mid = unwrapped.size() / 2;
-  std::nth_element(unwrapped.begin(), unwrapped.begin() + mid, unwrapped.end());
-  double median = unwrapped[mid];
-  if (unwrapped.size() % 2 == 0) {
-    median = 0.5 * (median + *std::max_element(unwrapped.begin(),
-                                               unwrapped.begin() + mid));
-  }
-  return median;
+  return Median(std::move(unwrapped));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/median.h"
 #include "radarcal/estimators/radar_series.h"
 
 namespace radarcal {
@@ -38,9 +39,7 @@ double RobustSigma(std::vector<double> values) {
   std::vector<double> absolute(values.size());
   std::transform(values.begin(), values.end(), absolute.begin(),
                  [](double v) { return std::abs(v); });
-  std::nth_element(absolute.begin(), absolute.begin() + absolute.size() / 2,
-                   absolute.end());
-  const double mad_sigma = 1.4826 * absolute[absolute.size() / 2];
+  const double mad_sigma = 1.4826 * Median(std::move(absolute));
   if (mad_sigma == 0.0) return 0.0;
   double sum2 = 0.0;
   int count = 0;

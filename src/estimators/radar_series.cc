@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/median.h"
 
 namespace radarcal {
 
@@ -59,8 +60,7 @@ double RadarSeries::MedianInterval() const {
   std::vector<double> gaps(time_s.size() - 1);
   for (size_t i = 1; i < time_s.size(); ++i)
     gaps[i - 1] = time_s[i] - time_s[i - 1];
-  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-  return gaps[gaps.size() / 2];
+  return Median(std::move(gaps));
 }
 
 }  // namespace radarcal

@@ -24,4 +24,44 @@ std::string FormatCell(double value, int decimals) {
   return std::isfinite(value) ? FormatFixed(value, decimals) : std::string();
 }
 
+void CsvLine::Separate() {
+  if (!empty_) line_ += ',';
+  empty_ = false;
+}
+
+CsvLine& CsvLine::Text(const std::string& text) {
+  Separate();
+  line_ += text;
+  return *this;
+}
+
+CsvLine& CsvLine::Fixed(double value, int decimals) {
+  return Text(FormatFixed(value, decimals));
+}
+
+CsvLine& CsvLine::Cell(double value, int decimals) {
+  return Text(FormatCell(value, decimals));
+}
+
+CsvLine& CsvLine::Integer(long long value) {
+  return Text(std::to_string(value));
+}
+
+CsvLine& CsvLine::Flag(bool value) { return Text(value ? "1" : "0"); }
+
+void CsvLine::AppendTo(std::string* csv) {
+  *csv += line_;
+  *csv += '\n';
+  line_.clear();
+  empty_ = true;
+}
+
+std::string CsvHeader(const std::vector<std::string>& columns) {
+  CsvLine line;
+  for (const std::string& column : columns) line.Text(column);
+  std::string csv;
+  line.AppendTo(&csv);
+  return csv;
+}
+
 }  // namespace radarcal

@@ -180,37 +180,28 @@ std::string ImportedMeasurementsToCsv(const ImportedLog& log) {
     azimuth_sigma |= !std::isnan(d.azimuth_sigma_rad);
     elevation_sigma |= !std::isnan(d.elevation_sigma_rad);
   }
-  std::string csv = "# time_origin_utc=" + log.time_origin_utc + "\n";
-  csv += "time_s,radar_id,range_m,azimuth_deg";
-  if (elevation) csv += ",elevation_deg";
-  csv += ",track_id";
-  if (range_sigma) csv += ",range_sigma_m";
-  if (azimuth_sigma) csv += ",azimuth_sigma_deg";
-  if (elevation_sigma) csv += ",elevation_sigma_deg";
-  csv += ",source_index,from_location\n";
-  auto optional = [](double value, double scale, int decimals) {
-    return std::isnan(value) ? std::string()
-                             : FormatFixed(value * scale, decimals);
-  };
+  std::vector<std::string> header = {"time_s", "radar_id", "range_m",
+                                     "azimuth_deg"};
+  if (elevation) header.push_back("elevation_deg");
+  header.push_back("track_id");
+  if (range_sigma) header.push_back("range_sigma_m");
+  if (azimuth_sigma) header.push_back("azimuth_sigma_deg");
+  if (elevation_sigma) header.push_back("elevation_sigma_deg");
+  header.push_back("source_index");
+  header.push_back("from_location");
+  std::string csv =
+      "# time_origin_utc=" + log.time_origin_utc + "\n" + CsvHeader(header);
+  CsvLine line;
   for (const ImportedDetection& d : log.detections) {
-    const ImportedDetection& m = d;
-    // The first columns exactly as MeasurementsToCsv writes them.
-    csv += FormatFixed(m.time_s, 6) + "," + log.network.radars[m.radar].id +
-           "," + FormatFixed(m.range_m, 6) + "," +
-           FormatAzimuthDeg(m.azimuth_rad);
-    if (elevation) {
-      csv += ",";
-      if (m.HasElevation()) csv += FormatFixed(RadToDeg(m.elevation_rad), 9);
-    }
-    csv += ",";
-    if (m.track >= 0) csv += log.track_ids[m.track];
-    if (range_sigma) csv += "," + optional(d.range_sigma_m, 1.0, 6);
-    if (azimuth_sigma)
-      csv += "," + optional(d.azimuth_sigma_rad, RadToDeg(1.0), 9);
-    if (elevation_sigma)
-      csv += "," + optional(d.elevation_sigma_rad, RadToDeg(1.0), 9);
-    csv += "," + std::to_string(d.source_index) + "," +
-           (d.from_location ? "1" : "0") + "\n";
+    AppendMeasurementColumns(d.time_s, log.network.radars[d.radar].id,
+                             d.range_m, d.azimuth_rad, d.elevation_rad,
+                             elevation, &line);
+    line.Text(d.track >= 0 ? log.track_ids[d.track] : std::string());
+    if (range_sigma) line.Cell(d.range_sigma_m, 6);
+    if (azimuth_sigma) line.Cell(RadToDeg(d.azimuth_sigma_rad), 9);
+    if (elevation_sigma) line.Cell(RadToDeg(d.elevation_sigma_rad), 9);
+    line.Integer(d.source_index).Flag(d.from_location);
+    line.AppendTo(&csv);
   }
   return csv;
 }

@@ -207,25 +207,34 @@ std::string FormatAzimuthDeg(double azimuth_rad) {
   return text;
 }
 
+void AppendMeasurementColumns(double time_s, const std::string& radar_id,
+                              double range_m, double azimuth_rad,
+                              double elevation_rad, bool elevation_column,
+                              CsvLine* line) {
+  line->Fixed(time_s, 6)
+      .Text(radar_id)
+      .Fixed(range_m, 6)
+      .Text(FormatAzimuthDeg(azimuth_rad));
+  if (elevation_column) line->Cell(RadToDeg(elevation_rad), 9);
+}
+
 std::string MeasurementsToCsv(const FlightLog& log) {
   const bool elevation = log.HasElevation();
   const bool track =
       std::any_of(log.measurements.begin(), log.measurements.end(),
                   [](const Measurement& m) { return !m.track_id.empty(); });
-  std::string csv = "time_s,radar_id,range_m,azimuth_deg";
-  if (elevation) csv += ",elevation_deg";
-  if (track) csv += ",track_id";
-  csv += "\n";
+  std::vector<std::string> header = {"time_s", "radar_id", "range_m",
+                                     "azimuth_deg"};
+  if (elevation) header.push_back("elevation_deg");
+  if (track) header.push_back("track_id");
+  std::string csv = CsvHeader(header);
+  CsvLine line;
   for (const Measurement& m : log.measurements) {
-    csv += FormatFixed(m.time_s, 6) + "," + log.network.radars[m.radar].id +
-           "," + FormatFixed(m.range_m, 6) + "," +
-           FormatAzimuthDeg(m.azimuth_rad);
-    if (elevation) {
-      csv += ",";
-      if (m.HasElevation()) csv += FormatFixed(RadToDeg(m.elevation_rad), 9);
-    }
-    if (track) csv += "," + m.track_id;
-    csv += "\n";
+    AppendMeasurementColumns(m.time_s, log.network.radars[m.radar].id,
+                             m.range_m, m.azimuth_rad, m.elevation_rad,
+                             elevation, &line);
+    if (track) line.Text(m.track_id);
+    line.AppendTo(&csv);
   }
   return csv;
 }
@@ -240,13 +249,7 @@ std::string CorrectedMeasurementsCsv(
     const std::vector<double>& correction_rad) {
   const int radar_column = table.Column("radar_id");
   const int azimuth_column = table.Column("azimuth_deg");
-  auto join = [](const std::vector<std::string>& fields) {
-    std::string line;
-    for (size_t i = 0; i < fields.size(); ++i)
-      line += (i ? "," : "") + fields[i];
-    return line + "\n";
-  };
-  std::string csv = join(table.header);
+  std::string csv = CsvHeader(table.header);
   for (const CsvRow& row : table.rows) {
     std::vector<std::string> fields = row.fields;
     const int radar = network.FindRadar(fields[radar_column]);
@@ -255,7 +258,7 @@ std::string CorrectedMeasurementsCsv(
     // Eq. (24): corrected azimuth = measured + correction.
     const double corrected_rad = DegToRad(azimuth_deg) + correction_rad[radar];
     fields[azimuth_column] = FormatAzimuthDeg(corrected_rad);
-    csv += join(fields);
+    csv += CsvHeader(fields);
   }
   return csv;
 }

@@ -97,29 +97,31 @@ double ImprovementPercent(double before_rad, double after_rad) {
 
 std::string RunsCsv(const std::vector<RunRecord>& records) {
   std::string csv =
-      "run,seed,radar_id,estimator,range_sigma_m,azimuth_sigma_deg,scan_rate_"
-      "hz,"
-      "bias_before_deg,error_after_deg,sigma_deg,improvement_pct,crlb_deg,"
-      "status,"
-      "iterations\n";
+      CsvHeader({"run", "seed", "radar_id", "estimator", "range_sigma_m",
+                 "azimuth_sigma_deg", "scan_rate_hz", "bias_before_deg",
+                 "error_after_deg", "sigma_deg", "improvement_pct", "crlb_deg",
+                 "status", "iterations"});
+  CsvLine line;
   for (const RunRecord& record : records) {
     for (const EstimatorOutcome& o : record.outcomes) {
       for (size_t r = 0; r < record.truth.size(); ++r) {
         const RadarTruth& t = record.truth[r];
         const double after = o.converged ? o.error_after_rad[r] : kNaN;
-        csv += std::to_string(record.run) + "," + std::to_string(record.seed) +
-               "," + t.id + "," + o.estimator + "," +
-               FormatFixed(t.range_sigma_m, 3) + "," +
-               FormatFixed(RadToDeg(t.azimuth_sigma_rad), 3) + "," +
-               FormatFixed(t.scan_rate_hz, 3) + "," +
-               FormatFixed(RadToDeg(t.azimuth_bias_rad), 6) + "," +
-               FormatCell(RadToDeg(after), 6) + "," +
-               FormatCell(o.converged ? RadToDeg(o.sigma_rad[r]) : kNaN, 6) +
-               "," +
-               FormatCell(ImprovementPercent(t.azimuth_bias_rad, after), 3) +
-               "," + FormatCell(RadToDeg(record.crlb_rad[r]), 6) + "," +
-               (o.converged ? "converged" : "failed") + "," +
-               std::to_string(o.iterations) + "\n";
+        line.Integer(record.run)
+            .Text(std::to_string(record.seed))
+            .Text(t.id)
+            .Text(o.estimator)
+            .Fixed(t.range_sigma_m, 3)
+            .Fixed(RadToDeg(t.azimuth_sigma_rad), 3)
+            .Fixed(t.scan_rate_hz, 3)
+            .Fixed(RadToDeg(t.azimuth_bias_rad), 6)
+            .Cell(RadToDeg(after), 6)
+            .Cell(o.converged ? RadToDeg(o.sigma_rad[r]) : kNaN, 6)
+            .Cell(ImprovementPercent(t.azimuth_bias_rad, after), 3)
+            .Cell(RadToDeg(record.crlb_rad[r]), 6)
+            .Text(o.converged ? "converged" : "failed")
+            .Integer(o.iterations)
+            .AppendTo(&csv);
       }
     }
   }
@@ -127,12 +129,17 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
 }
 
 std::string TimingsCsv(const std::vector<RunRecord>& records) {
-  std::string csv = "run,estimator,solve_ms,iterations,status\n";
+  std::string csv =
+      CsvHeader({"run", "estimator", "solve_ms", "iterations", "status"});
+  CsvLine line;
   for (const RunRecord& record : records) {
     for (const EstimatorOutcome& o : record.outcomes) {
-      csv += std::to_string(record.run) + "," + o.estimator + "," +
-             FormatFixed(o.solve_ms, 3) + "," + std::to_string(o.iterations) +
-             "," + (o.converged ? "converged" : "failed") + "\n";
+      line.Integer(record.run)
+          .Text(o.estimator)
+          .Fixed(o.solve_ms, 3)
+          .Integer(o.iterations)
+          .Text(o.converged ? "converged" : "failed")
+          .AppendTo(&csv);
     }
   }
   return csv;

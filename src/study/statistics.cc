@@ -258,7 +258,9 @@ std::string SummaryToMarkdown(const StudySummary& summary,
 }
 
 std::string HistogramsCsv(const std::vector<RunRecord>& records) {
-  std::string csv = "estimator,radar_id,quantity,bin_low,bin_high,count\n";
+  std::string csv = CsvHeader(
+      {"estimator", "radar_id", "quantity", "bin_low", "bin_high", "count"});
+  CsvLine line;
   if (records.empty()) return csv;
   const size_t num_radars = records.front().truth.size();
   for (size_t e = 0; e < records.front().outcomes.size(); ++e) {
@@ -299,10 +301,13 @@ std::string HistogramsCsv(const std::vector<RunRecord>& records) {
           if (histogram.counts[k] == 0)
             continue;  // sparse: empty bins are implied
           const double low = histogram.low + k * histogram.width;
-          csv += estimator + "," + records.front().truth[r].id + "," +
-                 quantity + "," + FormatFixed(low, 2) + "," +
-                 FormatFixed(low + histogram.width, 2) + "," +
-                 std::to_string(histogram.counts[k]) + "\n";
+          line.Text(estimator)
+              .Text(records.front().truth[r].id)
+              .Text(quantity)
+              .Fixed(low, 2)
+              .Fixed(low + histogram.width, 2)
+              .Integer(histogram.counts[k])
+              .AppendTo(&csv);
         }
       }
     }

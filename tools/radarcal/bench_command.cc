@@ -26,6 +26,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "common_flags.h"
+#include "radarcal/core/median.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
 #include "radarcal/io/file_util.h"
@@ -40,12 +41,6 @@ DEFINE_int32(repetitions, 15,
 
 namespace radarcal::cli {
 namespace {
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 std::vector<SimulatedFlight> PaperFlights(int count, std::string* error) {
   Problem problem;

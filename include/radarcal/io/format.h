@@ -5,6 +5,7 @@
 #define RADARCAL_IO_FORMAT_H_
 
 #include <string>
+#include <vector>
 
 namespace radarcal {
 
@@ -15,6 +16,26 @@ std::string FormatFixed(double value, int decimals);
 // FormatFixed, or an empty CSV cell for a value that is not finite (not
 // measured, not estimated).
 std::string FormatCell(double value, int decimals);
+
+// One CSV line built field by field (no quoting: radarcal's CSV has none).
+class CsvLine {
+ public:
+  CsvLine& Text(const std::string& text);
+  CsvLine& Fixed(double value, int decimals);  // FormatFixed
+  CsvLine& Cell(double value, int decimals);   // FormatCell: "" for NaN
+  CsvLine& Integer(long long value);
+  CsvLine& Flag(bool value);  // "1" / "0"
+  // Appends the line and its "\n" to `csv` and starts a new line.
+  void AppendTo(std::string* csv);
+
+ private:
+  void Separate();
+  std::string line_;
+  bool empty_ = true;
+};
+
+// A header line from its column names.
+std::string CsvHeader(const std::vector<std::string>& columns);
 
 }  // namespace radarcal
 

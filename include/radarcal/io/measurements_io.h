@@ -9,6 +9,7 @@
 
 #include "radarcal/core/types.h"
 #include "radarcal/io/csv.h"
+#include "radarcal/io/format.h"
 
 namespace radarcal {
 
@@ -39,6 +40,14 @@ bool WriteMeasurements(const std::string& path, const FlightLog& log,
 std::string CorrectedMeasurementsCsv(const CsvTable& table,
                                      const Network& network,
                                      const std::vector<double>& correction_rad);
+
+// The columns measurements.csv starts with, formatted as it holds them:
+// time_s, radar_id, range_m, azimuth_deg and, with `elevation_column`,
+// elevation_deg (empty when the row has none).
+void AppendMeasurementColumns(double time_s, const std::string& radar_id,
+                              double range_m, double azimuth_rad,
+                              double elevation_rad, bool elevation_column,
+                              CsvLine* line);
 
 // An azimuth in degrees, [0, 360), 9 decimals, as measurements.csv holds it;
 // a value that rounds up to 360 prints as 0.
