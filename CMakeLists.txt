@@ -75,10 +75,11 @@ add_library(radarcal
   src/study/study.cc
 )
 target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(radarcal SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
+# GeographicLib is used by core/geodesy.cc alone: no public header includes it.
+target_include_directories(radarcal SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(radarcal
-  PUBLIC Ceres::ceres nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES}
-  PRIVATE radarcal_sapient_proto)
+  PUBLIC Ceres::ceres nlohmann_json::nlohmann_json
+  PRIVATE radarcal_sapient_proto ${GeographicLib_LIBRARIES})
 target_compile_options(radarcal PRIVATE -Wall -Wextra)
 
 add_executable(radarcal_cli

@@ -5,7 +5,6 @@
 // round trips simulate -> import -> calibrate against the CSV path.
 #include <gtest/gtest.h>
 
-#include <GeographicLib/UTMUPS.hpp>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/geodesy.h"
 #include "radarcal/io/asterix048.h"
 #include "radarcal/io/import_log.h"
 #include "radarcal/io/pcap.h"
@@ -206,7 +206,7 @@ TEST(Sapient, UtmNodeLocationsWithTheirZone) {
   int zone;
   bool north;
   double x, y;
-  GeographicLib::UTMUPS::Forward(lat, lon, zone, north, x, y);
+  ASSERT_TRUE(GeodeticToUtm({lat, lon, 0.0}, &zone, &north, &x, &y));
   const std::string utm = DoubleField(1, x) + DoubleField(2, y) +
                           DoubleField(3, 2.0) + VarintField(7, 5) +
                           VarintField(8, 1) +

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/geodesy.h"
 #include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"

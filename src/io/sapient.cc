@@ -8,7 +8,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <GeographicLib/UTMUPS.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -16,6 +15,7 @@
 #include <unordered_map>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/geodesy.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/utc_time.h"
 #include "sapient.pb.h"
@@ -278,12 +278,8 @@ bool Reader::ToEnu(const Frame& frame, const pb::Location& location,
                     error);
       if (!ParseUtmZone(zone_text, &zone, &north))
         return Fail(frame, where + "bad UTM zone '" + zone_text + "'", error);
-      try {
-        GeographicLib::UTMUPS::Reverse(zone, north, x, y, point.lat_deg,
-                                       point.lon_deg);
-      } catch (const std::exception& e) {
+      if (!UtmToGeodetic(zone, north, x, y, &point))
         return Fail(frame, where + "UTM coordinates out of range", error);
-      }
       break;
     }
     default:

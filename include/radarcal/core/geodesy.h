@@ -1,26 +1,28 @@
 // WGS-84 geodetic <-> local ENU (east, north, up; metres) about a network
-// origin, via GeographicLib's LocalCartesian (exact ellipsoidal transformation,
-// no flat-earth approximation).
+// origin, via GeographicLib's LocalCartesian (exact ellipsoidal
+// transformation, no flat-earth approximation). GeographicLib stays in
+// geodesy.cc: this header does not include it.
 #ifndef RADARCAL_CORE_GEODESY_H_
 #define RADARCAL_CORE_GEODESY_H_
 
 #include <Eigen/Core>
-#include <GeographicLib/LocalCartesian.hpp>
+#include <memory>
+
+#include "radarcal/core/geodetic_point.h"
+
+namespace GeographicLib {
+class LocalCartesian;
+}  // namespace GeographicLib
 
 namespace radarcal {
-
-// A WGS-84 point: latitude and longitude in degrees, ellipsoidal height in
-// metres.
-struct GeodeticPoint {
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-  double height_m = 0.0;
-};
 
 // The local ENU frame tangent to the ellipsoid at `origin`.
 class LocalFrame {
  public:
   explicit LocalFrame(const GeodeticPoint& origin);
+  LocalFrame(const LocalFrame& other);
+  LocalFrame& operator=(const LocalFrame& other);
+  ~LocalFrame();
 
   // ENU coordinates (metres) of a geodetic point.
   Eigen::Vector3d ToEnu(const GeodeticPoint& point) const;
@@ -29,8 +31,15 @@ class LocalFrame {
   GeodeticPoint ToGeodetic(const Eigen::Vector3d& enu_m) const;
 
  private:
-  GeographicLib::LocalCartesian frame_;
+  std::unique_ptr<GeographicLib::LocalCartesian> frame_;
 };
+
+// UTM (or UPS, zone 0) coordinates of a zone and hemisphere to WGS-84 and
+// back; false for coordinates outside the projection's domain.
+bool UtmToGeodetic(int zone, bool north, double easting_m, double northing_m,
+                   GeodeticPoint* point);
+bool GeodeticToUtm(const GeodeticPoint& point, int* zone, bool* north,
+                   double* easting_m, double* northing_m);
 
 }  // namespace radarcal
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "radarcal/core/geodesy.h"
+#include "radarcal/core/geodetic_point.h"
 
 namespace radarcal {
 
