@@ -23,21 +23,13 @@ namespace {
 // Four radars on the paper's square and a straight 1.2 km leg across it: the
 // true path is linear in time, so the knot interpolation models it exactly.
 Problem NoiseFreeProblem(const std::vector<double>& bias_deg) {
-  Problem problem;
-  problem.name = "noise_free";
-  const std::vector<Eigen::Vector3d> antennas = {
-      {-1000, -1000, 2}, {1000, -1000, 2}, {1000, 1000, 4}, {-1000, 1000, 2}};
-  const std::vector<double> rates = {2.0, 1.0, 1.5, 0.5};
-  for (size_t i = 0; i < antennas.size(); ++i) {
-    ProblemRadar radar;
-    radar.id = "R" + std::to_string(i + 1);
-    radar.position_enu_m = antennas[i];
-    radar.sensor.range_sigma_m = Distribution::Fixed(0.0);
-    radar.sensor.azimuth_sigma_deg = Distribution::Fixed(0.0);
-    radar.sensor.elevation_sigma_deg = Distribution::Fixed(0.0);
-    radar.sensor.scan_rate_hz = Distribution::Fixed(rates[i]);
-    radar.sensor.azimuth_bias_deg = Distribution::Fixed(bias_deg[i]);
-    problem.radars.push_back(radar);
+  Problem problem = testing::SquareNetworkProblem("noise_free", 4.0);
+  for (size_t i = 0; i < problem.radars.size(); ++i) {
+    SensorModel& sensor = problem.radars[i].sensor;
+    sensor.range_sigma_m = Distribution::Fixed(0.0);
+    sensor.azimuth_sigma_deg = Distribution::Fixed(0.0);
+    sensor.elevation_sigma_deg = Distribution::Fixed(0.0);
+    sensor.azimuth_bias_deg = Distribution::Fixed(bias_deg[i]);
   }
   problem.route.waypoints_enu_m = {{-700.0, -500.0}, {500.0, 650.0}};
   problem.route.height_m = 20.0;

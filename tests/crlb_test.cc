@@ -22,21 +22,12 @@ namespace {
 // Four radars on the paper's square, fixed sensors, a 150 s route with two
 // legs.
 Problem FixedSensorProblem(double range_sigma_m) {
-  Problem problem;
-  problem.name = "fixed_sensor";
-  const std::vector<Eigen::Vector3d> antennas = {
-      {-1000, -1000, 2}, {1000, -1000, 2}, {1000, 1000, 2}, {-1000, 1000, 2}};
-  const std::vector<double> rates = {2.0, 1.0, 1.5, 0.5};
-  for (size_t i = 0; i < antennas.size(); ++i) {
-    ProblemRadar radar;
-    radar.id = "R" + std::to_string(i + 1);
-    radar.position_enu_m = antennas[i];
+  Problem problem = testing::SquareNetworkProblem("fixed_sensor");
+  for (ProblemRadar& radar : problem.radars) {
     radar.sensor.range_sigma_m = Distribution::Fixed(range_sigma_m);
     radar.sensor.azimuth_sigma_deg = Distribution::Fixed(1.0);
-    radar.sensor.scan_rate_hz = Distribution::Fixed(rates[i]);
     radar.sensor.azimuth_bias_deg = {Distribution::Kind::kUniform,
                                      {-15.0, 15.0}};
-    problem.radars.push_back(radar);
   }
   problem.route.waypoints_enu_m = {
       {-600.0, -500.0}, {500.0, -300.0}, {-200.0, 600.0}};

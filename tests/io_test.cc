@@ -17,30 +17,18 @@
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
+#include "test_util.h"
 
 namespace radarcal {
 namespace {
 
-class IoTest : public ::testing::Test {
+class IoTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ =
-        std::filesystem::temp_directory_path() /
-        ("radarcal_io_test_" +
-         std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   std::string Write(const std::string& name, const std::string& content) {
-    const std::string path = (dir_ / name).string();
+    const std::string path = Dir(name);
     std::ofstream(path, std::ios::binary) << content;
     return path;
   }
-
-  std::filesystem::path dir_;
 };
 
 constexpr const char* kNetwork = R"({

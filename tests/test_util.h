@@ -42,6 +42,28 @@ inline Problem LoadProblem(const std::string& name) {
   return problem;
 }
 
+// Four radars R1..R4 at the corners of the paper's 2 km square, antennas 2 m
+// up (R3's at r3_up_m), scanning at 2, 1, 1.5 and 0.5 Hz, with the default
+// sensor otherwise; no route yet.
+inline Problem SquareNetworkProblem(const std::string& name,
+                                    double r3_up_m = 2.0) {
+  Problem problem;
+  problem.name = name;
+  const std::vector<Eigen::Vector3d> antennas = {{-1000, -1000, 2},
+                                                 {1000, -1000, 2},
+                                                 {1000, 1000, r3_up_m},
+                                                 {-1000, 1000, 2}};
+  const double rates[] = {2.0, 1.0, 1.5, 0.5};
+  for (size_t i = 0; i < antennas.size(); ++i) {
+    ProblemRadar radar;
+    radar.id = "R" + std::to_string(i + 1);
+    radar.position_enu_m = antennas[i];
+    radar.sensor.scan_rate_hz = Distribution::Fixed(rates[i]);
+    problem.radars.push_back(radar);
+  }
+  return problem;
+}
+
 inline SimulatedFlight SimulateOrFail(const Problem& problem,
                                       std::uint64_t seed) {
   SimulatedFlight flight;

@@ -227,48 +227,48 @@ void AddAzimuthBiases(BuildContext& b) {
   }
 }
 
-// Each radar's constant range bias: estimated with a zero-mean prior, or held
-// at zero.
-void AddRangeBiases(BuildContext& b) {
+// One scalar nuisance per radar (a range bias, a clock offset): estimated with
+// a zero-mean prior of `prior_sigma`, or held at zero. Returns the estimated
+// blocks, which are also appended to the variable blocks.
+std::vector<double*> AddRadarScalars(BuildContext& b,
+                                     double* (*block)(BatchParameters*, int),
+                                     bool estimate, double prior_sigma) {
+  std::vector<double*> estimated;
   for (int r = 0; r < b.num_radars(); ++r) {
     if (!b.HasData(r)) continue;
-    double* bias = b.p->range_bias(r);
-    b.problem->AddParameterBlock(bias, 1);
-    if (!b.model.estimate_range_bias) {
-      b.problem->SetParameterBlockConstant(bias);
+    double* x = block(b.p, r);
+    b.problem->AddParameterBlock(x, 1);
+    if (!estimate) {
+      b.problem->SetParameterBlockConstant(x);
       continue;
     }
     b.blocks->priors.push_back(b.problem->AddResidualBlock(
-        ScalarPriorError::Create(0.0, b.model.range_bias_prior_sigma_m),
-        nullptr, bias));
-    b.blocks->variable_parameters.push_back(bias);
+        ScalarPriorError::Create(0.0, prior_sigma), nullptr, x));
+    estimated.push_back(x);
   }
+  b.blocks->variable_parameters.insert(b.blocks->variable_parameters.end(),
+                                       estimated.begin(), estimated.end());
+  return estimated;
 }
 
-// Each radar's clock offset: estimated with a zero-mean prior and their mean
-// held at zero (only differences are observable), or held at zero.
+// Each radar's constant range bias.
+void AddRangeBiases(BuildContext& b) {
+  AddRadarScalars(
+      b, [](BatchParameters* p, int r) { return p->range_bias(r); },
+      b.model.estimate_range_bias, b.model.range_bias_prior_sigma_m);
+}
+
+// Each radar's clock offset, their mean held at zero: only differences are
+// observable.
 void AddClockOffsets(BuildContext& b) {
-  std::vector<double*> offsets;
-  for (int r = 0; r < b.num_radars(); ++r) {
-    if (!b.HasData(r)) continue;
-    double* offset = b.p->time_offset(r);
-    b.problem->AddParameterBlock(offset, 1);
-    if (!b.model.estimate_time_offset) {
-      b.problem->SetParameterBlockConstant(offset);
-      continue;
-    }
-    offsets.push_back(offset);
-    b.blocks->priors.push_back(b.problem->AddResidualBlock(
-        ScalarPriorError::Create(0.0, b.model.time_offset_prior_sigma_s),
-        nullptr, offset));
-  }
+  const std::vector<double*> offsets = AddRadarScalars(
+      b, [](BatchParameters* p, int r) { return p->time_offset(r); },
+      b.model.estimate_time_offset, b.model.time_offset_prior_sigma_s);
   if (offsets.empty()) return;
   b.blocks->priors.push_back(b.problem->AddResidualBlock(
       new MeanClockOffsetError(static_cast<int>(offsets.size()),
                                kMeanClockOffsetSigmaS),
       nullptr, offsets));
-  b.blocks->variable_parameters.insert(b.blocks->variable_parameters.end(),
-                                       offsets.begin(), offsets.end());
 }
 
 // One residual block per measurement, at its own time between two knots.
