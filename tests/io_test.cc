@@ -1,4 +1,4 @@
-// Readers and writers of the public file formats (DESIGN.md): accepted
+// Readers and writers of the public file formats (README): accepted
 // variants, round trips, and atomic writes. Malformed input is covered by
 // cli_bad_input_test.
 #include <gtest/gtest.h>

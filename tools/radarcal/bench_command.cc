@@ -1,15 +1,17 @@
 // radarcal bench: measured figures for the batch solver, printed as medians
 // over repeated solves of simulated flights, and as ratios within one run (the
 // machine is shared and noisy, so compare rows of one run, not runs). Suites:
+// clang-format off
 //   paper        the paper 4-radar flight: batch and epoch_average wall time
 //   solvers      each Ceres linear solver on the same flights
 //   derivatives  hand-written vs autodiff Jacobians
-//   scale        32 radars x 1 h at 2 Hz (and 30 min, for the cost of doubling
-//   the
-//                flight), each in a child process so its peak RSS is its own
+//   scale        32 radars x 1 h at 2 Hz (and 30 min, for the cost of
+//                doubling the flight), each in a child process so its peak
+//                RSS is its own
 //   import       ParseSapient on a 1 h, 32-radar SAPIENT log at 10 Hz (~1.15 M
 //                detections) in memory, one core; and the peak RSS growth of
 //                reading it from a file, all of it and a 60 s window
+// clang-format on
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -96,8 +98,7 @@ int BenchPaper(const BatchOptions& base) {
   for (const auto& f : flights) measurements += f.log.measurements.size();
   std::printf(
       "paper: %zu flights of problems/paper_4radar.json, %.0f measurements "
-      "each on "
-      "average, 1 thread\n",
+      "each on average, 1 thread\n",
       flights.size(), static_cast<double>(measurements) / flights.size());
   std::vector<double> init, build, solve, uncertainty, total, baseline;
   for (const SimulatedFlight& flight : flights) {
@@ -128,9 +129,8 @@ int BenchSolvers(const BatchOptions& base) {
       PaperFlights(FLAGS_repetitions, &error);
   if (flights.empty()) return BadInput(error);
   // Dense solvers are left out: DENSE_NORMAL_CHOLESKY took ~12 s per flight
-  // here
-  // (~220x the sparse default), as the 1339 unknowns make a dense 1339^2
-  // system.
+  // here (~220x the sparse default), as the 1339 unknowns make a dense
+  // 1339^2 system.
   std::printf(
       "solvers: linear solvers on %zu paper 4-radar flights (whole calibration "
       "wall time; ratio to the default)\n",

@@ -37,8 +37,7 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"demo",
        "simulate the bundled 4-radar flight, calibrate it with both estimators "
-       "and "
-       "print the corrections next to the truth",
+       "and print the corrections next to the truth",
        "[--problem=F] [--seed=N]",
        Concat({{"problem", "seed", "output_dir"}, kBatchFlags, kBaselineFlags}),
        RunDemo},
@@ -71,8 +70,7 @@ const std::vector<Command>& Commands() {
        RunCalibrate},
       {"apply",
        "write the measurements with corrected azimuths (Eq. 24), all other "
-       "columns "
-       "unchanged",
+       "columns unchanged",
        "--calibration=F --measurements=F --output=F [--estimator=batch]",
        {"calibration", "measurements", "output", "estimator"},
        RunApply},

@@ -35,7 +35,7 @@ namespace radarcal::cli {
 namespace {
 
 // Where a simulated network without an origin is put for the formats that
-// need geodetic positions (SAPIENT): the example origin of DESIGN.md.
+// need geodetic positions (SAPIENT): the example origin of the README.
 constexpr GeodeticPoint kDefaultOrigin = {54.3520, 18.6466, 0.0};
 
 bool WriteTruthFiles(const SimulatedFlight& flight, OutputFolder* out,

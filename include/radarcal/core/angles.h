@@ -1,5 +1,5 @@
 // Angle helpers. Angles are radians inside the code and wrapped to (-pi, pi]
-// before they enter any residual, mean or statistic (DESIGN.md, Conventions).
+// before they enter any residual, mean or statistic (README, "File formats").
 #ifndef RADARCAL_CORE_ANGLES_H_
 #define RADARCAL_CORE_ANGLES_H_
 

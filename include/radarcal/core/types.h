@@ -188,8 +188,8 @@ struct EpochSolution {
 // What the simulator drew for one radar (truth.json).
 struct RadarTruth {
   std::string id;
-  double azimuth_bias_rad =
-      0.0;  // measured = true + bias; expected correction = -bias
+  // Measured = true + bias; expected correction = -bias.
+  double azimuth_bias_rad = 0.0;
   double range_bias_m = 0.0;
   double time_offset_s = 0.0;
   double range_sigma_m = 0.0;

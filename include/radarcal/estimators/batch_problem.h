@@ -22,8 +22,8 @@ struct BatchModel {
   // A gap longer than this with no measurement from any radar splits the
   // trajectory into independent segments (the biases stay shared).
   double segment_gap_s = 30.0;
-  double accel_sigma_mps2 =
-      2.0;  // motion prior: sigma of the knot-mean acceleration
+  // Motion prior: sigma of the knot-mean acceleration.
+  double accel_sigma_mps2 = 2.0;
   // Drone height (ENU up) for 2D radars: known and fixed when set, else one
   // estimated constant. Ignored when radars measure elevation (knots are then
   // 3D).
@@ -51,8 +51,8 @@ struct NoiseSigmas {
   double range_m = 1.0;
   double azimuth_rad = 0.0174533;
   double elevation_rad = 0.0174533;
-  bool estimated =
-      false;  // true when taken from the data, not the network file
+  // True when taken from the data, not the network file.
+  bool estimated = false;
 };
 
 // The trajectory's knot times. Knots are uniform within a segment,
@@ -102,12 +102,14 @@ double MaxAntennaHeight(const Network& network);
 double HeightPriorMean(const Network& network, const BatchModel& model);
 
 // All unknowns in one contiguous vector. Memory layout:
-//   [knot 0 | knot 1 | ... | knot K-1]   K blocks of D = knot_dim doubles
-//                                         (D = 2: east, north; D = 3: + up)
-//   [height]                              1 double: drone ENU up (used when D =
-//   2) [azimuth bias 0 .. n-1]               n blocks of 1 (rad) [range bias 0
-//   .. n-1]                 n blocks of 1 (m) [time offset 0 .. n-1] n blocks
-//   of 1 (s)
+// clang-format off
+//   [knot 0 | knot 1 | ... | knot K-1]  K blocks of D = knot_dim doubles
+//                                       (D = 2: east, north; D = 3: + up)
+//   [height]                            1 double: drone ENU up (when D = 2)
+//   [azimuth bias 0 .. n-1]             n blocks of 1 (rad)
+//   [range bias 0 .. n-1]               n blocks of 1 (m)
+//   [time offset 0 .. n-1]              n blocks of 1 (s)
+// clang-format on
 class BatchParameters {
  public:
   BatchParameters() = default;
@@ -156,8 +158,8 @@ class BatchParameters {
 
 // Residual block ids of a built problem, for evaluation and bookkeeping.
 struct BatchBlocks {
-  std::vector<ceres::ResidualBlockId>
-      measurements;                            // aligned with the log's rows
+  // Aligned with the log's rows.
+  std::vector<ceres::ResidualBlockId> measurements;
   std::vector<ceres::ResidualBlockId> priors;  // motion and nuisance priors
   // Parameter blocks that are estimated (not held constant), in layout order.
   std::vector<double*> variable_parameters;

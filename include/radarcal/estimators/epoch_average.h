@@ -1,24 +1,21 @@
 // The paper's estimator (Nowak, Naus, Maksimiuk 2019, Section 2), implemented
-// as written: the baseline every other result is compared with.
+// as written: the baseline every other result is compared with. Its steps:
+// clang-format off
 //   1. Common epochs: the scan times of the slowest radar, kept where every
-//   radar has a
-//      measurement before and after within max_gap_s.
-//   2. Every radar's azimuth (unwrapped) and range are interpolated linearly to
-//   each
-//      epoch (Eq. 25).
+//      radar has a measurement before and after within max_gap_s.
+//   2. Every radar's azimuth (unwrapped) and range are interpolated linearly
+//      to each epoch (Eq. 25).
 //   3. Slant range becomes horizontal range by Eq. (5) with the measured
-//   elevation (3D)
-//      or an assumed one (2D), or, as a study switch, from the known drone
-//      height.
+//      elevation (3D) or an assumed one (2D), or, as a study switch, from the
+//      known drone height.
 //   4. First approximation from one radar's uncorrected reading (Eq. 14, with
-//   the
-//      sin/cos of Eq. 1).
-//   5. Gauss-Newton on the linearised system (Eqs. 15-21), unknowns (dx, dy,
-//   delta_1..n),
-//      unweighted least squares (Eq. 20), until |dx| and |dy| <= 1 m (Eq. 22).
+//      the sin/cos of Eq. 1).
+//   5. Gauss-Newton on the linearised system (Eqs. 15-21), unknowns
+//      (dx, dy, delta_1..n), unweighted least squares (Eq. 20), until |dx|
+//      and |dy| <= 1 m (Eq. 22).
 //   6. The per-epoch deltas are averaged (Eq. 12, as a circular mean); the
-//   correction
-//      is c = -delta (Eq. 23).
+//      correction is c = -delta (Eq. 23).
+// clang-format on
 #ifndef RADARCAL_ESTIMATORS_EPOCH_AVERAGE_H_
 #define RADARCAL_ESTIMATORS_EPOCH_AVERAGE_H_
 
@@ -40,8 +37,8 @@ struct EpochAverageOptions {
   double max_gap_s = 2.5;  // longest bracket t1 - t0 allowed in Eq. (25)
   double assumed_elevation_deg = 5.0;  // half the paper's 10 deg elevation beam
   BaselineHeightModel height_model = BaselineHeightModel::kAssumedElevation;
-  double target_height_m =
-      kNaN;                     // ENU up of the drone; required by kKnownHeight
+  // ENU up of the drone; required by kKnownHeight.
+  double target_height_m = kNaN;
   int approximation_radar = 0;  // index of the radar giving Eq. (14)'s start
   double convergence_m = 1.0;   // Eq. (22) threshold on |dx| and |dy|
   int max_iterations = 20;      // epochs that hit it are dropped and counted

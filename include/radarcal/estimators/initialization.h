@@ -45,8 +45,8 @@ std::vector<int> ResolveMirrorImages(
 
 struct InitialGuess {
   std::vector<Eigen::Vector3d> knots;  // ENU position per knot
-  std::vector<double>
-      azimuth_bias_rad;             // per radar; 0 where nothing overlapped
+  // Per radar; 0 where nothing overlapped.
+  std::vector<double> azimuth_bias_rad;
   std::vector<bool> bias_observed;  // per radar: had fixes to compare against
   double height_m = 0.0;            // drone height used or estimated (ENU up)
   int fixed_knots = 0;              // knots placed by multilateration

@@ -22,8 +22,8 @@ struct InterpolatedReading {
 struct RadarSeries {
   std::vector<double> time_s;
   std::vector<double> range_m;
-  std::vector<double>
-      azimuth_rad;  // unwrapped: consecutive values differ by < pi
+  // Unwrapped: consecutive values differ by < pi.
+  std::vector<double> azimuth_rad;
   std::vector<double> elevation_rad;
   std::vector<int> rows;  // index of each sample in FlightLog::measurements
 

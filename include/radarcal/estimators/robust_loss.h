@@ -1,9 +1,10 @@
 // Robust losses for the batch problem, on the squared norm s of a measurement's
 // whitened residual, with scale a (in sigmas):
-//   huber:    rho = s                    (s <= a^2),  2 a sqrt(s) - a^2 beyond
+// clang-format off
+//   huber:    rho = s (s <= a^2),  2 a sqrt(s) - a^2       beyond
 //   cauchy:   rho = a^2 log(1 + s / a^2)
-//   quad_log: rho = s                    (s <= a^2),  a^2 (1 + log(s / a^2))
-//   beyond
+//   quad_log: rho = s (s <= a^2),  a^2 (1 + log(s / a^2))  beyond
+// clang-format on
 // quad_log keeps every residual within the scale at full Gaussian weight (like
 // Huber, so Ceres takes exact Gauss-Newton steps there) and gives gross
 // outliers Cauchy's redescending influence a^2 / r. See README, "Choosing the

@@ -1,5 +1,5 @@
 // calibration.json (written by `radarcal calibrate`, read by `radarcal apply`)
-// and truth.json (written by `radarcal simulate`). DESIGN.md, File formats.
+// and truth.json (written by `radarcal simulate`). README, "File formats".
 #ifndef RADARCAL_IO_CALIBRATION_IO_H_
 #define RADARCAL_IO_CALIBRATION_IO_H_
 

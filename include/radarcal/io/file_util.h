@@ -1,6 +1,6 @@
 // File helpers shared by every reader and writer: one error format, atomic
 // writes. Errors read "path:line: reason"; line 0 means the whole file
-// (DESIGN.md, io).
+// (README, "Architecture").
 #ifndef RADARCAL_IO_FILE_UTIL_H_
 #define RADARCAL_IO_FILE_UTIL_H_
 

@@ -99,8 +99,9 @@ struct ImportedLog {
   std::string format;  // "sapient", "asterix048"
   Network network;     // radars in --network order, then first appearance
   std::vector<ImportedRadar> radars;  // indexed like network.radars
+  // Sorted by time (stable)
   std::vector<ImportedDetection, LargeBlockAllocator<ImportedDetection>>
-      detections;                      // sorted by time (stable)
+      detections;
   std::vector<std::string> track_ids;  // the source's track / object ids
 
   // The detections as a flight log for the estimators (rows in time order).

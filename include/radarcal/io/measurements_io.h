@@ -1,4 +1,4 @@
-// measurements.csv (DESIGN.md, File formats): one detection per row,
+// measurements.csv (README, "File formats"): one detection per row,
 // time_s,radar_id,range_m,azimuth_deg required, elevation_deg and track_id
 // optional, columns in any order, rows in any time order.
 #ifndef RADARCAL_IO_MEASUREMENTS_IO_H_

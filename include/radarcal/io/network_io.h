@@ -1,4 +1,4 @@
-// network.json (DESIGN.md, File formats): the radars of one deployment, each
+// network.json (README, "File formats"): the radars of one deployment, each
 // either in ENU (east_m, north_m, up_m) or geodetic (lat_deg, lon_deg,
 // height_m, needing "origin"), with optional noise sigmas.
 #ifndef RADARCAL_IO_NETWORK_IO_H_

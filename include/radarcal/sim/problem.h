@@ -39,11 +39,11 @@ struct SensorModel {
   bool measures_elevation = false;  // 3D radar
   Distribution range_sigma_m = Distribution::Fixed(1.0);
   Distribution azimuth_sigma_deg = Distribution::Fixed(1.0);
-  Distribution elevation_sigma_deg =
-      Distribution::Fixed(1.0);  // 3D radars only
+  // 3D radars only.
+  Distribution elevation_sigma_deg = Distribution::Fixed(1.0);
   Distribution scan_rate_hz = Distribution::Fixed(1.0);
-  Distribution azimuth_bias_deg =
-      Distribution::Fixed(0.0);  // the constant north error
+  // The constant north error.
+  Distribution azimuth_bias_deg = Distribution::Fixed(0.0);
   Distribution time_offset_s = Distribution::Fixed(0.0);  // fault: clock offset
   Distribution range_bias_m = Distribution::Fixed(0.0);   // fault: range bias
   // Deviations from the estimators' model, all off by default. They draw from
@@ -56,20 +56,20 @@ struct SensorModel {
   Distribution azimuth_harmonic2_sin_deg = Distribution::Fixed(0.0);
   Distribution azimuth_range_slope_deg_per_km = Distribution::Fixed(0.0);
   Distribution tilt_deg = Distribution::Fixed(0.0);  // levelling error
-  Distribution tilt_direction_deg =
-      Distribution::Fixed(0.0);  // azimuth the up axis leans toward
+  // Azimuth the up axis leans toward.
+  Distribution tilt_direction_deg = Distribution::Fixed(0.0);
 };
 
 // Faults that act on the detections; each is off by default.
 struct FaultModel {
   double detection_range_m = 0.0;  // 0: unlimited
-  double min_radial_speed_mps =
-      0.0;  // below it the radar loses the drone; 0: off
+  // Below it the radar loses the drone; 0: off.
+  double min_radial_speed_mps = 0.0;
   double detection_probability = 1.0;  // per scan
   double clutter_rate = 0.0;     // share of detections replaced by outliers
   double clutter_range_m = 0.0;  // outlier range error, uniform in -+ this
-  double clutter_azimuth_deg =
-      0.0;  // outlier azimuth error, uniform in -+ this
+  // Outlier azimuth error, uniform in -+ this.
+  double clutter_azimuth_deg = 0.0;
   // network.json states sigmas = drawn sigmas * this (a wrong statement).
   std::optional<double> stated_sigma_scale;
 };
@@ -92,8 +92,8 @@ struct Route {
 struct ProblemRadar {
   std::string id;
   Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
-  SensorModel
-      sensor;  // the problem's model with this radar's overrides applied
+  // The problem's model with this radar's overrides applied.
+  SensorModel sensor;
 };
 
 struct Problem {

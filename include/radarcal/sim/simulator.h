@@ -11,11 +11,11 @@
 // Student-t N(0, 1) / sqrt(V / dof). Faults (detection range, minimum radial
 // speed, detection probability, clutter) then remove or corrupt detections.
 // Every scan draws the same random numbers whether or not a fault is on, so
-// switching a fault on changes only the samples it acts on. Each radar has three
-// streams: the first (index i + 1) holds everything the first problems used,
-// the second (index kSecondStreamOffset + i + 1) the per-radar draws added
-// since, the third (index kScanStreamOffset + i + 1) seeds one generator per
-// scan for the per-scan draws added since; so no stream's numbers ever move
+// switching a fault on changes only the samples it acts on. Each radar has
+// three streams: the first (index i + 1) holds everything the first problems
+// used, the second (index kSecondStreamOffset + i + 1) the per-radar draws
+// added since, the third (index kScanStreamOffset + i + 1) seeds one generator
+// per scan for the per-scan draws added since; so no stream's numbers ever move
 // when another grows (problems/README.md gives every order).
 #ifndef RADARCAL_SIM_SIMULATOR_H_
 #define RADARCAL_SIM_SIMULATOR_H_
@@ -47,8 +47,8 @@ struct SimulatedFlight {
   FlightLog log;
   SimulationTruth truth;
   FlightPath path;
-  std::vector<bool>
-      clutter;  // per row of log.measurements: replaced by an outlier
+  // Per row of log.measurements: replaced by an outlier.
+  std::vector<bool> clutter;
 };
 
 // Simulates one flight of `problem` from `seed`. Fails only when the route is

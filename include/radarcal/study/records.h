@@ -21,15 +21,15 @@ struct EstimatorOutcome {
   bool converged = false;
   int iterations = 0;
   double solve_ms = 0.0;  // wall time (not deterministic)
-  std::vector<double>
-      error_after_rad;  // per radar: estimated - true bias; NaN if failed
+  // Per radar: estimated - true bias; NaN if failed.
+  std::vector<double> error_after_rad;
   std::vector<double> sigma_rad;  // per radar: reported 1-sigma; NaN if none
 };
 
 struct RunRecord {
   long run = 0;  // index within the study
-  std::uint64_t seed =
-      0;  // the flight's seed: radarcal simulate --seed reproduces it
+  // The flight's seed: radarcal simulate --seed reproduces it.
+  std::uint64_t seed = 0;
   std::vector<RadarTruth> truth;
   std::vector<double> crlb_rad;  // per radar (NaN when not computed)
   std::vector<EstimatorOutcome> outcomes;
