@@ -66,6 +66,7 @@ add_library(radarcal
   src/estimators/information.cc
   src/estimators/radar_series.cc
   src/estimators/robust_loss.cc
+  src/estimators/clutter_mixture.cc
   src/estimators/noise.cc
   src/estimators/option_table.cc
   src/estimators/initialization.cc

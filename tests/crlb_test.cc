@@ -69,7 +69,7 @@ TEST(Crlb, SchurComplementEqualsDenseInverse) {
   std::vector<NoiseSigmas> sigmas(4);
   ceres::Problem ceres_problem(BatchProblemOptions());
   BatchBlocks blocks;
-  BuildBatchProblem(flight.log, model, sigmas, grid, nullptr, &parameters,
+  BuildBatchProblem(flight.log, model, sigmas, grid, {}, &parameters,
                     &ceres_problem, &blocks);
   std::vector<double*> nuisance, interest;
   for (double* block : blocks.variable_parameters) {

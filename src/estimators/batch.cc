@@ -15,6 +15,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/median.h"
+#include "radarcal/estimators/clutter_mixture.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/estimators/noise.h"
@@ -27,7 +28,15 @@ namespace {
 // rebuilt with it when it moves by more than this fraction (clutter inflates
 // the fit-free estimate).
 constexpr double kSigmaRefitThreshold = 0.05;
+// Clutter-mixture solves at most (each after an EM fit).
+constexpr int kMaxMixtureSolves = 3;
+// See PoorStart.
+constexpr double kPoorStartSigmaRatio = 1.5;
+constexpr double kPoorStartShare = 0.01;
 constexpr int kMinResidualsForSigma = 20;
+// Below this the residuals are not rebuilt for a refined sigma: the outlier
+// test and the uncertainty would move by less than 1%.
+constexpr double kSigmaRebuildThreshold = 0.01;
 // A radar whose inlier range residuals have a median beyond this share of its
 // range sigma (and 0.5 m) is reported: a range bias or clock offset the model
 // lacks.
@@ -66,21 +75,23 @@ struct BuiltProblem {
 
 BuiltProblem Build(const FlightLog& log, const BatchModel& model,
                    const std::vector<NoiseSigmas>& sigmas, const KnotGrid& grid,
-                   ceres::LossFunction* loss, BatchParameters* parameters) {
+                   const std::vector<ceres::LossFunction*>& losses,
+                   BatchParameters* parameters) {
   BuiltProblem built;
   built.problem = std::make_unique<ceres::Problem>(BatchProblemOptions());
-  BuildBatchProblem(log, model, sigmas, grid, loss, parameters,
+  BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
                     built.problem.get(), &built.blocks);
   return built;
 }
 
 // Per-measurement residuals (measured - model) without the loss, robust weights
-// and outlier flags; `inliers` gets the blocks whose whitened norm is within
-// the scale.
+// and outlier flags; `inliers` gets the blocks that are not outliers: within
+// the scale, or with a mixture loss more likely inliers than clutter.
 std::vector<ResidualRecord> ClassifyResiduals(
     const FlightLog& log, const std::vector<NoiseSigmas>& sigmas,
-    const BuiltProblem& built, const ceres::LossFunction* loss,
-    double loss_scale, std::vector<ceres::ResidualBlockId>* inliers) {
+    const BuiltProblem& built, const std::vector<ceres::LossFunction*>& losses,
+    bool mixture, double loss_scale,
+    std::vector<ceres::ResidualBlockId>* inliers) {
   std::vector<ResidualRecord> records;
   records.reserve(log.measurements.size());
   inliers->clear();
@@ -99,12 +110,17 @@ std::vector<ResidualRecord> ClassifyResiduals(
     record.azimuth_residual_rad = -whitened[1] * sigma.azimuth_rad;
     if (m.HasElevation())
       record.elevation_residual_rad = -whitened[2] * sigma.elevation_rad;
+    const ceres::LossFunction* loss = losses[m.radar];
     if (loss != nullptr) {
       double rho[3];
       loss->Evaluate(norm2, rho);
       record.robust_weight = rho[1];
     }
-    record.outlier = std::sqrt(norm2) > loss_scale;
+    record.outlier =
+        mixture
+            ? static_cast<const MixtureLoss*>(loss)->InlierProbability(norm2) <
+                  0.5
+            : std::sqrt(norm2) > loss_scale;
     if (!record.outlier) inliers->push_back(built.blocks.measurements[i]);
     records.push_back(record);
   }
@@ -267,9 +283,16 @@ struct BatchFit {
   int knot_dim = 2;
   InitialGuess guess;
   BatchParameters parameters;
-  std::unique_ptr<ceres::LossFunction> loss;
+  // Each radar's loss: the shared one of options.loss, or (loss mixture, once
+  // fitted) its own MixtureLoss.
+  std::vector<ceres::LossFunction*> losses;
+  std::unique_ptr<ceres::LossFunction> shared_loss;
+  std::vector<MixtureLoss> mixture_losses;
+  std::vector<ClutterMixture> mixtures;
+  bool mixture_fitted = false;
+  int iterations = 0;  // solver iterations, all solves
   BuiltProblem built;
-  // The measurement blocks within the loss scale, then every prior block.
+  // The measurement blocks that are not outliers.
   std::vector<ceres::ResidualBlockId> inliers;
 
   int num_radars() const {
@@ -331,9 +354,10 @@ bool Initialize(const BatchModel& model, BatchFit* fit, std::string* why) {
 
 // Step 3: the Ceres problem over `parameters`, with the robust loss.
 void BuildProblem(const BatchOptions& options, BatchFit* fit) {
-  fit->loss = MakeLoss(options.loss, options.loss_scale);
+  fit->shared_loss = MakeLoss(options.loss, options.loss_scale);
+  fit->losses.assign(fit->num_radars(), fit->shared_loss.get());
   fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                     fit->loss.get(), &fit->parameters);
+                     fit->losses, &fit->parameters);
 }
 
 // Step 4: Levenberg-Marquardt, stopped once no reported unknown moves.
@@ -347,10 +371,12 @@ void Solve(const BatchOptions& options, BatchFit* fit,
     for (int r = 0; r < fit->num_radars(); ++r) {
       if (fit->counts[r] == 0) continue;
       converged.Watch(p.azimuth_bias(r), kBiasToleranceRad);
-      if (model.estimate_range_bias)
+      if (model.estimate_range_bias) {
         converged.Watch(p.range_bias(r), kRangeBiasToleranceM);
-      if (model.estimate_time_offset)
+      }
+      if (model.estimate_time_offset) {
         converged.Watch(p.time_offset(r), kTimeOffsetToleranceS);
+      }
     }
     if (fit->knot_dim == 2 && !model.target_height_m)
       converged.Watch(p.height(), kHeightToleranceM);
@@ -361,38 +387,147 @@ void Solve(const BatchOptions& options, BatchFit* fit,
   VLOG(1) << summary->FullReport();
 }
 
-// Step 5: each measurement's residual and outlier flag. Estimated azimuth
-// sigmas are refined from the inlier residuals first: that changes the
-// estimate only to second order in their change, but the reported uncertainty
-// and the outlier test to first order, so the residuals are rebuilt with them
-// (no second solve) before they are classified.
-std::vector<ResidualRecord> RefineSigmasAndClassify(const BatchOptions& options,
-                                                    BatchFit* fit) {
-  std::vector<ResidualRecord> residuals =
-      ClassifyResiduals(*fit->log, fit->sigmas, fit->built, fit->loss.get(),
-                        options.loss_scale, &fit->inliers);
-  if (RefineAzimuthSigmas(residuals, &fit->sigmas)) {
-    fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                       fit->loss.get(), &fit->parameters);
-    residuals =
-        ClassifyResiduals(*fit->log, fit->sigmas, fit->built, fit->loss.get(),
-                          options.loss_scale, &fit->inliers);
-  }
-  fit->inliers.insert(fit->inliers.end(), fit->built.blocks.priors.begin(),
-                      fit->built.blocks.priors.end());
-  return residuals;
+std::vector<ResidualRecord> Classify(const BatchOptions& options,
+                                     BatchFit* fit) {
+  return ClassifyResiduals(*fit->log, fit->sigmas, fit->built, fit->losses,
+                           fit->mixture_fitted, options.loss_scale,
+                           &fit->inliers);
 }
 
-// Step 6: the Schur complement of the inlier information onto the radar
-// unknowns (and the height), the knots eliminated.
+// A solve whose result can be used; `why` says why not.
+bool SolveUsably(const BatchOptions& options, BatchFit* fit,
+                 ceres::Solver::Summary* summary, std::string* why) {
+  Solve(options, fit, summary);
+  fit->iterations += static_cast<int>(summary->iterations.size()) - 1;
+  if ((summary->termination_type == ceres::CONVERGENCE ||
+       summary->termination_type == ceres::USER_SUCCESS) &&
+      summary->IsSolutionUsable()) {
+    return true;
+  }
+  *why = "solver did not converge: " + summary->message;
+  return false;
+}
+
+// Steps 4 and 5 (losses but mixture): the solve, then each measurement's
+// residual and outlier flag. Estimated azimuth sigmas are refined from the
+// inlier residuals first: that changes the estimate only to second order in
+// their change, but the reported uncertainty and the outlier test to first
+// order, so the residuals are rebuilt with them (no second solve) before they
+// are classified.
+bool SolveAndClassify(const BatchOptions& options, BatchFit* fit,
+                      BatchResult* result, std::string* why) {
+  if (!SolveUsably(options, fit, &result->summary, why)) return false;
+  result->residuals = Classify(options, fit);
+  if (RefineAzimuthSigmas(result->residuals, &fit->sigmas)) {
+    fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                       fit->losses, &fit->parameters);
+    result->residuals = Classify(options, fit);
+  }
+  return true;
+}
+
+// True when the starting point should first be brought in by quad_log, whose
+// log tail pulls in gross residuals, where the mixture's influence decays
+// fast: EM at the start finds clutter (its rows may be a poorly started stretch
+// of the track), or needs an azimuth sigma kPoorStartSigmaRatio times the
+// fit-free one.
+bool PoorStart(const std::vector<ResidualRecord>& residuals,
+               const std::vector<NoiseSigmas>& sigmas) {
+  std::vector<NoiseSigmas> fitted = sigmas;
+  std::vector<ClutterMixture> mixtures;
+  FitClutterMixtures(residuals, &fitted, &mixtures);
+  for (size_t r = 0; r < sigmas.size(); ++r) {
+    if (fitted[r].azimuth_rad > kPoorStartSigmaRatio * sigmas[r].azimuth_rad ||
+        mixtures[r].clutter_share > kPoorStartShare) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Steps 4 and 5 (loss mixture): each radar's inlier/clutter mixture by EM on
+// the residuals of the starting point, the maximum-likelihood solve with its
+// MixtureLoss, EM again on its residuals; solved again only when an azimuth
+// sigma moved by more than kSigmaRefitThreshold (as for the other losses, a
+// refined share, window or sigma moves the estimate only to second order; the
+// losses are updated in place and the residuals classified with them).
+bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
+                         BatchResult* result, std::string* why) {
+  result->residuals = Classify(options, fit);
+  if (PoorStart(result->residuals, fit->sigmas)) {
+    VLOG(1) << "poor start";
+    if (!SolveUsably(options, fit, &result->summary, why)) return false;
+    result->residuals = Classify(options, fit);
+  }
+  fit->mixture_losses.assign(fit->num_radars(), MixtureLoss());
+  for (int pass = 0; pass < kMaxMixtureSolves; ++pass) {
+    const double change =
+        FitClutterMixtures(result->residuals, &fit->sigmas, &fit->mixtures);
+    for (int r = 0; r < fit->num_radars(); ++r) {
+      VLOG(1) << "mixture pass " << pass << " radar " << r << ": share "
+              << fit->mixtures[r].clutter_share << ", azimuth sigma "
+              << RadToDeg(fit->sigmas[r].azimuth_rad) << " deg, window "
+              << fit->mixtures[r].range_spread_m << " m x "
+              << RadToDeg(fit->mixtures[r].azimuth_spread_rad)
+              << " deg; change " << change;
+    }
+    for (int r = 0; r < fit->num_radars(); ++r) {
+      SetMixtureLoss(fit->mixtures[r], fit->sigmas[r], &fit->mixture_losses[r]);
+    }
+    if (fit->mixture_fitted && change <= kSigmaRefitThreshold) {
+      if (change > kSigmaRebuildThreshold) {
+        fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                           fit->losses, &fit->parameters);
+      }
+      break;
+    }
+    for (int r = 0; r < fit->num_radars(); ++r)
+      fit->losses[r] = &fit->mixture_losses[r];
+    fit->mixture_fitted = true;
+    fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                       fit->losses, &fit->parameters);
+    if (!SolveUsably(options, fit, &result->summary, why)) return false;
+    result->residuals = Classify(options, fit);
+  }
+  result->residuals = Classify(options, fit);
+  return true;
+}
+
+// Step 6: the Schur complement of the information onto the radar unknowns
+// (and the height), the knots eliminated, and the sandwich covariance. With a
+// mixture every measurement counts with its loss weight; with another loss the
+// inliers count fully and the outliers not at all.
 bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
                         ReducedInformation* information) {
   if (!options.compute_uncertainty) return false;
   const BatchParameters& p = fit.parameters;
+  MarginalOptions marginal;
+  marginal.sandwich = true;
+  marginal.apply_loss = fit.mixture_fitted;
+  std::vector<ceres::ResidualBlockId> blocks =
+      fit.mixture_fitted ? fit.built.blocks.measurements : fit.inliers;
+  blocks.insert(blocks.end(), fit.built.blocks.priors.begin(),
+                fit.built.blocks.priors.end());
   return information->Compute(
-      fit.built.problem.get(), fit.inliers,
-      fit.built.blocks.variable_parameters,
-      [&p](const double* block) { return p.IsKnot(block); });
+      fit.built.problem.get(), blocks, fit.built.blocks.variable_parameters,
+      [&p](const double* block) { return p.IsKnot(block); }, marginal);
+}
+
+// The reported sigma of a block of interest (BatchOptions::covariance).
+double ReportedSigma(const BatchOptions& options,
+                     const ReducedInformation& information,
+                     const double* block) {
+  const double model = information.Sigma(block);
+  const double sandwich = information.SandwichSigma(block);
+  switch (options.covariance) {
+    case CovarianceKind::kModel:
+      return model;
+    case CovarianceKind::kSandwich:
+      return sandwich;
+    case CovarianceKind::kLarger:
+      return std::isnan(sandwich) ? model : std::max(model, sandwich);
+  }
+  return model;
 }
 
 // The warnings about one radar's correction and data.
@@ -458,14 +593,27 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       continue;
     }
     rc.azimuth_correction_rad = CorrectionFromBias(*p.azimuth_bias(r));
-    rc.azimuth_correction_sigma_rad = information.Sigma(p.azimuth_bias(r));
+    rc.azimuth_correction_sigma_rad =
+        ReportedSigma(options, information, p.azimuth_bias(r));
+    rc.azimuth_correction_model_sigma_rad =
+        information.Sigma(p.azimuth_bias(r));
+    rc.azimuth_correction_sandwich_sigma_rad =
+        information.SandwichSigma(p.azimuth_bias(r));
     if (model.estimate_range_bias) {
       rc.range_bias_m = *p.range_bias(r);
-      rc.range_bias_sigma_m = information.Sigma(p.range_bias(r));
+      rc.range_bias_sigma_m =
+          ReportedSigma(options, information, p.range_bias(r));
     }
     if (model.estimate_time_offset) {
       rc.time_offset_s = *p.time_offset(r);
-      rc.time_offset_sigma_s = information.Sigma(p.time_offset(r));
+      rc.time_offset_sigma_s =
+          ReportedSigma(options, information, p.time_offset(r));
+    }
+    if (fit.mixture_fitted) {
+      const ClutterMixture& m = fit.mixtures[r];
+      rc.clutter_share = m.clutter_share;
+      rc.clutter_range_spread_m = m.range_spread_m;
+      rc.clutter_azimuth_spread_rad = m.azimuth_spread_rad;
     }
     WarnAboutRadar(options, fit, r, range_offsets[r], rc, &c->warnings);
     c->radars.push_back(rc);
@@ -497,7 +645,7 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
   if (fit.knot_dim == 2) {
     c.target_height_m = *p.height();
     if (!model.target_height_m)
-      c.target_height_sigma_m = information.Sigma(p.height());
+      c.target_height_sigma_m = ReportedSigma(options, information, p.height());
   }
   for (std::string& w : NorthDatumWarnings(fit.log->network))
     c.warnings.push_back(std::move(w));
@@ -521,6 +669,31 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
 }
 
 }  // namespace
+
+bool ParseCovarianceKind(const std::string& name, CovarianceKind* kind) {
+  if (name == "model") {
+    *kind = CovarianceKind::kModel;
+  } else if (name == "sandwich") {
+    *kind = CovarianceKind::kSandwich;
+  } else if (name == "larger") {
+    *kind = CovarianceKind::kLarger;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* CovarianceKindName(CovarianceKind kind) {
+  switch (kind) {
+    case CovarianceKind::kModel:
+      return "model";
+    case CovarianceKind::kSandwich:
+      return "sandwich";
+    case CovarianceKind::kLarger:
+      return "larger";
+  }
+  return "model";
+}
 
 BatchOptions::BatchOptions() {
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -574,18 +747,14 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   timings.initialization_s = SecondsSince(start);
   BuildProblem(options, &fit);
   timings.build_s = SecondsSince(start) - timings.initialization_s;
-  Solve(options, &fit, &result.summary);
-  c.iterations = static_cast<int>(result.summary.iterations.size()) - 1;
+  c.knots = fit.grid.count;
+  const bool solved = options.loss == LossKind::kMixture
+                          ? FitMixturesAndSolve(options, &fit, &result, &why)
+                          : SolveAndClassify(options, &fit, &result, &why);
+  c.iterations = fit.iterations;
   c.termination =
       ceres::TerminationTypeToString(result.summary.termination_type);
-  c.knots = fit.grid.count;
-  const bool converged =
-      (result.summary.termination_type == ceres::CONVERGENCE ||
-       result.summary.termination_type == ceres::USER_SUCCESS) &&
-      result.summary.IsSolutionUsable();
-  if (!converged)
-    return fail("solver did not converge: " + result.summary.message);
-  result.residuals = RefineSigmasAndClassify(options, &fit);
+  if (!solved) return fail(why);
   timings.solve_s =
       SecondsSince(start) - timings.initialization_s - timings.build_s;
 

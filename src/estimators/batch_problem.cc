@@ -272,12 +272,14 @@ void AddClockOffsets(BuildContext& b) {
 }
 
 // One residual block per measurement, at its own time between two knots.
-void AddMeasurements(BuildContext& b, ceres::LossFunction* loss) {
+void AddMeasurements(BuildContext& b,
+                     const std::vector<ceres::LossFunction*>& losses) {
   BatchParameters& p = *b.p;
   b.blocks->measurements.reserve(b.log.measurements.size());
   for (const Measurement& m : b.log.measurements) {
     const RadarSite& radar = b.log.network.radars[m.radar];
     const NoiseSigmas& sigma = b.sigmas[m.radar];
+    ceres::LossFunction* loss = losses.empty() ? nullptr : losses[m.radar];
     const int a = b.grid.Bracket(m.time_s);
     const MeasurementSample sample{
         radar.position_enu_m, m.time_s,      b.grid.Time(a),
@@ -307,7 +309,8 @@ void AddMeasurements(BuildContext& b, ceres::LossFunction* loss) {
 
 void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
-                       const KnotGrid& grid, ceres::LossFunction* loss,
+                       const KnotGrid& grid,
+                       const std::vector<ceres::LossFunction*>& losses,
                        BatchParameters* parameters, ceres::Problem* problem,
                        BatchBlocks* blocks) {
   *blocks = BatchBlocks();
@@ -321,7 +324,7 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   AddAzimuthBiases(b);
   AddRangeBiases(b);
   AddClockOffsets(b);
-  AddMeasurements(b, loss);
+  AddMeasurements(b, losses);
 }
 
 }  // namespace radarcal

@@ -39,7 +39,7 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
   }
   ceres::Problem problem(BatchProblemOptions());
   BatchBlocks blocks;
-  BuildBatchProblem(log, model, sigmas, grid, nullptr, &parameters, &problem,
+  BuildBatchProblem(log, model, sigmas, grid, {}, &parameters, &problem,
                     &blocks);
 
   std::vector<ceres::ResidualBlockId> residual_blocks = blocks.measurements;

@@ -1,6 +1,7 @@
-// Sparse Schur complement of J^T J onto the blocks of interest. J^T J is
-// accumulated block by block from each residual block's own Jacobians:
-// nuisance-nuisance terms as sparse triplets, the rest densely.
+// Sparse Schur complement of the (loss-weighted) information onto the blocks of
+// interest, and the sandwich covariance. H is accumulated block by block from
+// each residual block's own Jacobians: nuisance-nuisance terms as a band, the
+// rest densely.
 #include "radarcal/estimators/information.h"
 
 #include <Eigen/Dense>
@@ -22,118 +23,162 @@ struct Column {
   int size;
 };
 
-}  // namespace
+// The columns of H: the nuisance blocks first, in the order given, then the
+// blocks of interest.
+struct Layout {
+  Layout(ceres::Problem* problem, const std::vector<double*>& nuisance,
+         const std::vector<double*>& interest) {
+    for (double* block : nuisance) Add(problem, block, &num_nuisance);
+    for (double* block : interest) Add(problem, block, &num_interest);
+    for (double* block : interest) columns[block].offset += num_nuisance;
+  }
+  const Column* Find(const double* block) const {
+    const auto it = columns.find(block);
+    return it == columns.end() ? nullptr : &it->second;
+  }
 
-bool MarginalizeOnto(ceres::Problem* problem,
-                     const std::vector<ceres::ResidualBlockId>& residual_blocks,
-                     const std::vector<double*>& nuisance,
-                     const std::vector<double*>& interest,
-                     MarginalInformation* result) {
-  *result = MarginalInformation();
   std::unordered_map<const double*, Column> columns;
-  int num_nuisance = 0, num_interest = 0;
-  for (double* block : nuisance) {
-    const int size = problem->ParameterBlockTangentSize(block);
-    columns[block] = {num_nuisance, size};
-    num_nuisance += size;
-  }
-  for (double* block : interest) {
-    const int size = problem->ParameterBlockTangentSize(block);
-    columns[block] = {num_nuisance + num_interest, size};
-    num_interest += size;
-  }
+  int num_nuisance = 0;
+  int num_interest = 0;
 
-  // H_nn is kept as a band below the diagonal: column c holds rows
-  // c .. c + bandwidth. The nuisance blocks come in the order given (the knots
-  // in time order), so the band is narrow and its memory grows with the
-  // unknowns, not with the measurements.
-  int bandwidth = 0;
-  {
-    std::vector<double*> blocks;
-    for (ceres::ResidualBlockId id : residual_blocks) {
-      problem->GetParameterBlocksForResidualBlock(id, &blocks);
-      int low = num_nuisance, high = -1;
-      for (double* block : blocks) {
-        const auto it = columns.find(block);
-        if (it == columns.end() || it->second.offset >= num_nuisance) continue;
-        low = std::min(low, it->second.offset);
-        high = std::max(high, it->second.offset + it->second.size - 1);
-      }
-      bandwidth = std::max(bandwidth, high - low);
+ private:
+  void Add(ceres::Problem* problem, double* block, int* count) {
+    const int size = problem->ParameterBlockTangentSize(block);
+    columns[block] = {*count, size};
+    *count += size;
+  }
+};
+
+// One residual block at the current values: its whitened residual r, the
+// Jacobians of its variable blocks, and the loss weight W = rho' I + c r r^T
+// (c = 2 rho'', dropped where it would make W indefinite, as Ceres does).
+class BlockEvaluator {
+ public:
+  BlockEvaluator(ceres::Problem* problem, const Layout& layout, bool apply_loss)
+      : problem_(problem), layout_(layout), apply_loss_(apply_loss) {}
+
+  bool Evaluate(ceres::ResidualBlockId id) {
+    problem_->GetParameterBlocksForResidualBlock(id, &blocks_);
+    const ceres::CostFunction* cost =
+        problem_->GetCostFunctionForResidualBlock(id);
+    rows_ = cost->num_residuals();
+    residual_.resize(rows_);
+    if (jacobians_.size() < blocks_.size()) jacobians_.resize(blocks_.size());
+    pointers_.assign(blocks_.size(), nullptr);
+    columns.assign(blocks_.size(), nullptr);
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      columns[b] = layout_.Find(blocks_[b]);
+      if (columns[b] == nullptr) continue;  // held fixed
+      jacobians_[b].resize(rows_ * columns[b]->size);
+      pointers_[b] = jacobians_[b].data();
     }
+    // The cost function directly (no block has a manifold): this is
+    // EvaluateResidualBlock without its per-call overhead.
+    if (!cost->Evaluate(blocks_.data(), residual_.data(), pointers_.data()))
+      return false;
+    Weigh(problem_->GetLossFunctionForResidualBlock(id));
+    jtr_.resize(blocks_.size());
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      if (columns[b] == nullptr) continue;
+      jtr_[b].assign(columns[b]->size, 0.0);
+      for (int i = 0; i < columns[b]->size; ++i) {
+        for (int r = 0; r < rows_; ++r)
+          jtr_[b][i] += pointers_[b][r * columns[b]->size + i] * residual_[r];
+      }
+    }
+    return true;
   }
-  const int band_rows = bandwidth + 1;
-  std::vector<double> h_nn_band(static_cast<size_t>(num_nuisance) * band_rows,
-                                0.0);
-  Eigen::MatrixXd h_ni = Eigen::MatrixXd::Zero(num_nuisance, num_interest);
-  Eigen::MatrixXd h_ii = Eigen::MatrixXd::Zero(num_interest, num_interest);
 
-  // Scratch space reused for every residual block (row-major Jacobians).
+  // (J_a^T W J_b)(i, j) for the a-th and b-th parameter blocks.
+  double Information(size_t a, int i, size_t b, int j) const {
+    const int na = columns[a]->size, nb = columns[b]->size;
+    double h = 0.0;
+    for (int r = 0; r < rows_; ++r)
+      h += pointers_[a][r * na + i] * pointers_[b][r * nb + j];
+    return rho1_ * h + c_ * jtr_[a][i] * jtr_[b][j];
+  }
+
+  // The score rho' J_a^T r, entry i.
+  double Score(size_t a, int i) const { return rho1_ * jtr_[a][i]; }
+
+  // Per parameter block: its columns, null when held fixed.
+  std::vector<const Column*> columns;
+
+ private:
+  void Weigh(const ceres::LossFunction* loss) {
+    rho1_ = 1.0;
+    c_ = 0.0;
+    if (!apply_loss_ || loss == nullptr) return;
+    double s = 0.0;
+    for (double r : residual_) s += r * r;
+    double rho[3];
+    loss->Evaluate(s, rho);
+    rho1_ = rho[1];
+    c_ = 2.0 * rho[2];
+  }
+
+  ceres::Problem* problem_;
+  const Layout& layout_;
+  const bool apply_loss_;
+  int rows_ = 0;
+  std::vector<double*> blocks_;
+  std::vector<double> residual_;
+  std::vector<std::vector<double>> jacobians_;  // row-major
+  std::vector<double*> pointers_;
+  std::vector<std::vector<double>> jtr_;  // J_b^T r per block
+  double rho1_ = 1.0, c_ = 0.0;
+};
+
+// The widest span of nuisance columns that one residual block couples.
+int Bandwidth(ceres::Problem* problem,
+              const std::vector<ceres::ResidualBlockId>& residual_blocks,
+              const Layout& layout) {
+  int bandwidth = 0;
   std::vector<double*> blocks;
-  std::vector<std::vector<double>> jacobians;
-  std::vector<double*> jacobian_pointers;
-  std::vector<const Column*> block_columns;
-  std::vector<double> residuals;
   for (ceres::ResidualBlockId id : residual_blocks) {
     problem->GetParameterBlocksForResidualBlock(id, &blocks);
-    const ceres::CostFunction* cost =
-        problem->GetCostFunctionForResidualBlock(id);
-    const int rows = cost->num_residuals();
-    residuals.resize(rows);
-    if (jacobians.size() < blocks.size()) jacobians.resize(blocks.size());
-    jacobian_pointers.assign(blocks.size(), nullptr);
-    block_columns.assign(blocks.size(), nullptr);
-    for (size_t b = 0; b < blocks.size(); ++b) {
-      const auto it = columns.find(blocks[b]);
-      if (it == columns.end()) continue;  // held fixed
-      jacobians[b].resize(rows * it->second.size);
-      jacobian_pointers[b] = jacobians[b].data();
-      block_columns[b] = &it->second;
+    int low = layout.num_nuisance, high = -1;
+    for (double* block : blocks) {
+      const Column* c = layout.Find(block);
+      if (c == nullptr || c->offset >= layout.num_nuisance) continue;
+      low = std::min(low, c->offset);
+      high = std::max(high, c->offset + c->size - 1);
     }
-    // The cost function directly: no loss is wanted here and no block has a
-    // manifold, so this is EvaluateResidualBlock without its per-call overhead.
-    if (!cost->Evaluate(blocks.data(), residuals.data(),
-                        jacobian_pointers.data())) {
-      return false;
-    }
-    for (size_t a = 0; a < blocks.size(); ++a) {
-      if (block_columns[a] == nullptr) continue;
-      const Column& ca = *block_columns[a];
-      const double* ja = jacobian_pointers[a];
-      for (size_t b = 0; b < blocks.size(); ++b) {
-        if (block_columns[b] == nullptr) continue;
-        const Column& cb = *block_columns[b];
-        const double* jb = jacobian_pointers[b];
-        for (int i = 0; i < ca.size; ++i) {
-          for (int j = 0; j < cb.size; ++j) {
-            const int row = ca.offset + i, col = cb.offset + j;
-            // Kept: the lower triangle of H_nn (all the factorisation reads),
-            // H_ni and H_ii; H_in is H_ni transposed.
-            const bool nuisance_row = row < num_nuisance,
-                       nuisance_col = col < num_nuisance;
-            if ((nuisance_row && nuisance_col && col > row) ||
-                (!nuisance_row && nuisance_col)) {
-              continue;
-            }
-            double h = 0.0;  // (J_a^T J_b)(i, j)
-            for (int r = 0; r < rows; ++r)
-              h += ja[r * ca.size + i] * jb[r * cb.size + j];
-            if (nuisance_row && nuisance_col) {
-              h_nn_band[static_cast<size_t>(col) * band_rows + (row - col)] +=
-                  h;
-            } else if (nuisance_row) {
-              h_ni(row, col - num_nuisance) += h;
-            } else {
-              h_ii(row - num_nuisance, col - num_nuisance) += h;
-            }
-          }
+    bandwidth = std::max(bandwidth, high - low);
+  }
+  return bandwidth;
+}
+
+// H in parts. H_nn is kept as a band below the diagonal: column c holds rows
+// c .. c + bandwidth. The nuisance blocks come in the order given (the knots
+// in time order), so the band is narrow and its memory grows with the
+// unknowns, not with the measurements.
+struct InformationParts {
+  InformationParts(const Layout& layout, int bandwidth)
+      : num_nuisance(layout.num_nuisance),
+        band_rows(bandwidth + 1),
+        h_nn_band(static_cast<size_t>(num_nuisance) * band_rows, 0.0),
+        h_ni(Eigen::MatrixXd::Zero(num_nuisance, layout.num_interest)),
+        h_ii(Eigen::MatrixXd::Zero(layout.num_interest, layout.num_interest)) {}
+
+  // Adds one evaluated block: the lower triangle of H_nn (all the
+  // factorisation reads), H_ni and H_ii; H_in is H_ni transposed.
+  void Add(const BlockEvaluator& e) {
+    for (size_t a = 0; a < e.columns.size(); ++a) {
+      if (e.columns[a] == nullptr) continue;
+      for (size_t b = 0; b < e.columns.size(); ++b) {
+        if (e.columns[b] == nullptr) continue;
+        for (int i = 0; i < e.columns[a]->size; ++i) {
+          for (int j = 0; j < e.columns[b]->size; ++j)
+            Add(e.columns[a]->offset + i, e.columns[b]->offset + j,
+                e.Information(a, i, b, j));
         }
       }
     }
   }
 
-  Eigen::MatrixXd s = h_ii;
-  if (num_nuisance > 0) {
+  // H_nn as a sparse lower triangle; frees the band.
+  Eigen::SparseMatrix<double> TakeNuisance() {
     std::vector<Eigen::Triplet<double>> entries;
     entries.reserve(h_nn_band.size());
     for (int col = 0; col < num_nuisance; ++col) {
@@ -145,26 +190,45 @@ bool MarginalizeOnto(ceres::Problem* problem,
     std::vector<double>().swap(h_nn_band);
     Eigen::SparseMatrix<double> h_nn(num_nuisance, num_nuisance);
     h_nn.setFromTriplets(entries.begin(), entries.end());
-    std::vector<Eigen::Triplet<double>>().swap(entries);
-    // Knots are in time order, so H_nn is banded and factors without fill-in as
-    // is.
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
-                          Eigen::NaturalOrdering<int>>
-        ldlt(h_nn);
-    if (ldlt.info() != Eigen::Success ||
-        (ldlt.vectorD().array() <= 0.0).any()) {
-      result->singular = true;
-      result->information = s;
-      result->covariance =
-          Eigen::MatrixXd::Constant(num_interest, num_interest, std::nan(""));
-      return true;
-    }
-    s -= h_ni.transpose() * ldlt.solve(h_ni);
+    return h_nn;
   }
-  s = 0.5 * (s + s.transpose());
-  result->information = s;
 
-  // Conditioning in correlation scale: D^-1/2 S D^-1/2 has unit diagonal.
+  const int num_nuisance;
+  const int band_rows;
+  std::vector<double> h_nn_band;
+  Eigen::MatrixXd h_ni;
+  Eigen::MatrixXd h_ii;
+
+ private:
+  void Add(int row, int col, double h) {
+    const bool nuisance_row = row < num_nuisance,
+               nuisance_col = col < num_nuisance;
+    if (nuisance_row && nuisance_col) {
+      if (col <= row)
+        h_nn_band[static_cast<size_t>(col) * band_rows + (row - col)] += h;
+    } else if (nuisance_row) {
+      h_ni(row, col - num_nuisance) += h;
+    } else if (!nuisance_col) {
+      h_ii(row - num_nuisance, col - num_nuisance) += h;
+    }
+  }
+};
+
+// Knots are in time order, so H_nn is banded and factors without fill-in as
+// is.
+using BandFactor =
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                          Eigen::NaturalOrdering<int>>;
+
+Eigen::MatrixXd NaNMatrix(int n) {
+  return Eigen::MatrixXd::Constant(n, n, kNaN());
+}
+
+// S^-1 and the conditioning of S in correlation scale (D^-1/2 S D^-1/2 has a
+// unit diagonal).
+void Invert(const Eigen::MatrixXd& s, MarginalInformation* result) {
+  const int n = static_cast<int>(s.rows());
+  result->information = s;
   const Eigen::VectorXd d = s.diagonal();
   const bool positive_diagonal = (d.array() > 0.0).all();
   if (positive_diagonal) {
@@ -177,35 +241,138 @@ bool MarginalizeOnto(ceres::Problem* problem,
   }
   result->singular =
       !positive_diagonal || result->min_scaled_eigenvalue < 1e-10;
-  if (result->singular) {
-    result->covariance =
-        Eigen::MatrixXd::Constant(num_interest, num_interest, std::nan(""));
-  } else {
-    result->covariance =
-        s.ldlt().solve(Eigen::MatrixXd::Identity(num_interest, num_interest));
+  result->covariance =
+      result->singular
+          ? NaNMatrix(n)
+          : Eigen::MatrixXd(s.ldlt().solve(Eigen::MatrixXd::Identity(n, n)));
+}
+
+// B = sum_c u_c u_c^T (see the header), with `influence` = H_nn^-1 H_ni, and
+// the small-sample factor G / (G - 1) of G clusters.
+bool SandwichMeat(ceres::Problem* problem,
+                  const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                  const std::vector<long>& clusters, const Layout& layout,
+                  const Eigen::MatrixXd& influence, bool apply_loss,
+                  Eigen::MatrixXd* meat, int* num_clusters) {
+  const int p = layout.num_interest, nn = layout.num_nuisance;
+  std::unordered_map<long, int> index;
+  std::vector<Eigen::VectorXd> sums;
+  BlockEvaluator e(problem, layout, apply_loss);
+  Eigen::VectorXd u(p);
+  for (size_t k = 0; k < residual_blocks.size(); ++k) {
+    if (!e.Evaluate(residual_blocks[k])) return false;
+    u.setZero();
+    for (size_t a = 0; a < e.columns.size(); ++a) {
+      const Column* c = e.columns[a];
+      if (c == nullptr) continue;
+      for (int i = 0; i < c->size; ++i) {
+        const double g = e.Score(a, i);
+        if (c->offset < nn) {
+          u -= g * influence.row(c->offset + i).transpose();
+        } else {
+          u(c->offset - nn + i) += g;
+        }
+      }
+    }
+    const long key = clusters.empty() ? static_cast<long>(k) : clusters[k];
+    const auto [it, added] =
+        index.try_emplace(key, static_cast<int>(sums.size()));
+    if (added) sums.push_back(Eigen::VectorXd::Zero(p));
+    sums[it->second] += u;
   }
+  *meat = Eigen::MatrixXd::Zero(p, p);
+  for (const Eigen::VectorXd& s : sums) *meat += s * s.transpose();
+  *num_clusters = static_cast<int>(sums.size());
+  if (*num_clusters > 1) *meat *= *num_clusters / (*num_clusters - 1.0);
   return true;
+}
+
+}  // namespace
+
+bool MarginalizeOnto(ceres::Problem* problem,
+                     const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                     const std::vector<double*>& nuisance,
+                     const std::vector<double*>& interest,
+                     const MarginalOptions& options,
+                     MarginalInformation* result) {
+  *result = MarginalInformation();
+  const Layout layout(problem, nuisance, interest);
+  const int p = layout.num_interest;
+  InformationParts parts(layout, Bandwidth(problem, residual_blocks, layout));
+  BlockEvaluator evaluator(problem, layout, options.apply_loss);
+  for (ceres::ResidualBlockId id : residual_blocks) {
+    if (!evaluator.Evaluate(id)) return false;
+    parts.Add(evaluator);
+  }
+  Eigen::MatrixXd s = parts.h_ii;
+  Eigen::MatrixXd influence(layout.num_nuisance, p);  // H_nn^-1 H_ni
+  if (layout.num_nuisance > 0) {
+    BandFactor ldlt(parts.TakeNuisance());
+    if (ldlt.info() != Eigen::Success ||
+        (ldlt.vectorD().array() <= 0.0).any()) {
+      result->singular = true;
+      result->information = s;
+      result->covariance = NaNMatrix(p);
+      if (options.sandwich) result->sandwich_covariance = NaNMatrix(p);
+      return true;
+    }
+    influence = ldlt.solve(parts.h_ni);
+    s -= parts.h_ni.transpose() * influence;
+  }
+  s = 0.5 * (s + s.transpose());
+  Invert(s, result);
+  if (!options.sandwich) return true;
+  if (result->singular) {
+    result->sandwich_covariance = NaNMatrix(p);
+    return true;
+  }
+  Eigen::MatrixXd meat;
+  if (!SandwichMeat(problem, residual_blocks, options.clusters, layout,
+                    influence, options.apply_loss, &meat, &result->clusters)) {
+    return false;
+  }
+  result->sandwich_covariance = result->covariance * meat * result->covariance;
+  return true;
+}
+
+bool MarginalizeOnto(ceres::Problem* problem,
+                     const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                     const std::vector<double*>& nuisance,
+                     const std::vector<double*>& interest,
+                     MarginalInformation* result) {
+  return MarginalizeOnto(problem, residual_blocks, nuisance, interest,
+                         MarginalOptions(), result);
 }
 
 bool ReducedInformation::Compute(
     ceres::Problem* problem,
     const std::vector<ceres::ResidualBlockId>& residual_blocks,
     const std::vector<double*>& variable_blocks,
-    const std::function<bool(const double*)>& is_nuisance) {
+    const std::function<bool(const double*)>& is_nuisance,
+    const MarginalOptions& options) {
   std::vector<double*> nuisance;
   interest_.clear();
   for (double* block : variable_blocks)
     (is_nuisance(block) ? nuisance : interest_).push_back(block);
-  return MarginalizeOnto(problem, residual_blocks, nuisance, interest_,
+  return MarginalizeOnto(problem, residual_blocks, nuisance, interest_, options,
                          &marginal_);
 }
 
-double ReducedInformation::Sigma(const double* block) const {
+double ReducedInformation::SigmaIn(const Eigen::MatrixXd& covariance,
+                                   const double* block) const {
   const auto it = std::find(interest_.begin(), interest_.end(), block);
-  if (it == interest_.end() || marginal_.covariance.size() == 0) return kNaN();
+  if (it == interest_.end() || covariance.size() == 0) return kNaN();
   const int i = static_cast<int>(it - interest_.begin());
-  const double variance = marginal_.covariance(i, i);
+  const double variance = covariance(i, i);
   return variance > 0.0 ? std::sqrt(variance) : kNaN();
+}
+
+double ReducedInformation::Sigma(const double* block) const {
+  return SigmaIn(marginal_.covariance, block);
+}
+
+double ReducedInformation::SandwichSigma(const double* block) const {
+  return SigmaIn(marginal_.sandwich_covariance, block);
 }
 
 }  // namespace radarcal

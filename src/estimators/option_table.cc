@@ -169,13 +169,15 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Bool<O>("analytic_derivatives", "batch: hand-written Jacobians for 2D "
             "knots (false: Ceres autodiff; same model)",
             [](O& o) -> bool& { return o.model.analytic_derivatives; }),
-    Named<O>("loss", "batch: robust loss none | huber | cauchy | quad_log "
-             "(quadratic within the scale, Cauchy-like log tail beyond)",
+    Named<O>("loss", "batch: robust loss mixture (each radar's inliers and "
+             "clutter fitted by EM, then the maximum-likelihood fit) | none | "
+             "huber | cauchy | quad_log (quadratic within the scale, "
+             "Cauchy-like log tail beyond)",
              [](const O& o) { return std::string(LossKindName(o.loss)); },
              [](const std::string& text, O* o, std::string* why) {
                if (ParseLossKind(text, &o->loss)) return true;
-               *why = "must be none, huber, cauchy or quad_log, got '" + text +
-                      "'";
+               *why = "must be mixture, none, huber, cauchy or quad_log, got '"
+                      + text + "'";
                return false;
              }),
     Double<O>("loss_scale", "batch: loss scale in sigmas of the whitened "
@@ -213,6 +215,18 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Bool<O>("compute_uncertainty", "batch: compute each correction's sigma "
             "(the Schur complement of the inlier information)",
             [](O& o) -> bool& { return o.compute_uncertainty; }),
+    Named<O>("covariance", "batch: where a sigma comes from: larger (of the "
+             "two below) | sandwich (from the actual residuals, robust to "
+             "heavy tails, clutter and wrong sigmas) | model (the noise model "
+             "taken as true)",
+             [](const O& o) {
+               return std::string(CovarianceKindName(o.covariance));
+             },
+             [](const std::string& text, O* o, std::string* why) {
+               if (ParseCovarianceKind(text, &o->covariance)) return true;
+               *why = "must be larger, sandwich or model, got '" + text + "'";
+               return false;
+             }),
     Double<O>("warn_sigma_deg", "batch: warn when a correction's sigma "
               "exceeds this, degrees",
               [](O& o) -> double& { return o.warn_sigma_deg; }),

@@ -41,6 +41,18 @@ OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
   if (!std::isnan(r.range_sigma_m) || !std::isnan(r.azimuth_sigma_rad)) {
     j["sigmas_estimated"] = r.sigmas_estimated;
   }
+  if (!std::isnan(r.azimuth_correction_model_sigma_rad)) {
+    j["azimuth_correction_model_sigma_deg"] =
+        valid(RadToDeg(r.azimuth_correction_model_sigma_rad));
+    j["azimuth_correction_sandwich_sigma_deg"] =
+        valid(RadToDeg(r.azimuth_correction_sandwich_sigma_rad));
+  }
+  if (!std::isnan(r.clutter_share)) {
+    j["clutter_share"] = JsonNumberOrNull(r.clutter_share);
+    j["clutter_range_spread_m"] = JsonNumberOrNull(r.clutter_range_spread_m);
+    j["clutter_azimuth_spread_deg"] =
+        JsonNumberOrNull(RadToDeg(r.clutter_azimuth_spread_rad));
+  }
   return j;
 }
 

@@ -1,7 +1,20 @@
 // CRLB at the truth of a simulated flight.
 #include "radarcal/study/simulated_crlb.h"
 
+#include <cmath>
+
 namespace radarcal {
+namespace {
+
+// The Fisher information of a location under Student-t noise of scale s and
+// nu degrees of freedom is (nu + 1) / ((nu + 3) s^2): the bound is that of
+// Gaussian noise of sigma s sqrt((nu + 3) / (nu + 1)). 1 for nu = 0
+// (Gaussian).
+double StudentTBoundFactor(double dof) {
+  return dof > 0.0 ? std::sqrt((dof + 3.0) / (dof + 1.0)) : 1.0;
+}
+
+}  // namespace
 
 CrlbResult CrlbAtTruth(const SimulatedFlight& flight, const BatchModel& model) {
   FlightLog clean;
@@ -15,8 +28,9 @@ CrlbResult CrlbAtTruth(const SimulatedFlight& flight, const BatchModel& model) {
   BatchState state;
   for (const RadarTruth& r : truth.radars) {
     NoiseSigmas s;
-    s.range_m = r.range_sigma_m;
-    s.azimuth_rad = r.azimuth_sigma_rad;
+    s.range_m = r.range_sigma_m * StudentTBoundFactor(r.range_noise_dof);
+    s.azimuth_rad =
+        r.azimuth_sigma_rad * StudentTBoundFactor(r.azimuth_noise_dof);
     s.elevation_rad =
         std::isnan(r.elevation_sigma_rad) ? 1.0 : r.elevation_sigma_rad;
     sigmas.push_back(s);

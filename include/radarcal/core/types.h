@@ -118,6 +118,15 @@ struct RadarCalibration {
   double azimuth_sigma_rad = kNaN;    // noise sigma used for whitening
   double elevation_sigma_rad = kNaN;  // noise sigma used (3D radars)
   bool sigmas_estimated = false;      // true when the sigmas came from the data
+  // The two sigmas of the correction (the reported one is chosen by the
+  // batch option covariance): the noise model's, and the sandwich's.
+  double azimuth_correction_model_sigma_rad = kNaN;
+  double azimuth_correction_sandwich_sigma_rad = kNaN;
+  // The fitted inlier/clutter mixture (batch with loss mixture): the share of
+  // clutter and the half-widths of its window; NaN when not fitted.
+  double clutter_share = kNaN;
+  double clutter_range_spread_m = kNaN;
+  double clutter_azimuth_spread_rad = kNaN;
 };
 
 // What an estimator returns: one entry per radar of the network, in network

@@ -17,16 +17,30 @@
 
 namespace radarcal {
 
+// Which covariance a correction's sigma comes from (README, "Honest sigmas").
+enum class CovarianceKind {
+  kModel,     // S^-1: the noise model taken as true
+  kSandwich,  // S^-1 B S^-1: from the actual residuals (information.h)
+  kLarger,    // the larger of the two, per unknown
+};
+
+// "model", "sandwich", "larger" <-> CovarianceKind.
+bool ParseCovarianceKind(const std::string& name, CovarianceKind* kind);
+const char* CovarianceKindName(CovarianceKind kind);
+
 // How the batch problem is solved (what is estimated lives in `model`).
 struct BatchOptions {
   BatchOptions();
 
   BatchModel model;
-  // Robust loss on each measurement's whitened residual norm: quad_log at 3
-  // sigma, the measured choice (README, "Choosing the loss"): Gaussian weight
-  // within the scale, Cauchy's redescending influence for gross clutter.
-  LossKind loss = LossKind::kQuadLog;
-  // In sigmas; beyond it a measurement counts as an outlier.
+  // Robust loss on each measurement's whitened residual norm. mixture, the
+  // measured choice (README, "Choosing the loss"): a first solve with quad_log
+  // at loss_scale, then each radar's inlier/clutter mixture fitted by EM and
+  // the maximum-likelihood refit with it (clutter_mixture.h).
+  LossKind loss = LossKind::kMixture;
+  // In sigmas; beyond it a measurement counts as an outlier (with mixture:
+  // for the first solve; then an outlier is a measurement more likely clutter
+  // than not).
   double loss_scale = 3.0;
   // Ceres settings; defaults: SPARSE_NORMAL_CHOLESKY on SuiteSparse, LM, 1
   // thread, stop at a relative cost change below 1e-8 (see also below).
@@ -36,7 +50,8 @@ struct BatchOptions {
   // batch.cc).
   bool stop_on_reported_unknowns = true;
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
-  double warn_sigma_deg = 1.0;      // warn when a bias's sigma exceeds this
+  CovarianceKind covariance = CovarianceKind::kLarger;
+  double warn_sigma_deg = 1.0;  // warn when a bias's sigma exceeds this
 
   bool Check(std::string* why) const;
 };

@@ -166,18 +166,20 @@ struct BatchBlocks {
 };
 
 // Adds every residual of `log` (measurements, motion prior, nuisance priors) to
-// `problem`, over the blocks of `parameters`. `loss` (may be null) is applied
-// to every measurement block; the problem must not own it. Radars without
+// `problem`, over the blocks of `parameters`. `losses[r]` (may be null) is
+// applied to radar r's measurement blocks (an empty `losses`: none); the
+// problem must not own them. Radars without
 // measurements keep their blocks out of the problem. `grid` and `parameters`
 // must outlive `problem`.
 void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
-                       const KnotGrid& grid, ceres::LossFunction* loss,
+                       const KnotGrid& grid,
+                       const std::vector<ceres::LossFunction*>& losses,
                        BatchParameters* parameters, ceres::Problem* problem,
                        BatchBlocks* blocks);
 
 // Problem options for BuildBatchProblem: the problem owns the cost functions
-// but not the shared loss function.
+// but not the loss functions.
 ceres::Problem::Options BatchProblemOptions();
 
 }  // namespace radarcal

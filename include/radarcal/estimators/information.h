@@ -1,10 +1,19 @@
 // Fisher information of a least-squares problem reduced onto a few parameter
-// blocks. With whitened residuals r(x) and Jacobian J, the information is H =
-// J^T J. Split the unknowns into nuisance n (the trajectory knots) and interest
-// i (the radar biases, ...): the information left for i once n is estimated too
-// is the Schur complement S = H_ii - H_in H_nn^-1 H_ni, and S^-1 is the
-// covariance of i. H_nn is sparse and banded (knots couple only to neighbours),
-// so it is factored sparsely.
+// blocks, and the sandwich covariance of an M-estimator. With whitened
+// residuals r(x), Jacobian J and the loss rho on s = |r|^2 of each block, the
+// information is H = sum_i J_i^T W_i J_i, W_i = rho' I + 2 rho'' r r^T (W = I
+// without a loss). Split the unknowns into nuisance n (the trajectory knots)
+// and interest i (the radar biases, ...): the information left for i once n is
+// estimated too is the Schur complement S = H_ii - H_in H_nn^-1 H_ni, and S^-1
+// is the model covariance of i. H_nn is sparse and banded (knots couple only
+// to neighbours), so it is factored sparsely.
+//
+// The sandwich (Huber-White) covariance S^-1 B S^-1 does not trust the noise
+// model: B = sum_c u_c u_c^T sums the outer products of each cluster's score
+// on i after eliminating n, u_c = sum_{i in c} (g_i,i - H_in H_nn^-1 g_i,n),
+// g_i = rho'_i J_i^T r_i. With clusters of single measurements it accounts for
+// the actual residual distribution (heavy tails, clutter, wrong sigmas); with
+// clusters over time also for residuals correlated within a cluster.
 #ifndef RADARCAL_ESTIMATORS_INFORMATION_H_
 #define RADARCAL_ESTIMATORS_INFORMATION_H_
 
@@ -19,16 +28,35 @@ namespace radarcal {
 struct MarginalInformation {
   Eigen::MatrixXd information;  // S, interest x interest, in the order given
   Eigen::MatrixXd covariance;   // S^-1; NaN when S is singular
+  // S^-1 B S^-1; empty unless asked for, NaN when S is singular.
+  Eigen::MatrixXd sandwich_covariance;
+  int clusters = 0;  // score clusters in B
   bool singular = false;
   // Smallest eigenvalue of the correlation-scaled S (1 = independent, ~0 = a
   // direction the data do not determine).
   double min_scaled_eigenvalue = 0.0;
 };
 
-// Evaluates the Jacobian of `residual_blocks` (without loss functions) at the
-// problem's current values and reduces J^T J onto `interest` (scalar or small
-// blocks), eliminating `nuisance`. Every block must be non-constant in
-// `problem`.
+struct MarginalOptions {
+  // Weight each block by its loss function (W_i above); else W_i = I.
+  bool apply_loss = false;
+  // Also the sandwich covariance, with one score cluster per distinct value
+  // of `clusters` (aligned with the residual blocks; empty: one per block).
+  bool sandwich = false;
+  std::vector<long> clusters;
+};
+
+// Evaluates the Jacobians of `residual_blocks` at the problem's current values
+// and reduces the information onto `interest` (scalar or small blocks),
+// eliminating `nuisance`. Every block must be non-constant in `problem`.
+bool MarginalizeOnto(ceres::Problem* problem,
+                     const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                     const std::vector<double*>& nuisance,
+                     const std::vector<double*>& interest,
+                     const MarginalOptions& options,
+                     MarginalInformation* result);
+
+// The same without loss weights or sandwich: J^T J reduced.
 bool MarginalizeOnto(ceres::Problem* problem,
                      const std::vector<ceres::ResidualBlockId>& residual_blocks,
                      const std::vector<double*>& nuisance,
@@ -45,16 +73,21 @@ class ReducedInformation {
   bool Compute(ceres::Problem* problem,
                const std::vector<ceres::ResidualBlockId>& residual_blocks,
                const std::vector<double*>& variable_blocks,
-               const std::function<bool(const double*)>& is_nuisance);
+               const std::function<bool(const double*)>& is_nuisance,
+               const MarginalOptions& options = MarginalOptions());
 
-  // 1-sigma of a scalar block of interest; NaN when it is not one, or the
-  // information is singular.
+  // 1-sigma of a scalar block of interest from S^-1; NaN when it is not one,
+  // or the information is singular.
   double Sigma(const double* block) const;
+  // The same from the sandwich covariance (NaN when not computed).
+  double SandwichSigma(const double* block) const;
 
   const MarginalInformation& marginal() const { return marginal_; }
   const std::vector<double*>& interest() const { return interest_; }
 
  private:
+  double SigmaIn(const Eigen::MatrixXd& covariance, const double* block) const;
+
   std::vector<double*> interest_;
   MarginalInformation marginal_;
 };
