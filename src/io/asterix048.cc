@@ -307,6 +307,78 @@ AsterixState& StateOf(ImportBuilder* builder) {
   return *static_cast<AsterixState*>(builder->format_state.get());
 }
 
+// The first timed record fixes time_s = 0 and the log's UTC time origin.
+void SetTimeOrigin(const Cat048Record& r, double tod_s,
+                   const std::int64_t* capture_ns, AsterixState* state,
+                   ImportedLog* log) {
+  state->have_origin = true;
+  state->origin_tod_s = tod_s;
+  state->last_tod_s = tod_s;
+  const std::int64_t tod_ns =
+      static_cast<std::int64_t>(r.time_of_day) * kNanosPerSecond / 128;
+  if (capture_ns != nullptr) {
+    // The capture's clock gives the date: the midnight nearest to make the
+    // record's time of day agree with it.
+    std::int64_t day = *capture_ns / (kSecondsPerDay * kNanosPerSecond);
+    const std::int64_t capture_tod =
+        *capture_ns - day * kSecondsPerDay * kNanosPerSecond;
+    if (tod_ns - capture_tod > kSecondsPerDay * kNanosPerSecond / 2) --day;
+    if (capture_tod - tod_ns > kSecondsPerDay * kNanosPerSecond / 2) ++day;
+    log->time_origin_utc =
+        FormatUtc(day * kSecondsPerDay * kNanosPerSecond + tod_ns);
+    log->time_origin_rule =
+        "time_s = I048/140 time of day - the first record's, unwrapped at "
+        "midnight; the date is the pcap capture's";
+  } else {
+    log->time_origin_utc = FormatTimeOfDay(tod_ns);
+    log->time_origin_rule =
+        "time_s = I048/140 time of day - the first record's, unwrapped at "
+        "midnight; CAT048 carries no date, so the origin is a UTC time of "
+        "day";
+  }
+}
+
+// time_s of a time of day. Midnight: a time of day more than 12 h before the
+// previous record's is on the next day (and 12 h after, on the day before).
+double UnwrappedTime(double tod_s, AsterixState* state) {
+  while (tod_s < state->last_tod_s - 43200.0) tod_s += 86400.0;
+  while (tod_s > state->last_tod_s + 43200.0) tod_s -= 86400.0;
+  state->last_tod_s = tod_s;
+  return tod_s - state->origin_tod_s;
+}
+
+// The record's range, azimuth, elevation and track into `d`; false with the
+// builder's skip reason counted when the record cannot be a detection.
+bool FillDetection(const Cat048Record& r, int radar, ImportBuilder* builder,
+                   ImportedDetection* d) {
+  if (!r.has_position) {
+    builder->Skip("no I048/040 measured position");
+    return false;
+  }
+  if (r.rho == 0) {
+    builder->Skip("zero range (RHO = 0)");
+    return false;
+  }
+  const ImportedLog& log = builder->log();
+  d->radar = radar;
+  d->range_m = r.rho * kRhoLsbM;
+  d->azimuth_rad = DegToRad(r.theta * kThetaLsbDeg);
+  if (r.has_height) {
+    const double origin_height =
+        log.network.origin ? log.network.origin->height_m : 0.0;
+    const double rise = r.height * kHeightLsbM - origin_height -
+                        log.network.radars[radar].position_enu_m.z();
+    if (std::abs(rise) >= d->range_m) {
+      builder->Skip("I048/110 height difference exceeds the slant range");
+      return false;
+    }
+    d->elevation_rad = std::asin(rise / d->range_m);
+  }
+  if (r.has_track)
+    d->track = builder->TrackIndex(std::to_string(r.track_number));
+  return true;
+}
+
 bool Record(const Cat048Record& r, const std::string& name,
             const std::int64_t* capture_ns, ImportBuilder* builder,
             std::string* error) {
@@ -338,69 +410,13 @@ bool Record(const Cat048Record& r, const std::string& name,
                     "/128 s is not below 24 h");
     return false;
   }
-  double tod_s = r.time_of_day * kTimeOfDayLsbS;
-  if (!state.have_origin) {
-    state.have_origin = true;
-    state.origin_tod_s = tod_s;
-    state.last_tod_s = tod_s;
-    const std::int64_t tod_ns =
-        static_cast<std::int64_t>(r.time_of_day) * kNanosPerSecond / 128;
-    if (capture_ns != nullptr) {
-      // The capture's clock gives the date: the midnight nearest to make the
-      // record's time of day agree with it.
-      std::int64_t day = *capture_ns / (kSecondsPerDay * kNanosPerSecond);
-      const std::int64_t capture_tod =
-          *capture_ns - day * kSecondsPerDay * kNanosPerSecond;
-      if (tod_ns - capture_tod > kSecondsPerDay * kNanosPerSecond / 2) --day;
-      if (capture_tod - tod_ns > kSecondsPerDay * kNanosPerSecond / 2) ++day;
-      log.time_origin_utc =
-          FormatUtc(day * kSecondsPerDay * kNanosPerSecond + tod_ns);
-      log.time_origin_rule =
-          "time_s = I048/140 time of day - the first record's, unwrapped at "
-          "midnight; the date is the pcap capture's";
-    } else {
-      log.time_origin_utc = FormatTimeOfDay(tod_ns);
-      log.time_origin_rule =
-          "time_s = I048/140 time of day - the first record's, unwrapped at "
-          "midnight; CAT048 carries no date, so the origin is a UTC time of "
-          "day";
-    }
-  }
-  // Midnight: a time of day more than 12 h before the previous record's is
-  // on the next day (and 12 h after, on the day before).
-  while (tod_s < state.last_tod_s - 43200.0) tod_s += 86400.0;
-  while (tod_s > state.last_tod_s + 43200.0) tod_s -= 86400.0;
-  state.last_tod_s = tod_s;
-  const double time_s = tod_s - state.origin_tod_s;
-  if (!r.has_position) {
-    builder->Skip("no I048/040 measured position");
-    return true;
-  }
-  if (r.rho == 0) {
-    builder->Skip("zero range (RHO = 0)");
-    return true;
-  }
+  const double tod_s = r.time_of_day * kTimeOfDayLsbS;
+  if (!state.have_origin) SetTimeOrigin(r, tod_s, capture_ns, &state, &log);
   ImportedDetection d;
-  ImportedDetection& m = d;
-  m.time_s = time_s;
-  m.radar = radar;
-  m.range_m = r.rho * kRhoLsbM;
-  m.azimuth_rad = DegToRad(r.theta * kThetaLsbDeg);
-  if (r.has_height) {
-    const double origin_height =
-        log.network.origin ? log.network.origin->height_m : 0.0;
-    const double rise = r.height * kHeightLsbM - origin_height -
-                        log.network.radars[radar].position_enu_m.z();
-    if (std::abs(rise) >= m.range_m) {
-      builder->Skip("I048/110 height difference exceeds the slant range");
-      return true;
-    }
-    m.elevation_rad = std::asin(rise / m.range_m);
-  }
-  if (r.has_track)
-    m.track = builder->TrackIndex(std::to_string(r.track_number));
+  d.time_s = UnwrappedTime(tod_s, &state);
+  if (!FillDetection(r, radar, builder, &d)) return true;
   d.source_index = index;
-  if (builder->OutsideWindow(time_s)) return true;
+  if (builder->OutsideWindow(d.time_s)) return true;
   builder->Add(d);
   return true;
 }

@@ -45,6 +45,74 @@ bool ReadOrigin(const std::string& path, const nlohmann::json& json,
   return f.ok();
 }
 
+// ENU or geodetic (converted with the network's origin), never both.
+void ReadRadarPosition(JsonFields* f, const std::optional<LocalFrame>& frame,
+                       RadarSite* radar) {
+  const int enu_keys = f->Has("east_m") + f->Has("north_m") + f->Has("up_m");
+  const int geo_keys =
+      f->Has("lat_deg") + f->Has("lon_deg") + f->Has("height_m");
+  if (f->ok()) {
+    if (enu_keys > 0 && geo_keys > 0) {
+      f->Fail(nullptr, "radar '" + radar->id +
+                           "' has both ENU (east_m/north_m/up_m) and geodetic "
+                           "(lat_deg/lon_deg/height_m) fields; give one");
+    } else if (enu_keys == 0 && geo_keys == 0) {
+      f->Fail(nullptr,
+              "radar '" + radar->id +
+                  "' has no position: give east_m, north_m, up_m or lat_deg, "
+                  "lon_deg, height_m");
+    }
+  }
+  if (enu_keys > 0) {
+    f->NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+                &radar->position_enu_m.x());
+    f->NumberIn("north_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+                &radar->position_enu_m.y());
+    f->NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+                &radar->position_enu_m.z());
+    return;
+  }
+  GeodeticPoint point;
+  ReadGeodeticFields(f, &point);
+  if (f->ok() && !frame) {
+    f->Fail(nullptr,
+            "radar '" + radar->id +
+                "' is geodetic but the network has no \"origin\" to convert "
+                "it to ENU");
+  }
+  if (f->ok()) radar->position_enu_m = frame->ToEnu(point);
+  if (f->ok() && radar->position_enu_m.head<2>().lpNorm<Eigen::Infinity>() >
+                     limits::kMaxHorizontalM) {
+    f->Fail(nullptr, "radar '" + radar->id + "' is more than " +
+                         std::to_string(
+                             static_cast<int>(limits::kMaxHorizontalM / 1000)) +
+                         " km from the network origin");
+  }
+}
+
+// north_datum, sapient_node_id and asterix_sac_sic, each optional.
+void ReadRadarDatumAndCodes(JsonFields* f, RadarSite* radar) {
+  f->OptionalString("north_datum", &radar->north_datum);
+  if (f->ok() && f->Has("north_datum") &&
+      !IsKnownNorthDatum(radar->north_datum)) {
+    f->Fail("north_datum",
+            "must be \"true\", \"magnetic\", \"grid\" or \"platform\", got \"" +
+                radar->north_datum + "\"");
+  }
+  f->OptionalString("sapient_node_id", &radar->sapient_node_id);
+  if (f->ok() && f->Has("sapient_node_id") && radar->sapient_node_id.empty())
+    f->Fail("sapient_node_id", "must not be empty");
+  std::string sac_sic;
+  f->OptionalString("asterix_sac_sic", &sac_sic);
+  if (f->ok() && f->Has("asterix_sac_sic") &&
+      !ParseSacSic(sac_sic, &radar->asterix_sac, &radar->asterix_sic)) {
+    f->Fail("asterix_sac_sic",
+            "must be \"SAC/SIC\" with each code in 0..255 (e.g. \"25/10\"), "
+            "got \"" +
+                Printable(sac_sic) + "\"");
+  }
+}
+
 bool ReadRadar(const std::string& path, const std::string& pointer,
                const nlohmann::json& json,
                const std::optional<LocalFrame>& frame, RadarSite* radar,
@@ -55,46 +123,7 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
               "elevation_sigma_deg", "north_datum", "sapient_node_id",
               "asterix_sac_sic", "comment"});
   f.Id("id", &radar->id);
-  const int enu_keys = f.Has("east_m") + f.Has("north_m") + f.Has("up_m");
-  const int geo_keys = f.Has("lat_deg") + f.Has("lon_deg") + f.Has("height_m");
-  if (f.ok()) {
-    if (enu_keys > 0 && geo_keys > 0) {
-      f.Fail(nullptr, "radar '" + radar->id +
-                          "' has both ENU (east_m/north_m/up_m) and geodetic "
-                          "(lat_deg/lon_deg/height_m) fields; give one");
-    } else if (enu_keys == 0 && geo_keys == 0) {
-      f.Fail(nullptr,
-             "radar '" + radar->id +
-                 "' has no position: give east_m, north_m, up_m or lat_deg, "
-                 "lon_deg, height_m");
-    }
-  }
-  if (enu_keys > 0) {
-    f.NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
-               &radar->position_enu_m.x());
-    f.NumberIn("north_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
-               &radar->position_enu_m.y());
-    f.NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
-               &radar->position_enu_m.z());
-  } else {
-    GeodeticPoint point;
-    ReadGeodeticFields(&f, &point);
-    if (f.ok() && !frame) {
-      f.Fail(nullptr,
-             "radar '" + radar->id +
-                 "' is geodetic but the network has no \"origin\" to convert "
-                 "it to ENU");
-    }
-    if (f.ok()) radar->position_enu_m = frame->ToEnu(point);
-    if (f.ok() && radar->position_enu_m.head<2>().lpNorm<Eigen::Infinity>() >
-                      limits::kMaxHorizontalM) {
-      f.Fail(
-          nullptr,
-          "radar '" + radar->id + "' is more than " +
-              std::to_string(static_cast<int>(limits::kMaxHorizontalM / 1000)) +
-              " km from the network origin");
-    }
-  }
+  ReadRadarPosition(&f, frame, radar);
   SigmaIfPresent(&f, "range_sigma_m", limits::kMaxRangeSigmaM,
                  &radar->range_sigma_m);
   double azimuth_sigma_deg = kNaN, elevation_sigma_deg = kNaN;
@@ -104,25 +133,7 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
                  &elevation_sigma_deg);
   radar->azimuth_sigma_rad = DegToRad(azimuth_sigma_deg);
   radar->elevation_sigma_rad = DegToRad(elevation_sigma_deg);
-  f.OptionalString("north_datum", &radar->north_datum);
-  if (f.ok() && f.Has("north_datum") &&
-      !IsKnownNorthDatum(radar->north_datum)) {
-    f.Fail("north_datum",
-           "must be \"true\", \"magnetic\", \"grid\" or \"platform\", got \"" +
-               radar->north_datum + "\"");
-  }
-  f.OptionalString("sapient_node_id", &radar->sapient_node_id);
-  if (f.ok() && f.Has("sapient_node_id") && radar->sapient_node_id.empty())
-    f.Fail("sapient_node_id", "must not be empty");
-  std::string sac_sic;
-  f.OptionalString("asterix_sac_sic", &sac_sic);
-  if (f.ok() && f.Has("asterix_sac_sic") &&
-      !ParseSacSic(sac_sic, &radar->asterix_sac, &radar->asterix_sic)) {
-    f.Fail("asterix_sac_sic",
-           "must be \"SAC/SIC\" with each code in 0..255 (e.g. \"25/10\"), "
-           "got \"" +
-               Printable(sac_sic) + "\"");
-  }
+  ReadRadarDatumAndCodes(&f, radar);
   if (!f.ok()) *error = f.error();
   return f.ok();
 }

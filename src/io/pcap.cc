@@ -44,11 +44,17 @@ bool LooksLikePcap(std::string_view bytes) {
          be == kMagicNano;
 }
 
-bool ParsePcap(
-    std::string_view bytes, const std::string& name,
-    const std::function<bool(const UdpDatagram&, std::string*)>& on_datagram,
-    std::map<std::string, std::int64_t>* skipped, std::int64_t* packets,
-    std::string* error) {
+namespace {
+
+// What the global header says about every packet record.
+struct PcapFormat {
+  bool swap = false;   // file byte order differs from little-endian
+  bool nanos = false;  // nanosecond timestamps
+  std::uint32_t link = 0;
+};
+
+bool ReadPcapHeader(std::string_view bytes, const std::string& name,
+                    PcapFormat* format, std::string* error) {
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   if (bytes.size() < 24) {
     *error = At(name, 0,
@@ -57,14 +63,15 @@ bool ParsePcap(
     return false;
   }
   const std::uint32_t le = Load32(data, false);
-  const bool swap = !(le == kMagicMicro || le == kMagicNano);
-  const std::uint32_t magic = Load32(data, swap);
+  format->swap = !(le == kMagicMicro || le == kMagicNano);
+  const std::uint32_t magic = Load32(data, format->swap);
   if (magic != kMagicMicro && magic != kMagicNano) {
     *error = At(name, 0, "not a pcap file (bad magic number)");
     return false;
   }
-  const bool nanos = magic == kMagicNano;
-  const std::uint32_t link = Load32(data + 20, swap) & 0xFFFFFFF;
+  format->nanos = magic == kMagicNano;
+  format->link = Load32(data + 20, format->swap) & 0xFFFFFFF;
+  const std::uint32_t link = format->link;
   if (link != 1 && link != 113 && link != 101 && link != 228) {
     *error = At(name, 20,
                 "pcap link type " + std::to_string(link) +
@@ -72,99 +79,124 @@ bool ParsePcap(
                     "(101, 228)");
     return false;
   }
+  return true;
+}
+
+// One packet record's header, checked against what is left of the file.
+struct PacketHeader {
+  std::uint32_t seconds = 0;
+  std::uint32_t fraction = 0;  // micro- or nanoseconds
+  std::uint32_t captured = 0;
+  std::uint32_t original = 0;
+};
+
+bool ReadPacketHeader(std::string_view bytes, std::size_t record,
+                      const PcapFormat& format, const std::string& name,
+                      PacketHeader* header, std::string* error) {
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() - record < 16) {
+    *error = At(name, record, "truncated pcap packet header");
+    return false;
+  }
+  header->seconds = Load32(data + record, format.swap);
+  header->fraction = Load32(data + record + 4, format.swap);
+  header->captured = Load32(data + record + 8, format.swap);
+  header->original = Load32(data + record + 12, format.swap);
+  const std::size_t left = bytes.size() - record - 16;
+  if (header->captured > kMaxPacketBytes) {
+    *error = At(name, record,
+                "pcap packet length " + std::to_string(header->captured) +
+                    " exceeds the limit of " + std::to_string(kMaxPacketBytes) +
+                    " bytes");
+    return false;
+  }
+  if (header->captured > left) {
+    *error = At(name, record,
+                "pcap packet of " + std::to_string(header->captured) +
+                    " bytes runs past the end (" + std::to_string(left) +
+                    " bytes left)");
+    return false;
+  }
+  if ((!format.nanos && header->fraction >= 1000000u) ||
+      (format.nanos && header->fraction >= 1000000000u)) {
+    *error = At(name, record, "pcap timestamp fraction out of range");
+    return false;
+  }
+  return true;
+}
+
+// The UDP datagram in the `n` captured bytes at `p` (ports, payload and the
+// payload's offset from `p`); the reason it is skipped, or nullptr.
+const char* Decapsulate(const unsigned char* p, std::size_t n,
+                        std::uint32_t link, UdpDatagram* datagram) {
+  std::size_t ip = 0;
+  unsigned ethertype = 0x0800;
+  if (link == 1) {
+    if (n < 14) return "runt Ethernet frame";
+    ethertype = Be16(p + 12);
+    ip = 14;
+    if (ethertype == 0x8100 && n >= 18) {
+      ethertype = Be16(p + 16);
+      ip = 18;
+    }
+  } else if (link == 113) {
+    if (n < 16) return "runt Linux cooked frame";
+    ethertype = Be16(p + 14);
+    ip = 16;
+  }
+  if (ethertype != 0x0800 || n - ip < 20 || (p[ip] >> 4) != 4)
+    return "not an IPv4 packet";
+  const std::size_t ihl = 4u * (p[ip] & 0x0F);
+  const std::size_t total = Be16(p + ip + 2);
+  if (ihl < 20 || total < ihl + 8 || total > n - ip)
+    return "malformed IPv4 header";
+  if (p[ip + 9] != 17) return "not a UDP packet";
+  if ((Be16(p + ip + 6) & 0x3FFF) != 0)
+    return "IPv4 fragment (not reassembled)";
+  const std::size_t udp = ip + ihl;
+  const std::size_t udp_length = Be16(p + udp + 4);
+  if (udp_length < 8 || udp_length > total - ihl) return "malformed UDP header";
+  datagram->source_port = static_cast<int>(Be16(p + udp));
+  datagram->destination_port = static_cast<int>(Be16(p + udp + 2));
+  datagram->payload = std::string_view(
+      reinterpret_cast<const char*>(p + udp + 8), udp_length - 8);
+  datagram->payload_offset = udp + 8;
+  return nullptr;
+}
+
+}  // namespace
+
+bool ParsePcap(
+    std::string_view bytes, const std::string& name,
+    const std::function<bool(const UdpDatagram&, std::string*)>& on_datagram,
+    std::map<std::string, std::int64_t>* skipped, std::int64_t* packets,
+    std::string* error) {
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  PcapFormat format;
+  if (!ReadPcapHeader(bytes, name, &format, error)) return false;
   std::size_t at = 24;
   while (at < bytes.size()) {
-    const std::size_t record = at;
-    if (bytes.size() - at < 16) {
-      *error = At(name, record, "truncated pcap packet header");
+    PacketHeader header;
+    if (!ReadPacketHeader(bytes, at, format, name, &header, error))
       return false;
-    }
-    const std::uint32_t seconds = Load32(data + at, swap);
-    const std::uint32_t fraction = Load32(data + at + 4, swap);
-    const std::uint32_t captured = Load32(data + at + 8, swap);
-    const std::uint32_t original = Load32(data + at + 12, swap);
-    at += 16;
-    if (captured > kMaxPacketBytes) {
-      *error = At(name, record,
-                  "pcap packet length " + std::to_string(captured) +
-                      " exceeds the limit of " +
-                      std::to_string(kMaxPacketBytes) + " bytes");
-      return false;
-    }
-    if (captured > bytes.size() - at) {
-      *error = At(name, record,
-                  "pcap packet of " + std::to_string(captured) +
-                      " bytes runs past the end (" +
-                      std::to_string(bytes.size() - at) + " bytes left)");
-      return false;
-    }
-    if ((!nanos && fraction >= 1000000u) ||
-        (nanos && fraction >= 1000000000u)) {
-      *error = At(name, record, "pcap timestamp fraction out of range");
-      return false;
-    }
     ++*packets;
-    const unsigned char* p = data + at;
-    const std::size_t n = captured;
-    const std::size_t packet_offset = at;
-    at += captured;
-    if (captured < original) {
+    const std::size_t packet_offset = at + 16;
+    at = packet_offset + header.captured;
+    if (header.captured < header.original) {
       ++(*skipped)["packet cut short by the capture's snap length"];
       continue;
     }
-    std::size_t ip = 0;
-    unsigned ethertype = 0x0800;
-    if (link == 1) {
-      if (n < 14) {
-        ++(*skipped)["runt Ethernet frame"];
-        continue;
-      }
-      ethertype = Be16(p + 12);
-      ip = 14;
-      if (ethertype == 0x8100 && n >= 18) {
-        ethertype = Be16(p + 16);
-        ip = 18;
-      }
-    } else if (link == 113) {
-      if (n < 16) {
-        ++(*skipped)["runt Linux cooked frame"];
-        continue;
-      }
-      ethertype = Be16(p + 14);
-      ip = 16;
-    }
-    if (ethertype != 0x0800 || n - ip < 20 || (p[ip] >> 4) != 4) {
-      ++(*skipped)["not an IPv4 packet"];
-      continue;
-    }
-    const std::size_t ihl = 4u * (p[ip] & 0x0F);
-    const std::size_t total = Be16(p + ip + 2);
-    if (ihl < 20 || total < ihl + 8 || total > n - ip) {
-      ++(*skipped)["malformed IPv4 header"];
-      continue;
-    }
-    if (p[ip + 9] != 17) {
-      ++(*skipped)["not a UDP packet"];
-      continue;
-    }
-    if ((Be16(p + ip + 6) & 0x3FFF) != 0) {
-      ++(*skipped)["IPv4 fragment (not reassembled)"];
-      continue;
-    }
-    const std::size_t udp = ip + ihl;
-    const std::size_t udp_length = Be16(p + udp + 4);
-    if (udp_length < 8 || udp_length > total - ihl) {
-      ++(*skipped)["malformed UDP header"];
-      continue;
-    }
     UdpDatagram datagram;
-    datagram.unix_ns = static_cast<std::int64_t>(seconds) * 1000000000 +
-                       static_cast<std::int64_t>(fraction) * (nanos ? 1 : 1000);
-    datagram.source_port = static_cast<int>(Be16(p + udp));
-    datagram.destination_port = static_cast<int>(Be16(p + udp + 2));
-    datagram.payload = std::string_view(
-        reinterpret_cast<const char*>(p + udp + 8), udp_length - 8);
-    datagram.payload_offset = packet_offset + udp + 8;
+    const char* skip = Decapsulate(data + packet_offset, header.captured,
+                                   format.link, &datagram);
+    if (skip != nullptr) {
+      ++(*skipped)[skip];
+      continue;
+    }
+    datagram.unix_ns =
+        static_cast<std::int64_t>(header.seconds) * 1000000000 +
+        static_cast<std::int64_t>(header.fraction) * (format.nanos ? 1 : 1000);
+    datagram.payload_offset += packet_offset;
     if (!on_datagram(datagram, error)) return false;
   }
   return true;

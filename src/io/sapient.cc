@@ -236,6 +236,25 @@ class Reader {
              bool* has_z, std::string* error);
   bool Detection(const Frame& frame, const pb::SapientMessage& message,
                  double time_s, NodeState* node, std::string* error);
+  // The detection's radar by its node; false with *keep false when skipped.
+  bool NodeRadar(const Frame& frame, const std::string& node_id,
+                 NodeState* node, bool* keep, std::string* error);
+  // Radians per unit of angle and metres per unit of range.
+  bool RangeBearingScales(const Frame& frame, const pb::RangeBearing& rb,
+                          double* angle_scale, double* range_scale,
+                          std::string* error);
+  // The node's north datum, which must not change between its detections.
+  bool RangeBearingDatum(const Frame& frame, const pb::RangeBearing& rb,
+                         const std::string& node_id, NodeState* node,
+                         std::string* error);
+  // A range_bearing or location detection into `d`; *keep false when it is
+  // skipped (counted by reason).
+  bool FromRangeBearing(const Frame& frame, const pb::RangeBearing& rb,
+                        const std::string& node_id, NodeState* node,
+                        ImportedDetection* d, bool* keep, std::string* error);
+  bool FromLocation(const Frame& frame, const pb::Location& location,
+                    const NodeState& node, ImportedDetection* d, bool* keep,
+                    std::string* error);
 
   const std::string& name_;
   ImportBuilder* builder_;
@@ -376,32 +395,172 @@ bool Reader::Message(const Frame& frame, std::string* error) {
   return Detection(frame, message_, time_s, &node, error);
 }
 
+bool Reader::NodeRadar(const Frame& frame, const std::string& node_id,
+                       NodeState* node, bool* keep, std::string* error) {
+  if (node->radar == -2) {
+    node->radar = builder_->RadarForKey(node_id, true);
+    if (node->radar < 0) {
+      builder_->log().Warn("node " + node_id +
+                           " is not in --network: its detections are skipped");
+    }
+  }
+  if (node->radar < 0) {
+    builder_->Skip("node not in --network");
+    *keep = false;
+    return true;
+  }
+  if (!node->has_position) {
+    return Fail(frame,
+                "detection of node " + node_id +
+                    " before any StatusReport.node_location of that node",
+                error);
+  }
+  return true;
+}
+
+bool Reader::RangeBearingScales(const Frame& frame, const pb::RangeBearing& rb,
+                                double* angle_scale, double* range_scale,
+                                std::string* error) {
+  switch (rb.coordinate_system()) {
+    case pb::RANGE_BEARING_COORDINATE_SYSTEM_DEGREES_M:
+      *angle_scale = DegToRad(1.0), *range_scale = 1.0;
+      return true;
+    case pb::RANGE_BEARING_COORDINATE_SYSTEM_RADIANS_M:
+      *angle_scale = 1.0, *range_scale = 1.0;
+      return true;
+    case pb::RANGE_BEARING_COORDINATE_SYSTEM_DEGREES_KM:
+      *angle_scale = DegToRad(1.0), *range_scale = 1000.0;
+      return true;
+    case pb::RANGE_BEARING_COORDINATE_SYSTEM_RADIANS_KM:
+      *angle_scale = 1.0, *range_scale = 1000.0;
+      return true;
+    default:
+      return Fail(frame,
+                  "range_bearing coordinate_system " +
+                      std::to_string(rb.coordinate_system()) +
+                      " is not one of 1-4 (degrees/radians, m/km)",
+                  error);
+  }
+}
+
+bool Reader::RangeBearingDatum(const Frame& frame, const pb::RangeBearing& rb,
+                               const std::string& node_id, NodeState* node,
+                               std::string* error) {
+  const char* datum = nullptr;
+  switch (rb.datum()) {
+    case pb::RANGE_BEARING_DATUM_TRUE:
+      datum = "true";
+      break;
+    case pb::RANGE_BEARING_DATUM_MAGNETIC:
+      datum = "magnetic";
+      break;
+    case pb::RANGE_BEARING_DATUM_GRID:
+      datum = "grid";
+      break;
+    case pb::RANGE_BEARING_DATUM_PLATFORM:
+      datum = "platform";
+      break;
+    case pb::RANGE_BEARING_DATUM_UNSPECIFIED:
+      datum = "";
+      break;
+    default:
+      return Fail(frame,
+                  "range_bearing datum " + std::to_string(rb.datum()) +
+                      " is not one of 0-4",
+                  error);
+  }
+  if (node->datum_seen && node->datum != datum) {
+    return Fail(frame,
+                "node " + node_id + " changes its north datum from '" +
+                    node->datum + "' to '" + datum + "'",
+                error);
+  }
+  node->datum_seen = true;
+  node->datum = datum;
+  return true;
+}
+
+bool Reader::FromRangeBearing(const Frame& frame, const pb::RangeBearing& rb,
+                              const std::string& node_id, NodeState* node,
+                              ImportedDetection* d, bool* keep,
+                              std::string* error) {
+  double angle_scale = 0.0, range_scale = 0.0;
+  if (!RangeBearingScales(frame, rb, &angle_scale, &range_scale, error) ||
+      !RangeBearingDatum(frame, rb, node_id, node, error)) {
+    return false;
+  }
+  const double values[] = {rb.range(),         rb.azimuth(),
+                           rb.elevation(),     rb.range_error(),
+                           rb.azimuth_error(), rb.elevation_error()};
+  for (double v : values) {
+    if (!std::isfinite(v))
+      return Fail(frame, "range_bearing holds a non-finite value", error);
+  }
+  if (!rb.has_range() || !rb.has_azimuth()) {
+    builder_->Skip(rb.has_range() ? "range_bearing without azimuth"
+                                  : "range_bearing without range");
+    *keep = false;
+    return true;
+  }
+  d->range_m = rb.range() * range_scale;
+  d->azimuth_rad = rb.azimuth() * angle_scale;
+  if (d->range_m <= 0.0)
+    return Fail(frame, "range_bearing.range must be > 0", error);
+  if (std::abs(d->azimuth_rad) > 2.0 * kPi)
+    return Fail(frame, "range_bearing.azimuth beyond +-360 degrees", error);
+  if (rb.has_elevation()) {
+    d->elevation_rad = rb.elevation() * angle_scale;
+    if (std::abs(d->elevation_rad) > 0.5 * kPi)
+      return Fail(frame, "range_bearing.elevation beyond +-90 degrees", error);
+  }
+  if (rb.range_error() < 0.0 || rb.azimuth_error() < 0.0 ||
+      rb.elevation_error() < 0.0) {
+    return Fail(frame, "range_bearing holds a negative error", error);
+  }
+  if (rb.has_range_error()) d->range_sigma_m = rb.range_error() * range_scale;
+  if (rb.has_azimuth_error())
+    d->azimuth_sigma_rad = rb.azimuth_error() * angle_scale;
+  if (rb.has_elevation_error())
+    d->elevation_sigma_rad = rb.elevation_error() * angle_scale;
+  return true;
+}
+
+bool Reader::FromLocation(const Frame& frame, const pb::Location& location,
+                          const NodeState& node, ImportedDetection* d,
+                          bool* keep, std::string* error) {
+  Eigen::Vector3d target;
+  bool has_z = false;
+  if (!ToEnu(frame, location, node, "location", &target, &has_z, error))
+    return false;
+  *keep = false;
+  if (!has_z) {
+    builder_->Skip("location without altitude");
+    return true;
+  }
+  const Eigen::Vector3d relative = target - node.position_enu_m;
+  d->range_m = relative.norm();
+  if (d->range_m < 1e-3) {
+    builder_->Skip("location at the node itself");
+    return true;
+  }
+  d->azimuth_rad = WrapToTwoPi(std::atan2(relative.x(), relative.y()));
+  d->elevation_rad = std::atan2(relative.z(), relative.head<2>().norm());
+  d->from_location = true;
+  *keep = true;
+  return true;
+}
+
 bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
                        double time_s, NodeState* node_state,
                        std::string* error) {
   NodeState& node = *node_state;
-  if (node.radar == -2) {
-    node.radar = builder_->RadarForKey(message.node_id(), true);
-    if (node.radar < 0) {
-      builder_->log().Warn("node " + message.node_id() +
-                           " is not in --network: its detections are skipped");
-    }
-  }
-  if (node.radar < 0) {
-    builder_->Skip("node not in --network");
-    return true;
-  }
-  if (!node.has_position) {
-    return Fail(frame,
-                "detection of node " + message.node_id() +
-                    " before any StatusReport.node_location of that node",
-                error);
-  }
+  bool keep = true;
+  if (!NodeRadar(frame, message.node_id(), &node, &keep, error)) return false;
+  if (!keep) return true;
   const pb::DetectionReport& report = message.detection_report();
   ImportedDetection d;
-  ImportedDetection& m = d;
-  m.time_s = time_s;
-  m.radar = node.radar;
+  d.time_s = time_s;
+  d.radar = node.radar;
   if (!WritableId(report.object_id())) {
     return Fail(frame,
                 "object_id holds a space, comma, quote, backslash, control or "
@@ -413,125 +572,22 @@ bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
       node.last_object_id = report.object_id();
       node.last_track = builder_->TrackIndex(report.object_id());
     }
-    m.track = node.last_track;
+    d.track = node.last_track;
   }
   d.source_index = index_;
   if (report.has_range_bearing()) {
-    const pb::RangeBearing& rb = report.range_bearing();
-    double angle_scale = 0.0, range_scale = 0.0;
-    switch (rb.coordinate_system()) {
-      case pb::RANGE_BEARING_COORDINATE_SYSTEM_DEGREES_M:
-        angle_scale = DegToRad(1.0), range_scale = 1.0;
-        break;
-      case pb::RANGE_BEARING_COORDINATE_SYSTEM_RADIANS_M:
-        angle_scale = 1.0, range_scale = 1.0;
-        break;
-      case pb::RANGE_BEARING_COORDINATE_SYSTEM_DEGREES_KM:
-        angle_scale = DegToRad(1.0), range_scale = 1000.0;
-        break;
-      case pb::RANGE_BEARING_COORDINATE_SYSTEM_RADIANS_KM:
-        angle_scale = 1.0, range_scale = 1000.0;
-        break;
-      default:
-        return Fail(frame,
-                    "range_bearing coordinate_system " +
-                        std::to_string(rb.coordinate_system()) +
-                        " is not one of 1-4 (degrees/radians, m/km)",
-                    error);
-    }
-    const char* datum = nullptr;
-    switch (rb.datum()) {
-      case pb::RANGE_BEARING_DATUM_TRUE:
-        datum = "true";
-        break;
-      case pb::RANGE_BEARING_DATUM_MAGNETIC:
-        datum = "magnetic";
-        break;
-      case pb::RANGE_BEARING_DATUM_GRID:
-        datum = "grid";
-        break;
-      case pb::RANGE_BEARING_DATUM_PLATFORM:
-        datum = "platform";
-        break;
-      case pb::RANGE_BEARING_DATUM_UNSPECIFIED:
-        datum = "";
-        break;
-      default:
-        return Fail(frame,
-                    "range_bearing datum " + std::to_string(rb.datum()) +
-                        " is not one of 0-4",
-                    error);
-    }
-    if (node.datum_seen && node.datum != datum) {
-      return Fail(frame,
-                  "node " + message.node_id() +
-                      " changes its north datum from '" + node.datum +
-                      "' to '" + datum + "'",
-                  error);
-    }
-    node.datum_seen = true;
-    node.datum = datum;
-    const double values[] = {rb.range(),         rb.azimuth(),
-                             rb.elevation(),     rb.range_error(),
-                             rb.azimuth_error(), rb.elevation_error()};
-    for (double v : values) {
-      if (!std::isfinite(v))
-        return Fail(frame, "range_bearing holds a non-finite value", error);
-    }
-    if (!rb.has_range()) {
-      builder_->Skip("range_bearing without range");
-      return true;
-    }
-    if (!rb.has_azimuth()) {
-      builder_->Skip("range_bearing without azimuth");
-      return true;
-    }
-    m.range_m = rb.range() * range_scale;
-    m.azimuth_rad = rb.azimuth() * angle_scale;
-    if (m.range_m <= 0.0)
-      return Fail(frame, "range_bearing.range must be > 0", error);
-    if (std::abs(m.azimuth_rad) > 2.0 * kPi)
-      return Fail(frame, "range_bearing.azimuth beyond +-360 degrees", error);
-    if (rb.has_elevation()) {
-      m.elevation_rad = rb.elevation() * angle_scale;
-      if (std::abs(m.elevation_rad) > 0.5 * kPi)
-        return Fail(frame, "range_bearing.elevation beyond +-90 degrees",
-                    error);
-    }
-    if (rb.range_error() < 0.0 || rb.azimuth_error() < 0.0 ||
-        rb.elevation_error() < 0.0) {
-      return Fail(frame, "range_bearing holds a negative error", error);
-    }
-    if (rb.has_range_error()) d.range_sigma_m = rb.range_error() * range_scale;
-    if (rb.has_azimuth_error())
-      d.azimuth_sigma_rad = rb.azimuth_error() * angle_scale;
-    if (rb.has_elevation_error())
-      d.elevation_sigma_rad = rb.elevation_error() * angle_scale;
-  } else if (report.has_location()) {
-    Eigen::Vector3d target;
-    bool has_z = false;
-    if (!ToEnu(frame, report.location(), node, "location", &target, &has_z,
-               error)) {
+    if (!FromRangeBearing(frame, report.range_bearing(), message.node_id(),
+                          &node, &d, &keep, error)) {
       return false;
     }
-    if (!has_z) {
-      builder_->Skip("location without altitude");
-      return true;
-    }
-    const Eigen::Vector3d relative = target - node.position_enu_m;
-    m.range_m = relative.norm();
-    if (m.range_m < 1e-3) {
-      builder_->Skip("location at the node itself");
-      return true;
-    }
-    m.azimuth_rad = WrapToTwoPi(std::atan2(relative.x(), relative.y()));
-    m.elevation_rad = std::atan2(relative.z(), relative.head<2>().norm());
-    d.from_location = true;
+  } else if (report.has_location()) {
+    if (!FromLocation(frame, report.location(), node, &d, &keep, error))
+      return false;
   } else {
     builder_->Skip("neither range_bearing nor location");
     return true;
   }
-  if (builder_->OutsideWindow(time_s)) return true;
+  if (!keep || builder_->OutsideWindow(time_s)) return true;
   if (!node.current_used) {
     node.used.emplace_back(node.position_enu_m, 0);
     node.current_used = true;
@@ -676,6 +732,86 @@ bool ReadSapientFile(const std::string& path, SapientFraming framing,
   return ok;
 }
 
+namespace {
+
+// The mean of the positions a node's detections used, about the first so
+// that a node that never moves keeps its position exactly; `motion_m` is the
+// largest distance of one of them from the mean.
+Eigen::Vector3d MeanUsedPosition(const NodeState& node, double* motion_m) {
+  const Eigen::Vector3d first = node.used.front().first;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  std::int64_t count = 0;
+  for (const auto& [position, n] : node.used) {
+    offset += static_cast<double>(n) * (position - first);
+    count += n;
+  }
+  const Eigen::Vector3d mean = first + offset / static_cast<double>(count);
+  *motion_m = 0.0;
+  for (const auto& used : node.used)
+    *motion_m = std::max(*motion_m, (used.first - mean).norm());
+  return mean;
+}
+
+// What a north datum other than true or grid means for the bias estimated.
+void WarnAboutDatum(const RadarSite& site, bool moved, ImportedLog* log) {
+  if (site.north_datum == "platform") {
+    log->Warn("radar " + site.id +
+              ": north datum is the platform heading; the bias estimated is "
+              "the heading's error and holds only while the heading stays as "
+              "it was" +
+              (moved ? std::string(" (the node moved, so its heading may have "
+                                   "changed)")
+                     : std::string()));
+  } else if (site.north_datum == "magnetic") {
+    log->Warn("radar " + site.id +
+              ": north datum is magnetic; the bias estimated includes the "
+              "magnetic declination at the node");
+  }
+}
+
+// A node's key, datum and mean position into its radar, with warnings.
+void FinishNode(const std::string& node_id, const NodeState& node,
+                const ImportOptions& options, int given, ImportedLog* log) {
+  RadarSite& site = log->network.radars[node.radar];
+  ImportedRadar& imported = log->radars[node.radar];
+  imported.source_key = node_id;
+  if (site.id != node_id) site.sapient_node_id = node_id;
+  if (node.datum_seen && !node.datum.empty()) {
+    if (!site.north_datum.empty() && site.north_datum != node.datum) {
+      log->Warn("radar " + site.id + ": --network says north_datum '" +
+                site.north_datum + "' but the log's range_bearing datum is '" +
+                node.datum + "'; the log's is used");
+    }
+    site.north_datum = node.datum;
+  }
+  if (node.used.empty()) return;
+  double motion = 0.0;
+  const Eigen::Vector3d mean = MeanUsedPosition(node, &motion);
+  // --network positions compare only in the frame of its own origin.
+  if (node.radar < given && options.network->origin) {
+    const double moved = (site.position_enu_m - mean).norm();
+    if (moved > options.max_node_motion_m) {
+      log->Warn("radar " + site.id + ": the log puts the node " +
+                Metres(moved) +
+                " from its --network position; the log's position is used");
+    }
+  }
+  site.position_enu_m = mean;
+  imported.max_motion_m = motion;
+  imported.position_reports = static_cast<std::int64_t>(node.used.size());
+  if (motion > options.max_node_motion_m) {
+    log->Warn("radar " + site.id + " (node " + node_id + ") moved up to " +
+              Metres(motion) +
+              " from its mean position during the flight "
+              "(threshold " +
+              Metres(options.max_node_motion_m) +
+              "); network.json holds the mean, so its ranges carry the motion");
+  }
+  WarnAboutDatum(site, motion > options.max_node_motion_m, log);
+}
+
+}  // namespace
+
 bool FinishSapient(ImportBuilder* builder, ImportedLog* out,
                    std::string* error) {
   SapientState& state = StateOf(builder);
@@ -684,68 +820,7 @@ bool FinishSapient(ImportBuilder* builder, ImportedLog* out,
   const int given =
       options.network ? static_cast<int>(options.network->radars.size()) : 0;
   for (const auto& [node_id, node] : state.nodes) {
-    if (node.radar < 0) continue;
-    RadarSite& site = log.network.radars[node.radar];
-    ImportedRadar& imported = log.radars[node.radar];
-    imported.source_key = node_id;
-    if (site.id != node_id) site.sapient_node_id = node_id;
-    if (node.datum_seen && !node.datum.empty()) {
-      if (!site.north_datum.empty() && site.north_datum != node.datum) {
-        log.Warn("radar " + site.id + ": --network says north_datum '" +
-                 site.north_datum + "' but the log's range_bearing datum is '" +
-                 node.datum + "'; the log's is used");
-      }
-      site.north_datum = node.datum;
-    }
-    if (node.used.empty()) continue;
-    // The mean of the positions its detections used, about the first so that
-    // a node that never moves keeps its position exactly.
-    const Eigen::Vector3d first = node.used.front().first;
-    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-    std::int64_t count = 0;
-    for (const auto& [position, n] : node.used) {
-      offset += static_cast<double>(n) * (position - first);
-      count += n;
-    }
-    const Eigen::Vector3d mean = first + offset / static_cast<double>(count);
-    double motion = 0.0;
-    for (const auto& used : node.used)
-      motion = std::max(motion, (used.first - mean).norm());
-    // --network positions compare only in the frame of its own origin.
-    if (node.radar < given && options.network->origin) {
-      const double moved = (site.position_enu_m - mean).norm();
-      if (moved > options.max_node_motion_m) {
-        log.Warn("radar " + site.id + ": the log puts the node " +
-                 Metres(moved) +
-                 " from its --network position; the log's position is used");
-      }
-    }
-    site.position_enu_m = mean;
-    imported.max_motion_m = motion;
-    imported.position_reports = static_cast<std::int64_t>(node.used.size());
-    if (motion > options.max_node_motion_m) {
-      log.Warn(
-          "radar " + site.id + " (node " + node_id + ") moved up to " +
-          Metres(motion) +
-          " from its mean position during the flight "
-          "(threshold " +
-          Metres(options.max_node_motion_m) +
-          "); network.json holds the mean, so its ranges carry the motion");
-    }
-    if (site.north_datum == "platform") {
-      log.Warn("radar " + site.id +
-               ": north datum is the platform heading; the bias estimated is "
-               "the heading's error and holds only while the heading stays as "
-               "it was" +
-               (motion > options.max_node_motion_m
-                    ? std::string(" (the node moved, so its heading may have "
-                                  "changed)")
-                    : std::string()));
-    } else if (site.north_datum == "magnetic") {
-      log.Warn("radar " + site.id +
-               ": north datum is magnetic; the bias estimated includes the "
-               "magnetic declination at the node");
-    }
+    if (node.radar >= 0) FinishNode(node_id, node, options, given, &log);
   }
   log.time_origin_rule =
       "time_s = SapientMessage.timestamp - the first message's timestamp";
@@ -864,52 +939,87 @@ std::string SapientUlidFor(std::int64_t unix_ms, const std::string& name,
   return ulid;
 }
 
-std::string SapientLogFromFlight(const FlightLog& log,
-                                 const SapientWriteOptions& options) {
-  const LocalFrame frame(options.origin);
-  const int radars = static_cast<int>(log.network.radars.size());
-  std::vector<std::string> node_ids = options.node_ids,
-                           object_ids = options.object_ids;
-  node_ids.resize(radars);
-  object_ids.resize(radars);
-  for (int r = 0; r < radars; ++r) {
-    const std::string& id = log.network.radars[r].id;
-    if (node_ids[r].empty()) node_ids[r] = SapientUuidFor("node " + id);
-    if (object_ids[r].empty())
-      object_ids[r] =
-          SapientUlidFor(options.start_unix_ns / 1000000, "object " + id, 0);
+namespace {
+
+// Writes one flight as a SAPIENT stream: a Registration per node, then the
+// nodes' StatusReports every status_interval_s, interleaved in time with a
+// DetectionReport per measurement.
+class SapientWriter {
+ public:
+  SapientWriter(const FlightLog& log, const SapientWriteOptions& options)
+      : log_(log), options_(options), frame_(options.origin) {
+    const int radars = static_cast<int>(log.network.radars.size());
+    node_ids_ = options.node_ids;
+    object_ids_ = options.object_ids;
+    node_ids_.resize(radars);
+    object_ids_.resize(radars);
+    for (int r = 0; r < radars; ++r) {
+      const std::string& id = log.network.radars[r].id;
+      if (node_ids_[r].empty()) node_ids_[r] = SapientUuidFor("node " + id);
+      if (object_ids_[r].empty())
+        object_ids_[r] =
+            SapientUlidFor(options.start_unix_ns / 1000000, "object " + id, 0);
+    }
+    out_.reserve(log.measurements.size() * 170 + 4096);
   }
-  double first_s = 0.0;
-  for (const Measurement& m : log.measurements) {
-    first_s = std::min(first_s, m.time_s);
+
+  std::string Write() {
+    double first_s = 0.0;
+    for (const Measurement& m : log_.measurements) {
+      first_s = std::min(first_s, m.time_s);
+    }
+    const double start_s = std::floor(first_s);
+    Registrations(start_s);
+    double next_status_s = start_s;
+    for (const Measurement& m : log_.measurements) {
+      while (next_status_s <= m.time_s) {
+        StatusReports(next_status_s);
+        next_status_s += options_.status_interval_s;
+      }
+      DetectionReport(m);
+    }
+    return std::move(out_);
   }
+
+ private:
   // Times at 1 us, the resolution of measurements.csv.
-  auto unix_ns = [&](double time_s) {
-    return options.start_unix_ns +
+  std::int64_t UnixNs(double time_s) const {
+    return options_.start_unix_ns +
            static_cast<std::int64_t>(std::llround(time_s * 1e6)) * 1000;
-  };
-  std::string out, buffer;
-  out.reserve(log.measurements.size() * 170 + 4096);
-  pb::SapientMessage message;
-  auto emit = [&](std::int64_t ns, int radar) {
-    google::protobuf::Timestamp* stamp = message.mutable_timestamp();
+  }
+
+  // Stamps, addresses and frames `message_`.
+  void Emit(std::int64_t ns, int radar) {
+    google::protobuf::Timestamp* stamp = message_.mutable_timestamp();
     stamp->set_seconds(ns / kNanosPerSecond);
     stamp->set_nanos(static_cast<int>(ns % kNanosPerSecond));
-    message.set_node_id(node_ids[radar]);
-    buffer.clear();
-    message.SerializeToString(&buffer);
-    AppendFrame(buffer, options.framing, &out);
-  };
-  std::uint64_t reports = 0;
-  auto status = [&](double time_s) {
-    const std::int64_t ns = unix_ns(time_s);
-    for (int r = 0; r < radars; ++r) {
-      message.Clear();
-      pb::StatusReport* report = message.mutable_status_report();
+    message_.set_node_id(node_ids_[radar]);
+    buffer_.clear();
+    message_.SerializeToString(&buffer_);
+    AppendFrame(buffer_, options_.framing, &out_);
+  }
+
+  void Registrations(double time_s) {
+    for (int r = 0; r < static_cast<int>(node_ids_.size()); ++r) {
+      message_.Clear();
+      pb::Registration::LocationType* type =
+          message_.mutable_registration()
+              ->mutable_status_definition()
+              ->mutable_location_definition();
+      type->set_location_units(pb::LOCATION_COORDINATE_SYSTEM_LAT_LNG_DEG_M);
+      Emit(UnixNs(time_s), r);
+    }
+  }
+
+  void StatusReports(double time_s) {
+    const std::int64_t ns = UnixNs(time_s);
+    for (int r = 0; r < static_cast<int>(node_ids_.size()); ++r) {
+      message_.Clear();
+      pb::StatusReport* report = message_.mutable_status_report();
       report->set_report_id(
-          SapientUlidFor(ns / 1000000, node_ids[r], ++reports));
+          SapientUlidFor(ns / 1000000, node_ids_[r], ++reports_));
       const GeodeticPoint point =
-          frame.ToGeodetic(log.network.radars[r].position_enu_m);
+          frame_.ToGeodetic(log_.network.radars[r].position_enu_m);
       pb::Location* location = report->mutable_node_location();
       location->set_x(point.lon_deg);
       location->set_y(point.lat_deg);
@@ -917,31 +1027,18 @@ std::string SapientLogFromFlight(const FlightLog& log,
       location->set_coordinate_system(
           pb::LOCATION_COORDINATE_SYSTEM_LAT_LNG_DEG_M);
       location->set_datum(pb::LOCATION_DATUM_WGS84_E);
-      emit(ns, r);
+      Emit(ns, r);
     }
-  };
-  const double start_s = std::floor(first_s);
-  for (int r = 0; r < radars; ++r) {
-    message.Clear();
-    pb::Registration::LocationType* type = message.mutable_registration()
-                                               ->mutable_status_definition()
-                                               ->mutable_location_definition();
-    type->set_location_units(pb::LOCATION_COORDINATE_SYSTEM_LAT_LNG_DEG_M);
-    emit(unix_ns(start_s), r);
   }
-  double next_status_s = start_s;
-  for (const Measurement& m : log.measurements) {
-    while (next_status_s <= m.time_s) {
-      status(next_status_s);
-      next_status_s += options.status_interval_s;
-    }
-    const RadarSite& site = log.network.radars[m.radar];
-    const std::int64_t ns = unix_ns(m.time_s);
-    message.Clear();
-    pb::DetectionReport* report = message.mutable_detection_report();
+
+  void DetectionReport(const Measurement& m) {
+    const RadarSite& site = log_.network.radars[m.radar];
+    const std::int64_t ns = UnixNs(m.time_s);
+    message_.Clear();
+    pb::DetectionReport* report = message_.mutable_detection_report();
     report->set_report_id(
-        SapientUlidFor(ns / 1000000, node_ids[m.radar], ++reports));
-    report->set_object_id(object_ids[m.radar]);
+        SapientUlidFor(ns / 1000000, node_ids_[m.radar], ++reports_));
+    report->set_object_id(object_ids_[m.radar]);
     pb::RangeBearing* rb = report->mutable_range_bearing();
     rb->set_range(m.range_m);
     rb->set_azimuth(RadToDeg(m.azimuth_rad));
@@ -954,9 +1051,23 @@ std::string SapientLogFromFlight(const FlightLog& log,
       rb->set_elevation_error(RadToDeg(site.elevation_sigma_rad));
     rb->set_coordinate_system(pb::RANGE_BEARING_COORDINATE_SYSTEM_DEGREES_M);
     rb->set_datum(DatumOf(site.north_datum));
-    emit(ns, m.radar);
+    Emit(ns, m.radar);
   }
-  return out;
+
+  const FlightLog& log_;
+  const SapientWriteOptions& options_;
+  const LocalFrame frame_;
+  std::vector<std::string> node_ids_, object_ids_;
+  std::string out_, buffer_;
+  pb::SapientMessage message_;
+  std::uint64_t reports_ = 0;
+};
+
+}  // namespace
+
+std::string SapientLogFromFlight(const FlightLog& log,
+                                 const SapientWriteOptions& options) {
+  return SapientWriter(log, options).Write();
 }
 
 }  // namespace radarcal

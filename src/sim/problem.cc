@@ -311,6 +311,110 @@ void ReadRoute(JsonFields* f, Route* route) {
   }
 }
 
+// A "sensor" object at `pointer`: its keys over the model `s` holds.
+bool ReadSensorObject(const std::string& path, const std::string& pointer,
+                      const nlohmann::json& json, SensorModel* s,
+                      std::string* error) {
+  JsonFields f(path, pointer, json);
+  f.OnlyKeys(kSensorKeys);
+  ReadSensor(path, &f, json, s);
+  if (!f.ok()) *error = f.error();
+  return f.ok();
+}
+
+// The optional geodetic origin.
+bool ReadProblemOrigin(const std::string& path, const nlohmann::json& origin,
+                       Problem* problem, std::string* error) {
+  JsonFields o(path, "/origin", origin);
+  GeodeticPoint point;
+  o.OnlyKeys({"lat_deg", "lon_deg", "height_m"});
+  ReadGeodeticFields(&o, &point);
+  if (!o.ok()) {
+    *error = o.error();
+    return false;
+  }
+  problem->origin = point;
+  return true;
+}
+
+// The sensor model shared by all radars (with the faults that change it) and
+// the route.
+bool ReadModelAndRoute(const std::string& path, const nlohmann::json* sensor,
+                       const nlohmann::json* faults,
+                       const nlohmann::json& route, SensorModel* base,
+                       Problem* problem, std::string* error) {
+  if (sensor != nullptr) {
+    if (!ReadSensorObject(path, "/sensor", *sensor, base, error)) return false;
+  }
+  if (faults != nullptr) {
+    JsonFields g(path, "/faults", *faults);
+    ReadFaults(path, &g, *faults, &problem->faults, base);
+    if (!g.ok()) {
+      *error = g.error();
+      return false;
+    }
+  }
+  JsonFields r(path, "/route", route);
+  ReadRoute(&r, &problem->route);
+  if (!r.ok()) {
+    *error = r.error();
+    return false;
+  }
+  return true;
+}
+
+// Radar i: its position and its overrides of the base sensor model.
+bool ReadProblemRadar(const std::string& path, size_t i,
+                      const nlohmann::json& json, const SensorModel& base,
+                      std::set<std::string>* ids, ProblemRadar* radar,
+                      std::string* error) {
+  const std::string pointer = "/radars/" + std::to_string(i);
+  JsonFields r(path, pointer, json);
+  radar->sensor = base;
+  r.OnlyKeys({"id", "east_m", "north_m", "up_m", "sensor", "comment"});
+  r.Id("id", &radar->id);
+  r.NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+             &radar->position_enu_m.x());
+  r.NumberIn("north_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
+             &radar->position_enu_m.y());
+  r.NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+             &radar->position_enu_m.z());
+  if (r.ok() && !ids->insert(radar->id).second) {
+    r.Fail("id", "duplicate radar id '" + radar->id + "'");
+  }
+  if (const nlohmann::json* overrides = r.Object("sensor", false)) {
+    if (!ReadSensorObject(path, pointer + "/sensor", *overrides, &radar->sensor,
+                          error)) {
+      return false;
+    }
+  }
+  if (!r.ok()) {
+    *error = r.error();
+    return false;
+  }
+  return true;
+}
+
+// The scans a run draws, bounded before any is drawn.
+bool CheckScanCount(const std::string& path, const Problem& problem,
+                    std::string* error) {
+  FlightPath flight_path;
+  std::string why;
+  FlightPath::FromRoute(problem.route, &flight_path, &why);
+  double scans = 0.0;
+  for (const ProblemRadar& radar : problem.radars) {
+    scans += flight_path.duration_s() * radar.sensor.scan_rate_hz.Max();
+  }
+  if (scans > limits::kMaxSimulatedScans) {
+    *error = JsonError(path, "/radars",
+                       "a run would draw " + std::to_string(scans) +
+                           " scans; at most 5e7 (shorten the route or lower "
+                           "the scan rates)");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ReadProblem(const std::string& path, Problem* problem,
@@ -328,99 +432,27 @@ bool ReadProblem(const std::string& path, Problem* problem,
   const nlohmann::json* route = f.Object("route", true);
   const nlohmann::json* faults = f.Object("faults", false);
   if (const nlohmann::json* origin = f.Object("origin", false)) {
-    JsonFields o(path, "/origin", *origin);
-    GeodeticPoint point;
-    o.OnlyKeys({"lat_deg", "lon_deg", "height_m"});
-    ReadGeodeticFields(&o, &point);
-    if (!o.ok()) {
-      *error = o.error();
-      return false;
-    }
-    problem->origin = point;
+    if (!ReadProblemOrigin(path, *origin, problem, error)) return false;
   }
   if (!f.ok()) {
     *error = f.error();
     return false;
   }
-
   SensorModel base;
-  if (sensor != nullptr) {
-    JsonFields s(path, "/sensor", *sensor);
-    s.OnlyKeys(kSensorKeys);
-    ReadSensor(path, &s, *sensor, &base);
-    if (!s.ok()) {
-      *error = s.error();
-      return false;
-    }
-  }
-  if (faults != nullptr) {
-    JsonFields g(path, "/faults", *faults);
-    ReadFaults(path, &g, *faults, &problem->faults, &base);
-    if (!g.ok()) {
-      *error = g.error();
-      return false;
-    }
-  }
-  {
-    JsonFields r(path, "/route", *route);
-    ReadRoute(&r, &problem->route);
-    if (!r.ok()) {
-      *error = r.error();
-      return false;
-    }
-  }
+  if (!ReadModelAndRoute(path, sensor, faults, *route, &base, problem, error))
+    return false;
   if (radars->size() < 2) {
     *error = JsonError(path, "/radars", "a network needs at least 2 radars");
     return false;
   }
   std::set<std::string> ids;
   for (size_t i = 0; i < radars->size(); ++i) {
-    const std::string pointer = "/radars/" + std::to_string(i);
-    JsonFields r(path, pointer, (*radars)[i]);
     ProblemRadar radar;
-    radar.sensor = base;
-    r.OnlyKeys({"id", "east_m", "north_m", "up_m", "sensor", "comment"});
-    r.Id("id", &radar.id);
-    r.NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
-               &radar.position_enu_m.x());
-    r.NumberIn("north_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
-               &radar.position_enu_m.y());
-    r.NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
-               &radar.position_enu_m.z());
-    if (r.ok() && !ids.insert(radar.id).second) {
-      r.Fail("id", "duplicate radar id '" + radar.id + "'");
-    }
-    if (const nlohmann::json* overrides = r.Object("sensor", false)) {
-      JsonFields s(path, pointer + "/sensor", *overrides);
-      s.OnlyKeys(kSensorKeys);
-      ReadSensor(path, &s, *overrides, &radar.sensor);
-      if (!s.ok()) {
-        *error = s.error();
-        return false;
-      }
-    }
-    if (!r.ok()) {
-      *error = r.error();
+    if (!ReadProblemRadar(path, i, (*radars)[i], base, &ids, &radar, error))
       return false;
-    }
     problem->radars.push_back(radar);
   }
-  // The scans a run draws, bounded before any is drawn.
-  FlightPath flight_path;
-  std::string why;
-  FlightPath::FromRoute(problem->route, &flight_path, &why);
-  double scans = 0.0;
-  for (const ProblemRadar& radar : problem->radars) {
-    scans += flight_path.duration_s() * radar.sensor.scan_rate_hz.Max();
-  }
-  if (scans > limits::kMaxSimulatedScans) {
-    *error = JsonError(path, "/radars",
-                       "a run would draw " + std::to_string(scans) +
-                           " scans; at most 5e7 (shorten the route or lower "
-                           "the scan rates)");
-    return false;
-  }
-  return true;
+  return CheckScanCount(path, *problem, error);
 }
 
 }  // namespace radarcal

@@ -7,11 +7,11 @@
 
 namespace radarcal {
 
-bool FlightPath::FromRoute(const Route& route, FlightPath* path,
-                           std::string* error) {
-  *path = FlightPath();
-  path->speed_mps_ = route.speed_mps;
-  path->height_m_ = route.height_m;
+namespace {
+
+// Heights, when given, one per waypoint and finite; no two consecutive
+// waypoints coincide.
+bool CheckWaypoints(const Route& route, std::string* error) {
   const std::vector<Eigen::Vector2d>& w = route.waypoints_enu_m;
   const size_t n = w.size();
   if (!route.heights_m.empty() && route.heights_m.size() != n) {
@@ -26,7 +26,6 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
       return false;
     }
   }
-  path->heights_m_ = route.heights_m;
   for (size_t i = 0; i + 1 < n; ++i) {
     if ((w[i + 1] - w[i]).norm() < 1e-6) {
       *error = "route: waypoints " + std::to_string(i) + " and " +
@@ -34,22 +33,30 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
       return false;
     }
   }
-  // Tangent distance of the arc at each interior corner: R tan(turn / 2).
-  std::vector<double> cut(n, 0.0);
-  std::vector<double> turn(n, 0.0);
+  return true;
+}
+
+// The signed turn at each interior corner and the tangent distance of its
+// arc, R tan(turn / 2); fails on a reversal or arcs that do not fit a leg.
+bool CornerCuts(const Route& route, std::vector<double>* cut,
+                std::vector<double>* turn, std::string* error) {
+  const std::vector<Eigen::Vector2d>& w = route.waypoints_enu_m;
+  const size_t n = w.size();
+  cut->assign(n, 0.0);
+  turn->assign(n, 0.0);
   for (size_t i = 1; i + 1 < n; ++i) {
     const Eigen::Vector2d in = (w[i] - w[i - 1]).normalized();
     const Eigen::Vector2d out = (w[i + 1] - w[i]).normalized();
-    turn[i] = std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out));
-    if (std::abs(turn[i]) > 0.99 * M_PI) {
+    (*turn)[i] = std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out));
+    if (std::abs((*turn)[i]) > 0.99 * M_PI) {
       *error = "route: the route reverses direction at waypoint " +
                std::to_string(i) + "; add a waypoint to turn around";
       return false;
     }
-    cut[i] = route.turn_radius_m * std::tan(std::abs(turn[i]) / 2.0);
+    (*cut)[i] = route.turn_radius_m * std::tan(std::abs((*turn)[i]) / 2.0);
   }
   for (size_t i = 0; i + 1 < n; ++i) {
-    if (cut[i] + cut[i + 1] > (w[i + 1] - w[i]).norm() + 1e-9) {
+    if ((*cut)[i] + (*cut)[i + 1] > (w[i + 1] - w[i]).norm() + 1e-9) {
       *error = "route: the turn arcs at waypoints " + std::to_string(i) +
                " and " + std::to_string(i + 1) +
                " do not fit on the leg between them; " +
@@ -57,6 +64,22 @@ bool FlightPath::FromRoute(const Route& route, FlightPath* path,
       return false;
     }
   }
+  return true;
+}
+
+}  // namespace
+
+bool FlightPath::FromRoute(const Route& route, FlightPath* path,
+                           std::string* error) {
+  *path = FlightPath();
+  path->speed_mps_ = route.speed_mps;
+  path->height_m_ = route.height_m;
+  const std::vector<Eigen::Vector2d>& w = route.waypoints_enu_m;
+  const size_t n = w.size();
+  if (!CheckWaypoints(route, error)) return false;
+  path->heights_m_ = route.heights_m;
+  std::vector<double> cut, turn;
+  if (!CornerCuts(route, &cut, &turn, error)) return false;
   double distance = 0.0;
   path->waypoint_distance_m_.assign(n, 0.0);
   for (size_t i = 0; i + 1 < n; ++i) {

@@ -115,6 +115,102 @@ void TiltedAzimuthElevation(const Eigen::Vector3d& line_of_sight_enu,
   *elevation_rad = std::atan2(a.z(), a.head<2>().norm());
 }
 
+namespace {
+
+// What network.json states of a radar: its position and, when the oracle
+// option or the problem's (wrong) statement asks for them, its sigmas.
+RadarSite StatedSite(const ProblemRadar& radar, const RadarTruth& t,
+                     const FaultModel& faults, const SimulateOptions& options) {
+  RadarSite site;
+  site.id = radar.id;
+  site.position_enu_m = radar.position_enu_m;
+  // The oracle option wins over a problem's wrong statement.
+  const double stated_scale =
+      options.write_sigmas ? 1.0 : faults.stated_sigma_scale.value_or(kNaN);
+  if (!std::isnan(stated_scale)) {
+    site.range_sigma_m = t.range_sigma_m * stated_scale;
+    site.azimuth_sigma_rad = t.azimuth_sigma_rad * stated_scale;
+    site.elevation_sigma_rad = t.elevation_sigma_rad * stated_scale;
+  }
+  return site;
+}
+
+// False when a fault loses the drone in this scan: out of range, too slow
+// radially, or a missed detection.
+bool Detected(const FlightPath& path, const FaultModel& faults, double time,
+              const Eigen::Vector3d& relative, const ScanDraws& d) {
+  const double slant_m = relative.norm();
+  if (faults.detection_range_m > 0.0 && slant_m > faults.detection_range_m)
+    return false;
+  if (faults.min_radial_speed_mps > 0.0) {
+    const double radial_mps = path.Velocity(time).dot(relative) / slant_m;
+    if (std::abs(radial_mps) < faults.min_radial_speed_mps) return false;
+  }
+  return d.detection < faults.detection_probability;
+}
+
+// The radar's report of the drone at `relative` (ENU, from the radar) at
+// true time `time`; *clutter when the scan's draw replaced it by an outlier.
+Measurement MeasureScan(const ProblemRadar& radar, const RadarTruth& t,
+                        const FaultModel& faults, double time,
+                        const Eigen::Vector3d& relative, const ScanDraws& d,
+                        const ExtraScanDraws& e, bool* clutter) {
+  const double slant_m = relative.norm();
+  Measurement m;
+  m.time_s = time + t.time_offset_s;
+  // Student-t noise scales the same normal draws, so it keeps their signs.
+  const double range_t =
+      StudentTFactor(t.range_noise_dof, e.range_chi_square_seed);
+  const double azimuth_t =
+      StudentTFactor(t.azimuth_noise_dof, e.azimuth_chi_square_seed);
+  m.range_m =
+      slant_m + t.range_bias_m + t.range_sigma_m * d.range_noise * range_t;
+  double antenna_azimuth_rad = 0.0, antenna_elevation_rad = 0.0;
+  TiltedAzimuthElevation(relative, t.tilt_rad, t.tilt_direction_rad,
+                         &antenna_azimuth_rad, &antenna_elevation_rad);
+  double azimuth_rad =
+      antenna_azimuth_rad + t.azimuth_bias_rad +
+      t.azimuth_sigma_rad * d.azimuth_noise * azimuth_t +
+      AzimuthDistortionRad(t, std::atan2(relative.x(), relative.y()), slant_m);
+  if (radar.sensor.measures_elevation) {
+    m.elevation_rad =
+        antenna_elevation_rad + t.elevation_sigma_rad * d.elevation_noise;
+  }
+  *clutter = d.clutter < faults.clutter_rate;
+  if (*clutter) {
+    m.range_m += faults.clutter_range_m * d.clutter_range;
+    azimuth_rad += DegToRad(faults.clutter_azimuth_deg) * d.clutter_azimuth;
+  }
+  m.range_m = std::max(m.range_m, 0.1);  // a radar never reports range <= 0
+  m.azimuth_rad = WrapToTwoPi(azimuth_rad);
+  return m;
+}
+
+// Every scan of radar `index` over the flight, appended to `rows` as
+// (detection, is clutter). `rng` is the radar's first stream.
+void ScanRadar(const ProblemRadar& radar, int index, const RadarTruth& t,
+               std::uint64_t scan_stream_seed, const FlightPath& path,
+               const FaultModel& faults, Rng* rng,
+               std::vector<std::pair<Measurement, bool>>* rows) {
+  const double duration = path.duration_s();
+  for (long scan = 0;; ++scan) {
+    const double time =
+        t.scan_phase_s + static_cast<double>(scan) / t.scan_rate_hz;
+    if (time > duration) break;
+    const ScanDraws d = DrawScan(rng);
+    const ExtraScanDraws e = DrawExtraScan(scan_stream_seed, scan);
+    const Eigen::Vector3d relative = path.Position(time) - radar.position_enu_m;
+    if (!Detected(path, faults, time, relative, d)) continue;
+    bool clutter = false;
+    Measurement m =
+        MeasureScan(radar, t, faults, time, relative, d, e, &clutter);
+    m.radar = index;
+    rows->emplace_back(m, clutter);
+  }
+}
+
+}  // namespace
+
 bool Simulate(const Problem& problem, std::uint64_t seed,
               const SimulateOptions& options, SimulatedFlight* flight,
               std::string* error) {
@@ -122,7 +218,6 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
   if (!FlightPath::FromRoute(problem.route, &flight->path, error)) return false;
   const FlightPath& path = flight->path;
   const FaultModel& faults = problem.faults;
-  const double duration = path.duration_s();
 
   SimulationTruth& truth = flight->truth;
   truth.problem = problem.name;
@@ -131,10 +226,9 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
   if (!options.write_sigmas && faults.stated_sigma_scale) {
     truth.stated_sigma_scale = *faults.stated_sigma_scale;
   }
-  truth.flight_duration_s = duration;
+  truth.flight_duration_s = path.duration_s();
   Network& network = flight->log.network;
   network.origin = problem.origin;
-  std::vector<Measurement>& measurements = flight->log.measurements;
   std::vector<std::pair<Measurement, bool>> rows;  // detection, is clutter
 
   for (size_t i = 0; i < problem.radars.size(); ++i) {
@@ -148,74 +242,15 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
     RadarTruth t = DrawRadar(radar, &rng);
     DrawRadarExtras(radar, &extra_rng, &t);
     truth.radars.push_back(t);
-    RadarSite site;
-    site.id = radar.id;
-    site.position_enu_m = radar.position_enu_m;
-    // The oracle option wins over a problem's wrong statement.
-    const double stated_scale =
-        options.write_sigmas ? 1.0 : faults.stated_sigma_scale.value_or(kNaN);
-    if (!std::isnan(stated_scale)) {
-      site.range_sigma_m = t.range_sigma_m * stated_scale;
-      site.azimuth_sigma_rad = t.azimuth_sigma_rad * stated_scale;
-      site.elevation_sigma_rad = t.elevation_sigma_rad * stated_scale;
-    }
-    network.radars.push_back(site);
-
-    for (long scan = 0;; ++scan) {
-      const double time =
-          t.scan_phase_s + static_cast<double>(scan) / t.scan_rate_hz;
-      if (time > duration) break;
-      const ScanDraws d = DrawScan(&rng);
-      const ExtraScanDraws e = DrawExtraScan(scan_stream_seed, scan);
-      const Eigen::Vector3d relative =
-          path.Position(time) - radar.position_enu_m;
-      const double slant_m = relative.norm();
-      // Faults that lose the drone.
-      if (faults.detection_range_m > 0.0 && slant_m > faults.detection_range_m)
-        continue;
-      if (faults.min_radial_speed_mps > 0.0) {
-        const double radial_mps = path.Velocity(time).dot(relative) / slant_m;
-        if (std::abs(radial_mps) < faults.min_radial_speed_mps) continue;
-      }
-      if (d.detection >= faults.detection_probability) continue;
-
-      Measurement m;
-      m.time_s = time + t.time_offset_s;
-      m.radar = static_cast<int>(i);
-      // Student-t noise scales the same normal draws, so it keeps their signs.
-      const double range_t =
-          StudentTFactor(t.range_noise_dof, e.range_chi_square_seed);
-      const double azimuth_t =
-          StudentTFactor(t.azimuth_noise_dof, e.azimuth_chi_square_seed);
-      m.range_m =
-          slant_m + t.range_bias_m + t.range_sigma_m * d.range_noise * range_t;
-      double antenna_azimuth_rad = 0.0, antenna_elevation_rad = 0.0;
-      TiltedAzimuthElevation(relative, t.tilt_rad, t.tilt_direction_rad,
-                             &antenna_azimuth_rad, &antenna_elevation_rad);
-      double azimuth_rad =
-          antenna_azimuth_rad + t.azimuth_bias_rad +
-          t.azimuth_sigma_rad * d.azimuth_noise * azimuth_t +
-          AzimuthDistortionRad(t, std::atan2(relative.x(), relative.y()),
-                               slant_m);
-      if (radar.sensor.measures_elevation) {
-        m.elevation_rad =
-            antenna_elevation_rad + t.elevation_sigma_rad * d.elevation_noise;
-      }
-      const bool clutter = d.clutter < faults.clutter_rate;
-      if (clutter) {
-        m.range_m += faults.clutter_range_m * d.clutter_range;
-        azimuth_rad += DegToRad(faults.clutter_azimuth_deg) * d.clutter_azimuth;
-      }
-      m.range_m = std::max(m.range_m, 0.1);  // a radar never reports range <= 0
-      m.azimuth_rad = WrapToTwoPi(azimuth_rad);
-      rows.emplace_back(m, clutter);
-    }
+    network.radars.push_back(StatedSite(radar, t, faults, options));
+    ScanRadar(radar, static_cast<int>(i), t, scan_stream_seed, path, faults,
+              &rng, &rows);
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
     return a.first.time_s < b.first.time_s;
   });
   for (const auto& [m, clutter] : rows) {
-    measurements.push_back(m);
+    flight->log.measurements.push_back(m);
     flight->clutter.push_back(clutter);
   }
   return true;

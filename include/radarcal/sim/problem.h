@@ -11,6 +11,7 @@
 
 #include "radarcal/core/geodesy.h"
 #include "radarcal/sim/random.h"
+#include "radarcal/sim/route.h"
 
 namespace radarcal {
 
@@ -72,21 +73,6 @@ struct FaultModel {
   double clutter_azimuth_deg = 0.0;
   // network.json states sigmas = drawn sigmas * this (a wrong statement).
   std::optional<double> stated_sigma_scale;
-};
-
-// The drone's route: a polyline flown at constant ground speed, corners
-// rounded with circular arcs of `turn_radius_m`, at a constant height or at
-// heights given per waypoint and interpolated along the path.
-struct Route {
-  std::vector<Eigen::Vector2d> waypoints_enu_m;  // east, north
-  double speed_mps = 10.0;                       // horizontal (ground) speed
-  // ENU up when constant. With heights_m, ReadProblem sets it to the flight's
-  // mean height (for tools that need one height); the path ignores it.
-  double height_m = 20.0;
-  // Optional: ENU up at every waypoint (same length as waypoints_enu_m);
-  // linear in path distance between the waypoints' nearest path points.
-  std::vector<double> heights_m;
-  double turn_radius_m = 50.0;
 };
 
 struct ProblemRadar {
