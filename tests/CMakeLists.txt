@@ -35,7 +35,5 @@ add_test(NAME plot_study_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_study_smoke.sh $<TARGET_FILE:radarcal_cli>
           ${PROJECT_SOURCE_DIR})
 add_test(NAME plot_routes_smoke
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot_routes.py
-          --output_dir ${CMAKE_CURRENT_BINARY_DIR}/routes
-          ${PROJECT_SOURCE_DIR}/problems/paper_3radar.json
-          ${PROJECT_SOURCE_DIR}/problems/paper_4radar.json)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_routes_smoke.sh $<TARGET_FILE:radarcal_cli>
+          ${PROJECT_SOURCE_DIR})

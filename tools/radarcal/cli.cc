@@ -46,9 +46,9 @@ const std::vector<Command>& Commands() {
        "measurements.csv (or a SAPIENT or ASTERIX log), truth.json and "
        "trajectory_truth.csv",
        "--problem=F --seed=N --output_dir=D [--format=csv|sapient|asterix048] "
-       "[--start_time_utc=T]",
+       "[--start_time_utc=T] [--trajectory_step_s=S]",
        {"problem", "seed", "output_dir", "write_sigmas", "format",
-        "start_time_utc"},
+        "start_time_utc", "trajectory_step_s"},
        RunSimulate},
       {"import",
        "read a field log (SAPIENT BSI Flex 335 v2.0, ASTERIX CAT048 raw or "

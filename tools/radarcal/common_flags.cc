@@ -144,13 +144,21 @@ std::string DefaultProblemPath() {
   return std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json";
 }
 
-bool WriteSimulatedFlight(const SimulatedFlight& flight, OutputFolder* out,
+bool WriteTruthFiles(const SimulatedFlight& flight, double trajectory_step_s,
+                     OutputFolder* out, std::string* error) {
+  return out->Write("truth.json", TruthToJson(flight.truth), error) &&
+         out->Write(
+             "trajectory_truth.csv",
+             TrajectoryToCsv(SampleTruePath(flight.path, trajectory_step_s)),
+             error);
+}
+
+bool WriteSimulatedFlight(const SimulatedFlight& flight,
+                          double trajectory_step_s, OutputFolder* out,
                           std::string* error) {
   return out->Write("network.json", NetworkToJson(flight.log.network), error) &&
          out->Write("measurements.csv", MeasurementsToCsv(flight.log), error) &&
-         out->Write("truth.json", TruthToJson(flight.truth), error) &&
-         out->Write("trajectory_truth.csv",
-                    TrajectoryToCsv(SampleTruePath(flight.path, 1.0)), error);
+         WriteTruthFiles(flight, trajectory_step_s, out, error);
 }
 
 bool FilterTrack(const std::string& track_id, FlightLog* log,

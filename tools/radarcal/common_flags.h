@@ -41,9 +41,15 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
 // The default problem: the bundled paper 4-radar network.
 std::string DefaultProblemPath();
 
-// Writes a simulated flight as simulate does: network.json, measurements.csv,
-// truth.json and trajectory_truth.csv.
-bool WriteSimulatedFlight(const SimulatedFlight& flight, OutputFolder* out,
+// Writes a simulated flight's truth.json and trajectory_truth.csv (the true
+// path every `trajectory_step_s` seconds).
+bool WriteTruthFiles(const SimulatedFlight& flight, double trajectory_step_s,
+                     OutputFolder* out, std::string* error);
+
+// Writes a simulated flight as simulate does: network.json, measurements.csv
+// and the truth files.
+bool WriteSimulatedFlight(const SimulatedFlight& flight,
+                          double trajectory_step_s, OutputFolder* out,
                           std::string* error);
 
 // Keeps only the rows of one track (no-op for an empty id); fails when nothing

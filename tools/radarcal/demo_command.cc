@@ -53,7 +53,7 @@ int RunDemo() {
                 .c_str());
   if (!FLAGS_output_dir.empty()) {
     OutputFolder out(FLAGS_output_dir);
-    if (!WriteSimulatedFlight(flight, &out, &error) ||
+    if (!WriteSimulatedFlight(flight, kTrajectoryStepS, &out, &error) ||
         !out.Write("calibration.json", CalibrationsToJson(results), &error)) {
       return BadInput(error);
     }

@@ -30,6 +30,9 @@ DEFINE_string(format, "",
 DEFINE_string(start_time_utc, "2024-06-01T12:00:00Z",
               "simulate: UTC of the flight's time 0 in the SAPIENT and "
               "ASTERIX logs, YYYY-MM-DDTHH:MM:SS[.f]Z");
+DEFINE_double(trajectory_step_s, radarcal::kTrajectoryStepS,
+              "simulate: time step of trajectory_truth.csv (s), in [0.01, "
+              "3600]; the end of the flight is always a sample");
 
 namespace radarcal::cli {
 namespace {
@@ -37,13 +40,6 @@ namespace {
 // Where a simulated network without an origin is put for the formats that
 // need geodetic positions (SAPIENT): the example origin of the README.
 constexpr GeodeticPoint kDefaultOrigin = {54.3520, 18.6466, 0.0};
-
-bool WriteTruthFiles(const SimulatedFlight& flight, OutputFolder* out,
-                     std::string* error) {
-  return out->Write("truth.json", TruthToJson(flight.truth), error) &&
-         out->Write("trajectory_truth.csv",
-                    TrajectoryToCsv(SampleTruePath(flight.path, 1.0)), error);
-}
 
 bool WriteSapientFlight(SimulatedFlight flight, std::int64_t start_ns,
                         OutputFolder* out, std::string* error) {
@@ -60,7 +56,7 @@ bool WriteSapientFlight(SimulatedFlight flight, std::int64_t start_ns,
   return out->Write("network.json", NetworkToJson(log.network), error) &&
          out->Write("flight.sapient", SapientLogFromFlight(log, options),
                     error) &&
-         WriteTruthFiles(flight, out, error);
+         WriteTruthFiles(flight, FLAGS_trajectory_step_s, out, error);
 }
 
 bool WriteAsterixFlight(SimulatedFlight flight, std::int64_t start_ns,
@@ -81,7 +77,7 @@ bool WriteAsterixFlight(SimulatedFlight flight, std::int64_t start_ns,
          out->Write("flight.ast", blocks, error) &&
          out->Write("flight.pcap", Asterix048PcapFromFlight(log, options),
                     error) &&
-         WriteTruthFiles(flight, out, error);
+         WriteTruthFiles(flight, FLAGS_trajectory_step_s, out, error);
 }
 
 }  // namespace
@@ -103,6 +99,8 @@ int RunSimulate() {
         "YYYY-MM-DDTHH:MM:SS[.f]Z, got '" +
         FLAGS_start_time_utc + "'");
   }
+  if (!(FLAGS_trajectory_step_s >= 0.01 && FLAGS_trajectory_step_s <= 3600.0))
+    return BadInput("simulate: --trajectory_step_s must be in [0.01, 3600] s");
   const std::string path =
       FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
   Problem problem;
@@ -120,11 +118,11 @@ int RunSimulate() {
   }
   const std::string& dir = FLAGS_output_dir;
   OutputFolder out(dir);
-  const bool ok = format == "sapient"
-                      ? WriteSapientFlight(flight, start_ns, &out, &error)
-                  : format == "asterix048"
-                      ? WriteAsterixFlight(flight, start_ns, &out, &error)
-                      : WriteSimulatedFlight(flight, &out, &error);
+  const bool ok =
+      format == "sapient" ? WriteSapientFlight(flight, start_ns, &out, &error)
+      : format == "asterix048"
+          ? WriteAsterixFlight(flight, start_ns, &out, &error)
+          : WriteSimulatedFlight(flight, FLAGS_trajectory_step_s, &out, &error);
   if (!ok) return BadInput(error);
   out.Commit();
   const std::vector<int> counts = flight.log.CountPerRadar();

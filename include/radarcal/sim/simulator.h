@@ -67,6 +67,10 @@ void TiltedAzimuthElevation(const Eigen::Vector3d& line_of_sight_enu,
                             double tilt_rad, double tilt_direction_rad,
                             double* azimuth_rad, double* elevation_rad);
 
+// The sample interval (s) of trajectory_truth.csv unless simulate's
+// --trajectory_step_s asks for another.
+inline constexpr double kTrajectoryStepS = 1.0;
+
 // The true path sampled every `step_s` seconds (and at the end of the flight).
 std::vector<TrajectorySample> SampleTruePath(const FlightPath& path,
                                              double step_s);
