@@ -1,6 +1,6 @@
 // The command line end to end: help, simulate (byte-identical for a seed),
 // calibrate (both estimators, its three output files), apply (Eq. 24, other
-// columns intact), crlb, and exit code 3 when estimation fails.
+// columns intact), crlb, and exit code 3 when the estimator relied on fails.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
@@ -188,6 +188,107 @@ TEST_F(CliTest, EstimationFailureExitsThreeWithNoNumbers) {
   EXPECT_EQ(calibration["results"][0]["status"], "failed");
   EXPECT_TRUE(calibration["results"][0]["radars"][0]["azimuth_correction_deg"]
                   .is_null());
+  EXPECT_FALSE(std::filesystem::exists(Dir("out") + "/trajectory.csv"));
+}
+
+// With two estimators the exit code follows batch, the one the user relies
+// on; a baseline that cannot run is reported in its own result and on stderr.
+class TwoEstimatorExitTest : public CliTest {
+ protected:
+  // The paper 4-radar flight of seed 3 in `folder`; with `split`, R1 keeps only
+  // the second half of its detections and R4 only the first, so at no time do
+  // all four radars have readings around it (no common epoch for the paper's
+  // method), while three always see the drone together (enough for batch).
+  void WriteFlight(const std::string& folder, bool split) {
+    flight_ = testing::SimulateOrFail(testing::LoadProblem("paper_4radar"), 3);
+    FlightLog log = flight_.log;
+    if (split) {
+      const double half_s = flight_.truth.flight_duration_s / 2.0;
+      std::vector<Measurement> kept;
+      for (const Measurement& m : log.measurements) {
+        const std::string& id = log.network.radars[m.radar].id;
+        if ((id == "R1" && m.time_s < half_s) ||
+            (id == "R4" && m.time_s > half_s))
+          continue;
+        kept.push_back(m);
+      }
+      log.measurements = kept;
+    }
+    std::filesystem::create_directories(Dir(folder));
+    std::string error;
+    ASSERT_TRUE(
+        WriteNetwork(Dir(folder) + "/network.json", log.network, &error))
+        << error;
+    ASSERT_TRUE(
+        WriteMeasurements(Dir(folder) + "/measurements.csv", log, &error))
+        << error;
+  }
+
+  testing::CliResult Calibrate(const std::string& folder,
+                               const std::string& estimator,
+                               const std::string& out,
+                               const std::string& extra = "") {
+    std::vector<std::string> args = {
+        "calibrate", "--network=" + Dir(folder) + "/network.json",
+        "--measurements=" + Dir(folder) + "/measurements.csv",
+        "--output_dir=" + Dir(out), "--estimator=" + estimator};
+    if (!extra.empty()) args.push_back(extra);
+    return Run(args);
+  }
+
+  nlohmann::json Results(const std::string& out) {
+    return nlohmann::json::parse(Slurp(Dir(out) + "/calibration.json"))
+        .at("results");
+  }
+
+  SimulatedFlight flight_;
+};
+
+TEST_F(TwoEstimatorExitTest, BaselineThatCannotRunExitsZeroWhenBatchWorks) {
+  WriteFlight("split", true);
+  const testing::CliResult both = Calibrate("split", "both", "out");
+  EXPECT_EQ(both.code, 0) << both.out << both.err;
+  EXPECT_NE(both.err.find("radarcal: epoch_average failed: no common epochs"),
+            std::string::npos)
+      << both.err;
+  EXPECT_EQ(both.err.find("batch failed"), std::string::npos) << both.err;
+  const nlohmann::json results = Results("out");
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0]["estimator"], "batch");
+  EXPECT_EQ(results[0]["status"], "converged");
+  EXPECT_EQ(results[1]["estimator"], "epoch_average");
+  EXPECT_EQ(results[1]["status"], "failed");
+  EXPECT_NE(results[1]["message"].get<std::string>().find("no common epochs"),
+            std::string::npos);
+  for (size_t r = 0; r < 4; ++r) {
+    const double expected = RadToDeg(-flight_.truth.radars[r].azimuth_bias_rad);
+    EXPECT_NEAR(results[0]["radars"][r]["azimuth_correction_deg"].get<double>(),
+                expected, 0.25)
+        << "radar " << r;
+    EXPECT_TRUE(results[1]["radars"][r]["azimuth_correction_deg"].is_null());
+  }
+  EXPECT_TRUE(std::filesystem::exists(Dir("out") + "/trajectory.csv"));
+  EXPECT_TRUE(std::filesystem::exists(Dir("out") + "/residuals.csv"));
+
+  // Asked for alone, the baseline is what the user relies on.
+  const testing::CliResult alone = Calibrate("split", "epoch_average", "alone");
+  EXPECT_EQ(alone.code, 3) << alone.out << alone.err;
+  EXPECT_EQ(Results("alone")[0]["status"], "failed");
+}
+
+TEST_F(TwoEstimatorExitTest, BatchFailureExitsThreeEvenWhenTheBaselineWorks) {
+  WriteFlight("full", false);
+  // One Levenberg-Marquardt iteration cannot converge on this flight.
+  const testing::CliResult both =
+      Calibrate("full", "both", "out", "--max_iterations=1");
+  EXPECT_EQ(both.code, 3) << both.out << both.err;
+  EXPECT_EQ(both.err.rfind("radarcal: batch failed: ", 0), 0u) << both.err;
+  EXPECT_EQ(both.err.find("epoch_average failed"), std::string::npos)
+      << both.err;
+  const nlohmann::json results = Results("out");
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0]["status"], "failed");
+  EXPECT_EQ(results[1]["status"], "converged");
   EXPECT_FALSE(std::filesystem::exists(Dir("out") + "/trajectory.csv"));
 }
 

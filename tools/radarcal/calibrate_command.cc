@@ -77,14 +77,7 @@ int RunCalibrate() {
   if (!ok) return BadInput(error);
   out.Commit();
   std::printf("%s", CalibrationTable(log.network, results, nullptr).c_str());
-  int status = kExitOk;
-  for (const Calibration& c : results) {
-    if (c.IsUsable()) continue;
-    std::fprintf(stderr, "radarcal: %s failed: %s\n", c.estimator.c_str(),
-                 c.message.c_str());
-    status = kExitEstimationFailed;
-  }
-  return status;
+  return ExitCodeOf(results);
 }
 
 }  // namespace radarcal::cli

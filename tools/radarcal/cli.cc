@@ -127,7 +127,9 @@ void PrintUsage(FILE* out) {
     std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
   std::fprintf(
       out,
-      "\nexit codes: 0 ok, 2 bad input or usage, 3 estimation failed\n"
+      "\nexit codes: 0 ok, 2 bad input or usage, 3 estimation failed (batch "
+      "whenever it ran, else epoch_average; a failed baseline beside batch is "
+      "reported and exits 0)\n"
       "logging: --v=1 verbose (solver reports), --logtostderr (default on)\n");
 }
 

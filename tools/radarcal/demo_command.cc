@@ -59,10 +59,7 @@ int RunDemo() {
     }
     out.Commit();
   }
-  for (const Calibration& c : results) {
-    if (!c.IsUsable()) return kExitEstimationFailed;
-  }
-  return kExitOk;
+  return ExitCodeOf(results);
 }
 
 }  // namespace radarcal::cli

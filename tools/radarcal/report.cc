@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cli.h"
 #include "radarcal/core/angles.h"
 
 namespace radarcal::cli {
@@ -76,6 +77,24 @@ std::string CalibrationTable(const Network& network,
     for (const std::string& w : c.warnings) out += "  warning: " + w + "\n";
   }
   return out;
+}
+
+int ExitCodeOf(const std::vector<Calibration>& results) {
+  if (results.empty()) return kExitOk;
+  const Calibration* relied_on = &results.front();
+  for (const Calibration& c : results) {
+    if (c.estimator == "batch") relied_on = &c;
+  }
+  for (const Calibration& c : results) {
+    if (c.IsUsable()) continue;
+    const std::string note =
+        &c == relied_on ? ""
+                        : " (a comparison only: the exit code follows " +
+                              relied_on->estimator + ")";
+    std::fprintf(stderr, "radarcal: %s failed: %s%s\n", c.estimator.c_str(),
+                 c.message.c_str(), note.c_str());
+  }
+  return relied_on->IsUsable() ? kExitOk : kExitEstimationFailed;
 }
 
 }  // namespace radarcal::cli

@@ -1,4 +1,5 @@
-// Per-radar tables printed by calibrate and demo.
+// Per-radar tables printed by calibrate and demo, and the exit code their
+// results give.
 #ifndef RADARCAL_TOOLS_REPORT_H_
 #define RADARCAL_TOOLS_REPORT_H_
 
@@ -16,6 +17,13 @@ std::string CalibrationTable(const Network& network,
                              const std::vector<Calibration>& results,
                              const SimulationTruth* truth,
                              const std::vector<double>* crlb_rad = nullptr);
+
+// Prints one "radarcal: <estimator> failed: <why>" line on stderr per failed
+// result and returns the exit code. It follows the estimator the user relies
+// on: batch whenever it ran (a baseline beside it is for comparison, and its
+// failure is reported but exits 0), else the only result (epoch_average
+// alone). kExitEstimationFailed when that one failed, kExitOk otherwise.
+int ExitCodeOf(const std::vector<Calibration>& results);
 
 }  // namespace radarcal::cli
 
