@@ -37,3 +37,11 @@ add_test(NAME plot_study_smoke
 add_test(NAME plot_routes_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_routes_smoke.sh $<TARGET_FILE:radarcal_cli>
           ${PROJECT_SOURCE_DIR})
+
+# Layers, include cycles and function length (tests/code_structure_check.py).
+# MarginalizeOnto (src/estimators/information.cc) is being split on another
+# branch; drop its --allow_long when that lands.
+add_test(NAME code_structure
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_structure_check.py
+          --layers --function_length 80 --allow_long MarginalizeOnto
+          ${PROJECT_SOURCE_DIR})
