@@ -6,7 +6,8 @@
   and no two modules include each other, directly or through others (a module
   is a header with its source: include/radarcal/x/y.h + src/x/y.cc).
 --function_length N: no function in src/ is longer than N lines, but for the
-  ones that read as the paper's own steps (ALLOWED_LONG).
+  ones that read as the paper's own steps (ALLOWED_LONG) and those named by
+  --allow_long NAME (repeatable: a known finding whose fix is under way).
 """
 import argparse
 import os
@@ -83,7 +84,7 @@ def strip(line):
     return line.split("//")[0]
 
 
-def check_function_length(root, limit):
+def check_function_length(root, limit, allowed=()):
     problems = []
     starts = re.compile(r"^[A-Za-z_]")
     not_functions = ("namespace", "using", "class ", "struct ", "enum ",
@@ -113,8 +114,8 @@ def check_function_length(root, limit):
                 length = k - i + 1
                 name = re.search(r"([A-Za-z_][\w:]*)\s*\(", line)
                 name = name.group(1).split("::")[-1] if name else line
-                exempt = name in ALLOWED_LONG or (name.startswith("Make") and
-                                                  name.endswith("Table"))
+                exempt = name in ALLOWED_LONG or name in allowed or (
+                    name.startswith("Make") and name.endswith("Table"))
                 if length > limit and not exempt:
                     problems.append(
                         f"{os.path.relpath(path, root)}:{i + 1}: "
@@ -128,12 +129,16 @@ def main():
     parser.add_argument("root")
     parser.add_argument("--layers", action="store_true")
     parser.add_argument("--function_length", type=int, default=0)
+    parser.add_argument("--allow_long", action="append", default=[],
+                        metavar="NAME",
+                        help="a function exempt from --function_length")
     args = parser.parse_args()
     problems = []
     if args.layers:
         problems += check_layers(args.root)
     if args.function_length:
-        problems += check_function_length(args.root, args.function_length)
+        problems += check_function_length(args.root, args.function_length,
+                                          args.allow_long)
     for p in problems:
         print(p)
     sys.exit(1 if problems else 0)
