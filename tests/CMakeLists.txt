@@ -39,9 +39,6 @@ add_test(NAME plot_routes_smoke
           ${PROJECT_SOURCE_DIR})
 
 # Layers, include cycles and function length (tests/code_structure_check.py).
-# MarginalizeOnto (src/estimators/information.cc) is being split on another
-# branch; drop its --allow_long when that lands.
 add_test(NAME code_structure
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_structure_check.py
-          --layers --function_length 80 --allow_long MarginalizeOnto
-          ${PROJECT_SOURCE_DIR})
+          --layers --function_length 80 ${PROJECT_SOURCE_DIR})
