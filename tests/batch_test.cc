@@ -427,5 +427,38 @@ TEST(BatchMonteCarlo, FivePercentClutterWithinBarAndHalfTheBaseline) {
   EXPECT_LE(nees, 1.4);
 }
 
+// 25% of the detections with a gross azimuth error (uniform in +-30 deg) and a
+// correct range: the clutter mixture keeps the batch near the bound of the
+// inliers alone with an honest sigma (quad_log was at ~4x the bound, NEES ~16).
+TEST(BatchMonteCarlo, QuarterAzimuthClutterNearTheInliersBound) {
+  const int runs = 30;
+  const MonteCarlo mc = RunMonteCarlo("stress_clutter_azimuth25", runs);
+  double batch = 0.0, crlb = 0.0;
+  for (size_t r = 0; r < mc.batch_sum2.size(); ++r) {
+    batch += mc.batch_sum2[r];
+    crlb += mc.crlb_sum2[r];
+  }
+  const double efficiency = std::sqrt(batch / crlb);
+  const double nees = mc.nees_sum / mc.samples;
+  std::printf("stress_clutter_azimuth25: efficiency %.3f, NEES %.3f\n",
+              efficiency, nees);
+  EXPECT_LE(efficiency, 1.25);
+  EXPECT_GE(nees, 0.6);
+  EXPECT_LE(nees, 1.5);
+}
+
+TEST(Batch, ReportsEachRadarsClutterShareAndBothSigmas) {
+  const Problem problem = testing::LoadProblem("stress_clutter_azimuth25");
+  const SimulatedFlight flight = SimulateOrFail(problem, 3);
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  for (const RadarCalibration& rc : result.calibration.radars) {
+    EXPECT_NEAR(rc.clutter_share, 0.25, 0.04) << rc.id;
+    EXPECT_NEAR(RadToDeg(rc.clutter_azimuth_spread_rad), 30.0, 4.0) << rc.id;
+    EXPECT_GT(rc.azimuth_correction_sandwich_sigma_rad, 0.0) << rc.id;
+    EXPECT_GT(rc.azimuth_correction_model_sigma_rad, 0.0) << rc.id;
+  }
+}
+
 }  // namespace
 }  // namespace radarcal

@@ -32,6 +32,7 @@ std::string OtherValue(OptionType type, const std::string& text,
       if (name == "loss") return text == "cauchy" ? "huber" : "cauchy";
       if (name == "linear_solver") return "cgnr";
       if (name == "baseline_height_model") return "known_height";
+      if (name == "covariance") return text == "model" ? "sandwich" : "model";
       break;
   }
   ADD_FAILURE() << "no other value for " << name;
@@ -76,7 +77,7 @@ TEST(OptionTable, NamesAreUniqueAcrossTables) {
 
 TEST(OptionTable, TheLibraryDefaultIsTheMeasuredLoss) {
   EXPECT_EQ(FindOption(BatchOptionTable(), "loss")->get(BatchOptions()),
-            "quad_log");
+            "mixture");
 }
 
 // `radarcal help <command>` prints "--name (type, default: X)" for every flag;

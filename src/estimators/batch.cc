@@ -508,9 +508,19 @@ bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
       fit.mixture_fitted ? fit.built.blocks.measurements : fit.inliers;
   blocks.insert(blocks.end(), fit.built.blocks.priors.begin(),
                 fit.built.blocks.priors.end());
-  return information->Compute(
-      fit.built.problem.get(), blocks, fit.built.blocks.variable_parameters,
-      [&p](const double* block) { return p.IsKnot(block); }, marginal);
+  const auto is_knot = [&p](const double* block) { return p.IsKnot(block); };
+  if (!information->Compute(fit.built.problem.get(), blocks,
+                            fit.built.blocks.variable_parameters, is_knot,
+                            marginal)) {
+    return false;
+  }
+  if (!marginal.apply_loss || !information->marginal().singular) return true;
+  // The exact Hessian of the redescending mixture can be singular where clutter
+  // dominates; its clamped form cannot.
+  marginal.clamp_curvature = true;
+  return information->Compute(fit.built.problem.get(), blocks,
+                              fit.built.blocks.variable_parameters, is_knot,
+                              marginal);
 }
 
 // The reported sigma of a block of interest (BatchOptions::covariance).

@@ -24,6 +24,8 @@ constexpr double kMaxRangeSpreadM = 1e5;
 constexpr int kMaxIterations = 50;
 constexpr double kTolerance = 1e-4;
 constexpr int kMinMeasurements = 10;
+// The floor of noise.cc: noise-free data still whiten.
+constexpr double kMinAzimuthSigmaRad = 1e-4 * kPi / 180.0;
 // A change of the share by this much counts like a 100% change of a sigma.
 constexpr double kShareChangeScale = 0.1;
 
@@ -101,8 +103,9 @@ double Maximize(const RadarResiduals& x, const std::vector<double>& inlier,
   m->clutter_share = std::clamp(1.0 - n_in / static_cast<double>(x.size()),
                                 kMinShare, kMaxShare);
   double change = 0.0;
-  if (n_in > 0.0 && sum_a2 > 0.0) {
-    const double refined = std::sqrt(sum_a2 / n_in);
+  if (n_in > 0.0) {
+    const double refined =
+        std::max(kMinAzimuthSigmaRad, std::sqrt(sum_a2 / n_in));
     change = std::abs(refined / sigma->azimuth_rad - 1.0);
     sigma->azimuth_rad = refined;
   }

@@ -54,8 +54,9 @@ struct Layout {
 // (c = 2 rho'', dropped where it would make W indefinite, as Ceres does).
 class BlockEvaluator {
  public:
-  BlockEvaluator(ceres::Problem* problem, const Layout& layout, bool apply_loss)
-      : problem_(problem), layout_(layout), apply_loss_(apply_loss) {}
+  BlockEvaluator(ceres::Problem* problem, const Layout& layout,
+                 const MarginalOptions& options)
+      : problem_(problem), layout_(layout), options_(options) {}
 
   bool Evaluate(ceres::ResidualBlockId id) {
     problem_->GetParameterBlocksForResidualBlock(id, &blocks_);
@@ -108,18 +109,19 @@ class BlockEvaluator {
   void Weigh(const ceres::LossFunction* loss) {
     rho1_ = 1.0;
     c_ = 0.0;
-    if (!apply_loss_ || loss == nullptr) return;
+    if (!options_.apply_loss || loss == nullptr) return;
     double s = 0.0;
     for (double r : residual_) s += r * r;
     double rho[3];
     loss->Evaluate(s, rho);
     rho1_ = rho[1];
     c_ = 2.0 * rho[2];
+    if (options_.clamp_curvature && rho[1] + 2.0 * rho[2] * s <= 0.0) c_ = 0.0;
   }
 
   ceres::Problem* problem_;
   const Layout& layout_;
-  const bool apply_loss_;
+  const MarginalOptions& options_;
   int rows_ = 0;
   std::vector<double*> blocks_;
   std::vector<double> residual_;
@@ -251,13 +253,14 @@ void Invert(const Eigen::MatrixXd& s, MarginalInformation* result) {
 // the small-sample factor G / (G - 1) of G clusters.
 bool SandwichMeat(ceres::Problem* problem,
                   const std::vector<ceres::ResidualBlockId>& residual_blocks,
-                  const std::vector<long>& clusters, const Layout& layout,
-                  const Eigen::MatrixXd& influence, bool apply_loss,
-                  Eigen::MatrixXd* meat, int* num_clusters) {
+                  const MarginalOptions& options, const Layout& layout,
+                  const Eigen::MatrixXd& influence, Eigen::MatrixXd* meat,
+                  int* num_clusters) {
+  const std::vector<long>& clusters = options.clusters;
   const int p = layout.num_interest, nn = layout.num_nuisance;
   std::unordered_map<long, int> index;
   std::vector<Eigen::VectorXd> sums;
-  BlockEvaluator e(problem, layout, apply_loss);
+  BlockEvaluator e(problem, layout, options);
   Eigen::VectorXd u(p);
   for (size_t k = 0; k < residual_blocks.size(); ++k) {
     if (!e.Evaluate(residual_blocks[k])) return false;
@@ -299,7 +302,7 @@ bool MarginalizeOnto(ceres::Problem* problem,
   const Layout layout(problem, nuisance, interest);
   const int p = layout.num_interest;
   InformationParts parts(layout, Bandwidth(problem, residual_blocks, layout));
-  BlockEvaluator evaluator(problem, layout, options.apply_loss);
+  BlockEvaluator evaluator(problem, layout, options);
   for (ceres::ResidualBlockId id : residual_blocks) {
     if (!evaluator.Evaluate(id)) return false;
     parts.Add(evaluator);
@@ -327,8 +330,8 @@ bool MarginalizeOnto(ceres::Problem* problem,
     return true;
   }
   Eigen::MatrixXd meat;
-  if (!SandwichMeat(problem, residual_blocks, options.clusters, layout,
-                    influence, options.apply_loss, &meat, &result->clusters)) {
+  if (!SandwichMeat(problem, residual_blocks, options, layout, influence, &meat,
+                    &result->clusters)) {
     return false;
   }
   result->sandwich_covariance = result->covariance * meat * result->covariance;

@@ -40,6 +40,11 @@ struct MarginalInformation {
 struct MarginalOptions {
   // Weight each block by its loss function (W_i above); else W_i = I.
   bool apply_loss = false;
+  // Drop a block's curvature term 2 rho'' r r^T where it would make W_i
+  // indefinite (as Ceres does): H is then positive definite even when a
+  // redescending loss makes the exact Hessian singular, at the price of a
+  // model covariance that is an upper bound there.
+  bool clamp_curvature = false;
   // Also the sandwich covariance, with one score cluster per distinct value
   // of `clusters` (aligned with the residual blocks; empty: one per block).
   bool sandwich = false;
