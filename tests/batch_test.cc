@@ -215,10 +215,16 @@ TEST(Batch, WarnsWhenTheRadarsAreNearlyColocated) {
   const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
   ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
   EXPECT_EQ(ObservabilityWarnings(result.calibration), 3);
+  // The warning follows the model's sigma (the geometry's): here the sandwich,
+  // from few effectively informative residuals, reads ~13% lower.
   for (int r = 0; r < 3; ++r) {
     EXPECT_GT(
-        RadToDeg(result.calibration.radars[r].azimuth_correction_sigma_rad),
+        RadToDeg(
+            result.calibration.radars[r].azimuth_correction_model_sigma_rad),
         1.0);
+    EXPECT_GT(
+        RadToDeg(result.calibration.radars[r].azimuth_correction_sigma_rad),
+        0.8);
   }
 }
 

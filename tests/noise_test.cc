@@ -31,6 +31,20 @@ TEST(RobustSigma, IgnoresGrossOutliers) {
   EXPECT_NEAR(RobustSigma(values), 1.0, 0.08);
 }
 
+TEST(MixtureSigma, GaussianAndMostlyContaminatedValues) {
+  Rng rng(9);
+  std::vector<double> clean, contaminated;
+  for (int i = 0; i < 20000; ++i) clean.push_back(2.5 * rng.Normal());
+  EXPECT_NEAR(MixtureSigma(clean), 2.5, 0.05);
+  // 58% contaminated: the share of triples with a clutter sample at 25%.
+  for (int i = 0; i < 20000; ++i) {
+    contaminated.push_back(rng.Uniform() < 0.58 ? rng.Uniform(-200.0, 200.0)
+                                                : rng.Normal());
+  }
+  EXPECT_NEAR(MixtureSigma(contaminated), 1.0, 0.05);
+  EXPECT_GT(RobustSigma(contaminated), 3.0);  // what it replaces fails here
+}
+
 TEST(RobustSigma, EdgeCases) {
   EXPECT_TRUE(std::isnan(RobustSigma({})));
   EXPECT_EQ(RobustSigma({0.0, 0.0, 0.0}), 0.0);

@@ -31,9 +31,21 @@ ROWS = [
     ("paper_4radar", "default", [], None),
     ("stress_clutter", "default", [], None),
     ("stress_clutter_azimuth", "default", [], None),
+    ("stress_clutter10", "default", [], None),
+    ("stress_clutter25", "default", [], None),
+    ("stress_clutter_azimuth10", "default", [], None),
+    ("stress_clutter_azimuth25", "default", [], None),
+    ("stress_student_t3", "default", [], None),
+    ("stress_student_t5", "default", [], None),
+    ("stress_mixture", "default", [], None),
+    ("stress_sigma_misfit", "default", [], None),
     ("stress_dropouts", "default", [], None),
     ("stress_clock_offset", "--estimate_time_offset", ["--estimate_time_offset"], None),
     ("stress_clock_offset", "none", [], "stress_clock_offset/--estimate_time_offset"),
+    ("stress_clock_offset_large", "--estimate_time_offset",
+     ["--estimate_time_offset"], None),
+    ("stress_clock_offset_large", "none", [],
+     "stress_clock_offset_large/--estimate_time_offset"),
     ("stress_range_bias", "--estimate_range_bias", ["--estimate_range_bias"], None),
     ("stress_range_bias", "none", [], "stress_range_bias/--estimate_range_bias"),
     ("stress_2radar", "default", [], None),
@@ -41,9 +53,23 @@ ROWS = [
     ("stress_short_90s", "default", [], None),
     ("stress_3d", "default", [], None),
     ("stress_8radar", "default", [], None),
+    # Deviations the batch model does not represent yet (issue 13): the bound is
+    # that of the same flight without them.
+    ("stress_bearing_harmonic", "default", [], "unmodelled"),
+    ("stress_range_slope", "default", [], "unmodelled"),
+    ("stress_tilt", "default", [], "unmodelled"),
+    ("stress_climb", "default", [], "unmodelled"),
+    ("stress_terrain", "default", [], "unmodelled"),
 ]
 
 TARGET_EFFICIENCY = 1.15
+# Under clutter the bound is that of the inliers alone; the target allows 1.2.
+TARGET_EFFICIENCY_CLUTTER = 1.2
+
+
+def target_efficiency(problem):
+    clutter = "clutter" in problem or "mixture" in problem
+    return TARGET_EFFICIENCY_CLUTTER if clutter else TARGET_EFFICIENCY
 TARGET_NEES = (0.8, 1.25)
 
 
@@ -121,16 +147,18 @@ def main():
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for problem, label, _, covering in ROWS:
         runs, stats = results[problem + "/" + label]
-        bound_stats = results[covering][1] if covering else stats
+        bound_stats = results[covering][1] if covering in results else stats
         crlb = bound_stats["batch"]["all_radars"]["rms_crlb_deg"]
         baseline, _ = row_cells(stats["epoch_average"], runs, crlb, False)
         batch, efficiency = row_cells(stats["batch"], runs, crlb, True)
         nees = stats["batch"]["all_radars"]["nees"]
         failed = stats["batch"]["failed_runs"]
-        if covering:
+        if covering == "unmodelled":
+            verdict = "not modelled yet"
+        elif covering:
             verdict = "model lacks the fault"
         else:
-            met = (efficiency is not None and efficiency <= TARGET_EFFICIENCY and
+            met = (efficiency is not None and efficiency <= target_efficiency(problem) and
                    failed == 0 and TARGET_NEES[0] <= nees <= TARGET_NEES[1])
             verdict = "met" if met else "MISSED"
         lines.append("| %s | %s | %s | %s | %s |" % (
@@ -138,8 +166,8 @@ def main():
     table = "\n".join(lines) + "\n"
     header = ("Stress matrix: %d runs per row, seed %d; RMS, worst: constant azimuth error "
               "after calibration, all radars pooled; eff.: RMS / RMS CRLB; targets: batch "
-              "efficiency <= %.2f, 0 failures, NEES in [%.2f, %.2f].\n\n" % (
-                  args.runs, args.seed, TARGET_EFFICIENCY, TARGET_NEES[0], TARGET_NEES[1]))
+              "efficiency <= %.2f (%.2f with clutter), 0 failures, NEES in [%.2f, %.2f].\n\n" % (
+                  args.runs, args.seed, TARGET_EFFICIENCY, TARGET_EFFICIENCY_CLUTTER, TARGET_NEES[0], TARGET_NEES[1]))
     sys.stdout.write(header + table)
     if args.output:
         with open(args.output, "w") as f:

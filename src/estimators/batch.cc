@@ -567,11 +567,16 @@ void WarnAboutRadar(const BatchOptions& options, const BatchFit& fit, int r,
     warnings->push_back("radar " + id +
                         ": azimuth bias is not observable (singular "
                         "information)");
-  } else if (rc.azimuth_correction_sigma_rad >
+  } else if (std::max(rc.azimuth_correction_sigma_rad,
+                      rc.azimuth_correction_model_sigma_rad) >
              DegToRad(options.warn_sigma_deg)) {
-    warnings->push_back("radar " + id +
-                        ": azimuth bias poorly observable (sigma " +
-                        FormatDeg(rc.azimuth_correction_sigma_rad) + ")");
+    // The geometry's verdict: the larger of the reported and the model sigma
+    // (a sandwich from few informative residuals can read low).
+    warnings->push_back(
+        "radar " + id + ": azimuth bias poorly observable (sigma " +
+        FormatDeg(std::max(rc.azimuth_correction_sigma_rad,
+                           rc.azimuth_correction_model_sigma_rad)) +
+        ")");
   }
 }
 

@@ -15,6 +15,10 @@ namespace {
 constexpr double kMaxTripleSpanS = 5.0;
 constexpr double kMinRangeSigmaM = 1e-3;
 constexpr double kMinAngleSigmaRad = 1e-4 * kPi / 180.0;
+// MixtureSigma's EM: starting clutter share, its floor, iteration cap.
+constexpr double kMixtureStartShare = 0.3;
+constexpr double kMixtureMinShare = 1e-6;
+constexpr int kMixtureIterations = 200;
 
 // Normalised interpolation residuals of one series component.
 std::vector<double> TripleResiduals(const RadarSeries& s,
@@ -53,6 +57,45 @@ double RobustSigma(std::vector<double> values) {
   return std::sqrt(sum2 / count) / 0.98658;
 }
 
+double MixtureSigma(const std::vector<double>& values) {
+  const double start = RobustSigma(values);
+  if (!(start > 0.0)) return start;
+  double window = 0.0;  // half-width of the uniform component
+  for (double v : values) window = std::max(window, std::abs(v));
+  // EM from a narrow start: the shortest half of the values bounds the sigma
+  // whatever the other half does.
+  std::vector<double> sorted(values);
+  std::sort(sorted.begin(), sorted.end());
+  const size_t h = sorted.size() / 2;
+  double shortest = sorted.back() - sorted.front();
+  for (size_t i = 0; i + h < sorted.size(); ++i)
+    shortest = std::min(shortest, sorted[i + h] - sorted[i]);
+  double sigma =
+      shortest > 0.0 ? std::min(start, 0.5 * shortest / 0.674) : start;
+  double share = kMixtureStartShare;
+  const double log_uniform = -std::log(2.0 * window);
+  for (int iteration = 0; iteration < kMixtureIterations; ++iteration) {
+    const double log_inlier =
+        std::log1p(-share) - std::log(sigma) - 0.5 * std::log(2.0 * kPi);
+    const double log_clutter = std::log(share) + log_uniform;
+    double n_in = 0.0, sum2 = 0.0;
+    for (double v : values) {
+      const double z = v / sigma;
+      const double gamma =
+          1.0 / (1.0 + std::exp(log_clutter - log_inlier + 0.5 * z * z));
+      n_in += gamma;
+      sum2 += gamma * v * v;
+    }
+    if (!(n_in > 0.0) || !(sum2 > 0.0)) break;
+    const double next = std::sqrt(sum2 / n_in);
+    share = std::clamp(1.0 - n_in / values.size(), kMixtureMinShare, 0.9);
+    const bool settled = std::abs(next / sigma - 1.0) < 1e-6;
+    sigma = next;
+    if (settled) break;
+  }
+  return sigma;
+}
+
 std::vector<NoiseSigmas> NoiseSigmasFor(
     const FlightLog& log, const std::vector<RadarSeries>& series) {
   std::vector<NoiseSigmas> sigmas(log.network.radars.size());
@@ -62,7 +105,7 @@ std::vector<NoiseSigmas> NoiseSigmasFor(
     NoiseSigmas& n = sigmas[r];
     auto estimate = [&](const std::vector<double>& x, double fallback,
                         double floor) {
-      const double sigma = RobustSigma(TripleResiduals(s, x));
+      const double sigma = MixtureSigma(TripleResiduals(s, x));
       return std::isfinite(sigma) ? std::max(sigma, floor) : fallback;
     };
     n.estimated =

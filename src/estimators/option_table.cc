@@ -215,10 +215,10 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Bool<O>("compute_uncertainty", "batch: compute each correction's sigma "
             "(the Schur complement of the inlier information)",
             [](O& o) -> bool& { return o.compute_uncertainty; }),
-    Named<O>("covariance", "batch: where a sigma comes from: larger (of the "
-             "two below) | sandwich (from the actual residuals, robust to "
-             "heavy tails, clutter and wrong sigmas) | model (the noise model "
-             "taken as true)",
+    Named<O>("covariance", "batch: where a sigma comes from: sandwich (from "
+             "the actual residuals: holds under heavy tails, clutter and wrong "
+             "sigmas) | model (the noise model taken as true) | larger (of the "
+             "two)",
              [](const O& o) {
                return std::string(CovarianceKindName(o.covariance));
              },

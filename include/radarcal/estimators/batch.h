@@ -50,7 +50,7 @@ struct BatchOptions {
   // batch.cc).
   bool stop_on_reported_unknowns = true;
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
-  CovarianceKind covariance = CovarianceKind::kLarger;
+  CovarianceKind covariance = CovarianceKind::kSandwich;
   double warn_sigma_deg = 1.0;  // warn when a bias's sigma exceeds this
 
   bool Check(std::string* why) const;

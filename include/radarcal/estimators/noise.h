@@ -21,6 +21,13 @@ namespace radarcal {
 // when empty.
 double RobustSigma(std::vector<double> values);
 
+// The sigma of the Gaussian part of `values` modelled as a mixture of N(0,
+// sigma^2) and a uniform share over their range, fitted by EM from
+// RobustSigma (or the shortest half, if narrower). Unlike RobustSigma it stays
+// unbiased when most values are contaminated (as a fit-free residual is when
+// any of its three samples is clutter); NaN without values.
+double MixtureSigma(const std::vector<double>& values);
+
 // Sigmas for every radar of the log's network, indexed like network.radars.
 // Estimated sigmas are floored (1 mm, 1e-4 deg) so noise-free data still whiten
 // finitely.
