@@ -28,8 +28,10 @@ namespace {
 // rebuilt with it when it moves by more than this fraction (clutter inflates
 // the fit-free estimate).
 constexpr double kSigmaRefitThreshold = 0.05;
-// Clutter-mixture solves at most (each after an EM fit).
+// Clutter-mixture solves at most (each after an EM fit); another follows when
+// a share moved by more than this (or a sigma by kSigmaRefitThreshold).
 constexpr int kMaxMixtureSolves = 3;
+constexpr double kShareRefitThreshold = 0.01;
 // See PoorStart.
 constexpr double kPoorStartSigmaRatio = 1.5;
 constexpr double kPoorStartShare = 0.01;
@@ -431,18 +433,28 @@ bool SolveAndClassify(const BatchOptions& options, BatchFit* fit,
 // fast: EM at the start finds clutter (its rows may be a poorly started stretch
 // of the track), or needs an azimuth sigma kPoorStartSigmaRatio times the
 // fit-free one.
-bool PoorStart(const std::vector<ResidualRecord>& residuals,
-               const std::vector<NoiseSigmas>& sigmas) {
-  std::vector<NoiseSigmas> fitted = sigmas;
-  std::vector<ClutterMixture> mixtures;
-  FitClutterMixtures(residuals, &fitted, &mixtures);
-  for (size_t r = 0; r < sigmas.size(); ++r) {
-    if (fitted[r].azimuth_rad > kPoorStartSigmaRatio * sigmas[r].azimuth_rad ||
+bool PoorStart(const std::vector<NoiseSigmas>& fit_free,
+               const std::vector<NoiseSigmas>& fitted,
+               const std::vector<ClutterMixture>& mixtures) {
+  for (size_t r = 0; r < fit_free.size(); ++r) {
+    if (fitted[r].azimuth_rad >
+            kPoorStartSigmaRatio * fit_free[r].azimuth_rad ||
         mixtures[r].clutter_share > kPoorStartShare) {
       return true;
     }
   }
   return false;
+}
+
+// EM on the residuals at the current values, from scratch: the radars'
+// mixtures, with the refitted sigmas in `fitted`.
+void FitMixturesFromScratch(const BatchOptions& options, BatchFit* fit,
+                            std::vector<ResidualRecord>* residuals,
+                            std::vector<NoiseSigmas>* fitted) {
+  *residuals = Classify(options, fit);
+  *fitted = fit->sigmas;
+  fit->mixtures.clear();
+  FitClutterMixtures(*residuals, fitted, &fit->mixtures);
 }
 
 // Steps 4 and 5 (loss mixture): each radar's inlier/clutter mixture by EM on
@@ -453,39 +465,39 @@ bool PoorStart(const std::vector<ResidualRecord>& residuals,
 // losses are updated in place and the residuals classified with them).
 bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
                          BatchResult* result, std::string* why) {
-  result->residuals = Classify(options, fit);
-  if (PoorStart(result->residuals, fit->sigmas)) {
-    VLOG(1) << "poor start";
+  std::vector<NoiseSigmas> fitted;
+  FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
+  if (PoorStart(fit->sigmas, fitted, fit->mixtures)) {
+    VLOG(1) << "poor start: quad_log first";
     if (!SolveUsably(options, fit, &result->summary, why)) return false;
-    result->residuals = Classify(options, fit);
+    FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
   }
+  fit->sigmas = fitted;
   fit->mixture_losses.assign(fit->num_radars(), MixtureLoss());
+  for (int r = 0; r < fit->num_radars(); ++r)
+    fit->losses[r] = &fit->mixture_losses[r];
+  fit->mixture_fitted = true;
+  MixtureChange change;
   for (int pass = 0; pass < kMaxMixtureSolves; ++pass) {
-    const double change =
-        FitClutterMixtures(result->residuals, &fit->sigmas, &fit->mixtures);
+    if (pass > 0) {
+      change =
+          FitClutterMixtures(result->residuals, &fit->sigmas, &fit->mixtures);
+    }
     for (int r = 0; r < fit->num_radars(); ++r) {
       VLOG(1) << "mixture pass " << pass << " radar " << r << ": share "
               << fit->mixtures[r].clutter_share << ", azimuth sigma "
               << RadToDeg(fit->sigmas[r].azimuth_rad) << " deg, window "
               << fit->mixtures[r].range_spread_m << " m x "
-              << RadToDeg(fit->mixtures[r].azimuth_spread_rad)
-              << " deg; change " << change;
-    }
-    for (int r = 0; r < fit->num_radars(); ++r) {
+              << RadToDeg(fit->mixtures[r].azimuth_spread_rad) << " deg";
       SetMixtureLoss(fit->mixtures[r], fit->sigmas[r], &fit->mixture_losses[r]);
     }
-    if (fit->mixture_fitted && change <= kSigmaRefitThreshold) {
-      if (change > kSigmaRebuildThreshold) {
-        fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                           fit->losses, &fit->parameters);
-      }
-      break;
+    const bool settled = pass > 0 && change.sigma <= kSigmaRefitThreshold &&
+                         change.share <= kShareRefitThreshold;
+    if (!settled || change.sigma > kSigmaRebuildThreshold) {
+      fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                         fit->losses, &fit->parameters);
     }
-    for (int r = 0; r < fit->num_radars(); ++r)
-      fit->losses[r] = &fit->mixture_losses[r];
-    fit->mixture_fitted = true;
-    fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                       fit->losses, &fit->parameters);
+    if (settled) break;
     if (!SolveUsably(options, fit, &result->summary, why)) return false;
     result->residuals = Classify(options, fit);
   }

@@ -26,8 +26,6 @@ constexpr double kTolerance = 1e-4;
 constexpr int kMinMeasurements = 10;
 // The floor of noise.cc: noise-free data still whiten.
 constexpr double kMinAzimuthSigmaRad = 1e-4 * kPi / 180.0;
-// A change of the share by this much counts like a 100% change of a sigma.
-constexpr double kShareChangeScale = 0.1;
 
 // One radar's residuals by channel; elevation empty for 2D radars.
 struct RadarResiduals {
@@ -177,14 +175,14 @@ double ClutterMixture::ClutterLevel(const NoiseSigmas& sigma) const {
   return level;
 }
 
-double FitClutterMixtures(const std::vector<ResidualRecord>& residuals,
-                          std::vector<NoiseSigmas>* sigmas,
-                          std::vector<ClutterMixture>* mixtures) {
+MixtureChange FitClutterMixtures(const std::vector<ResidualRecord>& residuals,
+                                 std::vector<NoiseSigmas>* sigmas,
+                                 std::vector<ClutterMixture>* mixtures) {
   const int n = static_cast<int>(sigmas->size());
   const std::vector<RadarResiduals> by_radar = ByRadar(residuals, n);
   const bool warm = static_cast<int>(mixtures->size()) == n;
   if (!warm) mixtures->assign(n, ClutterMixture());
-  double largest_change = 0.0;
+  MixtureChange change;
   for (int r = 0; r < n; ++r) {
     const RadarResiduals& x = by_radar[r];
     if (x.size() < kMinMeasurements ||
@@ -200,11 +198,12 @@ double FitClutterMixtures(const std::vector<ResidualRecord>& residuals,
       m = InitialMixture(x, &sigma);
     const double share_before = m.clutter_share;
     FitRadar(x, &sigma, &m);
-    largest_change = std::max(
-        {largest_change, std::abs(sigma.azimuth_rad / before - 1.0),
-         std::abs(m.clutter_share - share_before) / kShareChangeScale});
+    change.sigma =
+        std::max(change.sigma, std::abs(sigma.azimuth_rad / before - 1.0));
+    change.share =
+        std::max(change.share, std::abs(m.clutter_share - share_before));
   }
-  return largest_change;
+  return change;
 }
 
 void SetMixtureLoss(const ClutterMixture& mixture, const NoiseSigmas& sigma,

@@ -18,7 +18,9 @@ constexpr double kMinAngleSigmaRad = 1e-4 * kPi / 180.0;
 // MixtureSigma's EM: starting clutter share, its floor, iteration cap.
 constexpr double kMixtureStartShare = 0.3;
 constexpr double kMixtureMinShare = 1e-6;
-constexpr int kMixtureIterations = 200;
+constexpr int kMixtureIterations = 30;
+constexpr double kCleanTailShare = 1e-3;
+constexpr double kCleanScaleRatio = 0.8;
 
 // Normalised interpolation residuals of one series component.
 std::vector<double> TripleResiduals(const RadarSeries& s,
@@ -60,10 +62,8 @@ double RobustSigma(std::vector<double> values) {
 double MixtureSigma(const std::vector<double>& values) {
   const double start = RobustSigma(values);
   if (!(start > 0.0)) return start;
-  double window = 0.0;  // half-width of the uniform component
-  for (double v : values) window = std::max(window, std::abs(v));
-  // EM from a narrow start: the shortest half of the values bounds the sigma
-  // whatever the other half does.
+  // The shortest half of the values bounds the sigma whatever the other half
+  // does; EM starts from it.
   std::vector<double> sorted(values);
   std::sort(sorted.begin(), sorted.end());
   const size_t h = sorted.size() / 2;
@@ -72,6 +72,17 @@ double MixtureSigma(const std::vector<double>& values) {
     shortest = std::min(shortest, sorted[i + h] - sorted[i]);
   double sigma =
       shortest > 0.0 ? std::min(start, 0.5 * shortest / 0.674) : start;
+  // Clean values (the two scales agree, and beyond 4 sigma lies no more than a
+  // normal puts there, ~6e-5, with a margin): RobustSigma is right and EM
+  // would only confirm it.
+  size_t beyond = 0;
+  for (double v : values) beyond += std::abs(v) > 4.0 * start;
+  if (sigma > kCleanScaleRatio * start &&
+      beyond <= kCleanTailShare * values.size()) {
+    return start;
+  }
+  double window = 0.0;  // half-width of the uniform component
+  for (double v : values) window = std::max(window, std::abs(v));
   double share = kMixtureStartShare;
   const double log_uniform = -std::log(2.0 * window);
   for (int iteration = 0; iteration < kMixtureIterations; ++iteration) {
@@ -89,7 +100,7 @@ double MixtureSigma(const std::vector<double>& values) {
     if (!(n_in > 0.0) || !(sum2 > 0.0)) break;
     const double next = std::sqrt(sum2 / n_in);
     share = std::clamp(1.0 - n_in / values.size(), kMixtureMinShare, 0.9);
-    const bool settled = std::abs(next / sigma - 1.0) < 1e-6;
+    const bool settled = std::abs(next / sigma - 1.0) < 1e-4;
     sigma = next;
     if (settled) break;
   }

@@ -68,34 +68,36 @@ void QuadLogLoss::Evaluate(double s, double rho[3]) const {
 }
 
 void MixtureLoss::Set(double clutter_share, double clutter_level) {
-  log_inlier_ = std::log1p(-clutter_share);
-  log_clutter_ = clutter_share > 0.0 ? std::log(clutter_share * clutter_level)
-                                     : -std::numeric_limits<double>::infinity();
-  double unused;
-  log_density_at_zero_ = 0.0;
-  log_density_at_zero_ = LogDensity(0.0, &unused);
+  // (1 - e) exp(-s / 2) + e k = (1 - e) exp(-s / 2) (1 + C exp(s / 2)) with
+  // C = e k / (1 - e).
+  log_c_ = clutter_share > 0.0 ? std::log(clutter_share * clutter_level) -
+                                     std::log1p(-clutter_share)
+                               : -std::numeric_limits<double>::infinity();
+  offset_ = Log1pExp(log_c_);
 }
 
-// log((1 - e) exp(-s / 2) + e k) - (its value at 0), without underflow.
-double MixtureLoss::LogDensity(double s, double* inlier_probability) const {
-  const double a = log_inlier_ - 0.5 * s, b = log_clutter_;
-  const double m = std::max(a, b);
-  const double log_sum = m + std::log(std::exp(a - m) + std::exp(b - m));
-  *inlier_probability = std::exp(a - log_sum);
-  return log_sum - log_density_at_zero_;
+// log(1 + exp(t)) without overflow.
+double MixtureLoss::Log1pExp(double t) {
+  return t > kLinearTail ? t + std::log1p(std::exp(-t))
+                         : std::log1p(std::exp(t));
 }
 
 void MixtureLoss::Evaluate(double s, double rho[3]) const {
-  double gamma;
-  rho[0] = -2.0 * LogDensity(s, &gamma);
-  rho[1] = gamma;  // d/ds of -2 log(...)
+  // rho = -2 log(density) + 2 log(density at 0) = s + 2 log(1 + C) -
+  // 2 log(1 + C exp(s / 2)); rho' is the inlier probability 1 / (1 + C
+  // exp(s / 2)).
+  const double t = log_c_ + 0.5 * s;
+  const double gamma = 1.0 / (1.0 + std::exp(t));
+  // Beyond the crossover s - 2 t = -2 log C exactly (no cancellation).
+  rho[0] = t > kLinearTail
+               ? -2.0 * (log_c_ + std::log1p(std::exp(-t)) - offset_)
+               : s - 2.0 * (Log1pExp(t) - offset_);
+  rho[1] = gamma;
   rho[2] = -0.5 * gamma * (1.0 - gamma);
 }
 
 double MixtureLoss::InlierProbability(double s) const {
-  double gamma;
-  LogDensity(s, &gamma);
-  return gamma;
+  return 1.0 / (1.0 + std::exp(log_c_ + 0.5 * s));
 }
 
 }  // namespace radarcal

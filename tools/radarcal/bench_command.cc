@@ -100,9 +100,19 @@ int BenchPaper(const BatchOptions& base) {
       "paper: %zu flights of problems/paper_4radar.json, %.0f measurements "
       "each on average, 1 thread\n",
       flights.size(), static_cast<double>(measurements) / flights.size());
+  // The configuration before the clutter mixture and the sandwich (issue 12),
+  // timed on each flight right after the current one: their ratio per flight
+  // is what the noisy machine can compare.
+  BatchOptions before = base;
+  before.loss = LossKind::kQuadLog;
+  before.covariance = CovarianceKind::kModel;
   std::vector<double> init, build, solve, uncertainty, total, baseline;
+  std::vector<double> before_total, ratio;
   for (const SimulatedFlight& flight : flights) {
     const BatchResult r = CalibrateBatch(flight.log, base);
+    const BatchResult b = CalibrateBatch(flight.log, before);
+    before_total.push_back(1e3 * b.timings.total_s);
+    ratio.push_back(r.timings.total_s / b.timings.total_s);
     init.push_back(1e3 * r.timings.initialization_s);
     build.push_back(1e3 * r.timings.build_s);
     solve.push_back(1e3 * r.timings.solve_s);
@@ -120,6 +130,10 @@ int BenchPaper(const BatchOptions& base) {
       "uncertainty %.2f); epoch_average median %.2f ms\n",
       Median(total), Median(init), Median(build), Median(solve),
       Median(uncertainty), Median(baseline));
+  std::printf(
+      "  same flights with --loss=quad_log --covariance=model (before issue "
+      "12): median %.2f ms; per-flight ratio, median %.3f\n",
+      Median(before_total), Median(ratio));
   return kExitOk;
 }
 

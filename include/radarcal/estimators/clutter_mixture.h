@@ -31,14 +31,19 @@ struct ClutterMixture {
   double ClutterLevel(const NoiseSigmas& sigma) const;
 };
 
+// The largest change a fit made over the radars.
+struct MixtureChange {
+  double sigma = 0.0;  // of an azimuth sigma, relative
+  double share = 0.0;  // of a clutter share, absolute
+};
+
 // Fits each radar's mixture by EM on `residuals` (the measurements' residuals
 // at a fit; excluded rows skipped), starting from `mixtures` when it holds one
-// per radar. Azimuth sigmas are refitted as
-// the inliers' scale (given ones are the starting point). Returns the largest
-// change: of an azimuth sigma, relative, or of a share, in tenths.
-double FitClutterMixtures(const std::vector<ResidualRecord>& residuals,
-                          std::vector<NoiseSigmas>* sigmas,
-                          std::vector<ClutterMixture>* mixtures);
+// per radar. Azimuth sigmas are refitted as the inliers' scale (the given ones
+// are the starting point).
+MixtureChange FitClutterMixtures(const std::vector<ResidualRecord>& residuals,
+                                 std::vector<NoiseSigmas>* sigmas,
+                                 std::vector<ClutterMixture>* mixtures);
 
 // The radar's loss for its fitted mixture.
 void SetMixtureLoss(const ClutterMixture& mixture, const NoiseSigmas& sigma,

@@ -57,11 +57,11 @@ class MixtureLoss : public ceres::LossFunction {
   double InlierProbability(double s) const;
 
  private:
-  double LogDensity(double s, double* inlier_probability) const;
+  static constexpr double kLinearTail = 30.0;
+  static double Log1pExp(double t);
 
-  double log_inlier_ = 0.0;   // log(1 - e)
-  double log_clutter_ = 0.0;  // log(e k), -inf for e = 0
-  double log_density_at_zero_ = 0.0;
+  double log_c_ = 0.0;   // log(e k / (1 - e)), -inf for e = 0
+  double offset_ = 0.0;  // log(1 + e k / (1 - e))
 };
 
 }  // namespace radarcal
