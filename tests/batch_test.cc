@@ -466,5 +466,25 @@ TEST(Batch, ReportsEachRadarsClutterShareAndBothSigmas) {
   }
 }
 
+// A drone climbing 20 -> 120 m seen by 2D radars (a height the model holds
+// constant): its range residuals look like dense clutter near the track, and
+// on this flight the mixture's solve does not converge. The calibration falls
+// back to quad_log and says so instead of failing.
+TEST(Batch, FallsBackToQuadLogWhenTheMixtureDoesNotSettle) {
+  const Problem problem = testing::LoadProblem("stress_climb");
+  const SimulatedFlight flight =
+      SimulateOrFail(problem, 17797511264756998531ULL);
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  bool warned = false;
+  for (const std::string& w : result.calibration.warnings)
+    warned |= w.find("fell back to --loss=quad_log") != std::string::npos;
+  EXPECT_TRUE(warned);
+  for (int r = 0; r < 4; ++r) {
+    EXPECT_LT(std::abs(ErrorDeg(result.calibration, flight.truth, r)), 0.5);
+    EXPECT_TRUE(std::isnan(result.calibration.radars[r].clutter_share));
+  }
+}
+
 }  // namespace
 }  // namespace radarcal

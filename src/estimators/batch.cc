@@ -457,22 +457,9 @@ void FitMixturesFromScratch(const BatchOptions& options, BatchFit* fit,
   FitClutterMixtures(*residuals, fitted, &fit->mixtures);
 }
 
-// Steps 4 and 5 (loss mixture): each radar's inlier/clutter mixture by EM on
-// the residuals of the starting point, the maximum-likelihood solve with its
-// MixtureLoss, EM again on its residuals; solved again only when an azimuth
-// sigma moved by more than kSigmaRefitThreshold (as for the other losses, a
-// refined share, window or sigma moves the estimate only to second order; the
-// losses are updated in place and the residuals classified with them).
-bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
-                         BatchResult* result, std::string* why) {
-  std::vector<NoiseSigmas> fitted;
-  FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
-  if (PoorStart(fit->sigmas, fitted, fit->mixtures)) {
-    VLOG(1) << "poor start: quad_log first";
-    if (!SolveUsably(options, fit, &result->summary, why)) return false;
-    FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
-  }
-  fit->sigmas = fitted;
+// The mixture's solves (see FitMixturesAndSolve); false when one fails.
+bool MixtureSolves(const BatchOptions& options, BatchFit* fit,
+                   BatchResult* result, std::string* why) {
   fit->mixture_losses.assign(fit->num_radars(), MixtureLoss());
   for (int r = 0; r < fit->num_radars(); ++r)
     fit->losses[r] = &fit->mixture_losses[r];
@@ -503,6 +490,41 @@ bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
   }
   result->residuals = Classify(options, fit);
   return true;
+}
+
+// Steps 4 and 5 (loss mixture): each radar's inlier/clutter mixture by EM on
+// the residuals of the starting point, the maximum-likelihood solve with its
+// MixtureLoss, EM again on its residuals; solved again only when an azimuth
+// sigma moved by more than kSigmaRefitThreshold or a share by more than
+// kShareRefitThreshold (as for the other losses, a refined share, window or
+// sigma moves the estimate only to second order; the losses are updated in
+// place and the residuals classified with them). Residuals with a structure
+// the model lacks (a climbing drone, a range bias) look like dense clutter
+// near the track, and the mixture's solve may then not converge: it falls back
+// to quad_log, with a warning.
+bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
+                         BatchResult* result, std::string* why) {
+  const std::vector<NoiseSigmas> fit_free = fit->sigmas;
+  std::vector<NoiseSigmas> fitted;
+  FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
+  if (PoorStart(fit->sigmas, fitted, fit->mixtures)) {
+    VLOG(1) << "poor start: quad_log first";
+    if (!SolveUsably(options, fit, &result->summary, why)) return false;
+    FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
+  }
+  fit->sigmas = fitted;
+  if (MixtureSolves(options, fit, result, why)) return true;
+  result->calibration.warnings.push_back(
+      "the clutter mixture did not settle (" + *why +
+      "): the residuals have a structure that is not clutter, a deviation the "
+      "model lacks; fell back to --loss=quad_log");
+  fit->mixture_fitted = false;
+  fit->mixtures.clear();
+  fit->losses.assign(fit->num_radars(), fit->shared_loss.get());
+  fit->sigmas = fit_free;
+  fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                     fit->losses, &fit->parameters);
+  return SolveAndClassify(options, fit, result, why);
 }
 
 // Step 6: the Schur complement of the information onto the radar unknowns
