@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/calibration_io.h"
@@ -36,11 +37,15 @@ DEFINE_string(approximation_radar, "",
 namespace radarcal::cli {
 namespace {
 
-// Storage of the flags made from the option tables; never freed (gflags keeps
-// pointers into it for the life of the process).
+// Storage of the flags made from the option tables: gflags keeps pointers into
+// it for the life of the process, so it is never freed, and it stays reachable
+// from this static deque (LeakSanitizer sees no leak; a deque never moves its
+// elements).
 template <typename T>
 T* Storage(const T& value) {
-  return new T(value);
+  static std::deque<T>& kept = *new std::deque<T>();
+  kept.push_back(value);
+  return &kept.back();
 }
 
 // Registers one gflags flag per field of `table`, its default the struct's
