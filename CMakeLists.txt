@@ -16,6 +16,12 @@ if(RADARCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment under ASan and frees with
+  # its own aligned allocator, while libceres (built without ASan) allocates
+  # with malloc: an Eigen matrix made inside Ceres and freed here reads as a
+  # heap-buffer-overflow. Keep Eigen's Debian default (glibc on x86-64 aligns to
+  # 16 bytes, Eigen's default alignment without AVX).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # All dependencies come from Debian 12 packages (see tools/setup).
