@@ -38,6 +38,7 @@ target_link_libraries(radarcal_sapient_proto PUBLIC protobuf::libprotobuf)
 
 add_library(radarcal
   src/core/angles.cc
+  src/core/distributions.cc
   src/core/geodesy.cc
   src/core/median.cc
   src/core/types.cc
@@ -61,8 +62,10 @@ add_library(radarcal
   src/estimators/crlb.cc
   src/estimators/epoch_average.cc
   src/estimators/batch.cc
+  src/estimators/band_matrix.cc
   src/estimators/batch_problem.cc
   src/estimators/cost_functions.cc
+  src/estimators/diagnostics.cc
   src/estimators/information.cc
   src/estimators/radar_series.cc
   src/estimators/robust_loss.cc

@@ -89,4 +89,11 @@ const char* CalibrationStatusName(CalibrationStatus status) {
   return "failed";
 }
 
+const DiagnosticTest* RadarDiagnostics::Find(const std::string& name) const {
+  for (const DiagnosticTest& test : tests) {
+    if (test.name == name) return &test;
+  }
+  return nullptr;
+}
+
 }  // namespace radarcal

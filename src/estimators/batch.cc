@@ -15,6 +15,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/median.h"
+#include "radarcal/estimators/diagnostics.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/estimators/noise.h"
@@ -28,11 +29,6 @@ namespace {
 // the fit-free estimate).
 constexpr double kSigmaRefitThreshold = 0.05;
 constexpr int kMinResidualsForSigma = 20;
-// A radar whose inlier range residuals have a median beyond this share of its
-// range sigma (and 0.5 m) is reported: a range bias or clock offset the model
-// lacks.
-constexpr double kRangeOffsetWarningSigmas = 0.5;
-constexpr double kRangeOffsetWarningM = 0.5;
 // Iteration steps below these count as converged: 1e-5 rad (6e-4 deg) is ~1.5%
 // of the paper network's bound and, with the ~5x per-iteration contraction of
 // the robust steps, leaves an error below 0.5% of it; noise-free data converge
@@ -164,18 +160,6 @@ class ReportedUnknownsConverged : public ceres::IterationCallback {
   };
   std::vector<Watched> watched_;
 };
-
-// Median inlier range residual of each radar (NaN without residuals).
-std::vector<double> MedianRangeResiduals(
-    const std::vector<ResidualRecord>& residuals, int num_radars) {
-  std::vector<std::vector<double>> per_radar(num_radars);
-  for (const ResidualRecord& r : residuals) {
-    if (!r.outlier) per_radar[r.radar].push_back(r.range_residual_m);
-  }
-  std::vector<double> medians(num_radars);
-  for (int r = 0; r < num_radars; ++r) medians[r] = Median(per_radar[r]);
-  return medians;
-}
 
 // The rows the fit uses, in time order (a FlightLog is sorted, but a caller's
 // may not be): every row but those isolated in segments with fewer than
@@ -397,25 +381,13 @@ bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
 
 // The warnings about one radar's correction and data.
 void WarnAboutRadar(const BatchOptions& options, const BatchFit& fit, int r,
-                    double range_offset_m, const RadarCalibration& rc,
+                    const RadarCalibration& rc,
                     std::vector<std::string>* warnings) {
   const std::string& id = rc.id;
   if (!fit.guess.bias_observed[r]) {
     warnings->push_back("radar " + id +
                         ": never sees the drone together with another radar; "
                         "its correction rests on the motion prior alone");
-  }
-  if (!options.model.estimate_range_bias &&
-      std::abs(range_offset_m) >
-          std::max(kRangeOffsetWarningM,
-                   kRangeOffsetWarningSigmas * fit.sigmas[r].range_m)) {
-    std::ostringstream warning;
-    warning.precision(2);
-    warning << "radar " << id << ": range residuals are offset (median "
-            << range_offset_m
-            << " m): a range bias or clock offset? try --estimate_range_bias "
-               "or --estimate_time_offset";
-    warnings->push_back(warning.str());
   }
   if (!options.compute_uncertainty) return;
   if (std::isnan(rc.azimuth_correction_sigma_rad)) {
@@ -441,7 +413,6 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
   std::vector<int> used(n, 0), outliers(n, 0);
   for (const ResidualRecord& r : residuals)
     ++(r.outlier ? outliers : used)[r.radar];
-  const std::vector<double> range_offsets = MedianRangeResiduals(residuals, n);
   for (int r = 0; r < n; ++r) {
     RadarCalibration rc;
     rc.id = fit.log->network.radars[r].id;
@@ -467,9 +438,44 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       rc.time_offset_s = *p.time_offset(r);
       rc.time_offset_sigma_s = information.Sigma(p.time_offset(r));
     }
-    WarnAboutRadar(options, fit, r, range_offsets[r], rc, &c->warnings);
+    WarnAboutRadar(options, fit, r, rc, &c->warnings);
     c->radars.push_back(rc);
   }
+}
+
+// Step 7b: the residual diagnostics of every radar (diagnostics.h), with a
+// warning for each effect they find; they replace a median-offset check that
+// could not tell a range bias from a changing height.
+void Diagnose(const BatchOptions& options, const BatchFit& fit,
+              const std::vector<ResidualRecord>& residuals, Calibration* c) {
+  const BatchParameters& p = fit.parameters;
+  FitForDiagnostics d;
+  d.log = fit.log;
+  d.residuals = &residuals;
+  d.grid = &fit.grid;
+  for (int k = 0; k < fit.grid.count; ++k) d.knots.push_back(p.KnotPosition(k));
+  d.knot_dim = fit.knot_dim;
+  d.sigmas = fit.sigmas;
+  d.model = options.model;
+  // An estimate held at its bound is not free to absorb a height error.
+  d.height_free =
+      fit.knot_dim == 2 && !options.model.target_height_m &&
+      *p.height() >
+          fit.built.problem->GetParameterLowerBound(p.height(), 0) + 1e-3;
+  for (int r = 0; r < fit.num_radars(); ++r) {
+    const bool seen = fit.counts[r] > 0;
+    d.time_offsets_s.push_back(
+        options.model.estimate_time_offset && seen ? *p.time_offset(r) : 0.0);
+    d.range_biases_m.push_back(
+        options.model.estimate_range_bias && seen ? *p.range_bias(r) : 0.0);
+  }
+  const std::vector<RadarDiagnostics> diagnostics =
+      DiagnoseResiduals(d, options.diagnostics);
+  for (size_t r = 0; r < diagnostics.size(); ++r)
+    c->radars[r].diagnostics = diagnostics[r];
+  for (std::string& w : DiagnosticWarnings(fit.log->network, diagnostics,
+                                           options.model, d.height_free))
+    c->warnings.push_back(std::move(w));
 }
 
 // Step 8: what concerns the whole flight: the height, the trajectory and its
@@ -543,6 +549,7 @@ bool BatchOptions::Check(std::string* why) const {
     *why = "warn_sigma_deg must be > 0";
     return false;
   }
+  if (!diagnostics.Check(why)) return false;
   return solver.IsValid(why);
 }
 
@@ -593,6 +600,7 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   const bool have_uncertainty = ComputeUncertainty(options, fit, &information);
   c.status = CalibrationStatus::kConverged;
   ReportRadars(options, fit, information, result.residuals, &c);
+  Diagnose(options, fit, result.residuals, &c);
   ReportFlight(options, fit, information, have_uncertainty, &result);
   std::ostringstream summary;
   summary << fit.grid.count << " knots, " << fit.log->measurements.size()

@@ -10,14 +10,6 @@
 #include "radarcal/estimators/cost_functions.h"
 
 namespace radarcal {
-namespace {
-
-// The mean clock offset is held at zero this tightly (only differences are
-// observable; see MeanClockOffsetError).
-constexpr double kMeanClockOffsetSigmaS = 1e-4;
-
-}  // namespace
-
 bool BatchModel::Check(std::string* why) const {
   auto fail = [why](const std::string& reason) {
     *why = reason;

@@ -15,9 +15,13 @@ namespace {
 // field changes the size: add it to its table, then update the size here.
 static_assert(sizeof(BatchModel) == 96,
               "BatchModel changed: add the new field to MakeBatchTable()");
-static_assert(sizeof(BatchOptions) ==
-                  sizeof(BatchModel) + sizeof(ceres::Solver::Options) + 32,
+static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
+                                          sizeof(ceres::Solver::Options) + 32 +
+                                          sizeof(DiagnosticsOptions),
               "BatchOptions changed: add the new field to MakeBatchTable()");
+static_assert(sizeof(DiagnosticsOptions) == 40,
+              "DiagnosticsOptions changed: add the new field to "
+              "MakeBatchTable()");
 static_assert(sizeof(EpochAverageOptions) == 72,
               "EpochAverageOptions changed: add the new field to "
               "MakeEpochAverageTable()");
@@ -216,6 +220,24 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Double<O>("warn_sigma_deg", "batch: warn when a correction's sigma "
               "exceeds this, degrees",
               [](O& o) -> double& { return o.warn_sigma_deg; }),
+    Bool<O>("diagnostics", "batch: test each radar's residuals for effects "
+            "the model lacks and for a wrong stated sigma, and warn",
+            [](O& o) -> bool& { return o.diagnostics.enabled; }),
+    Double<O>("diagnostics_p_threshold", "batch: a residual test fails below "
+              "this p-value (per test and radar)",
+              [](O& o) -> double& { return o.diagnostics.p_threshold; }),
+    Int<O>("diagnostics_lags", "batch: residual autocorrelation is measured "
+           "to this lag, scans",
+           [](O& o) -> int& { return o.diagnostics.autocorrelation_lags; }),
+    Int<O>("diagnostics_min_residuals", "batch: radars with fewer inlier "
+           "measurements are not tested",
+           [](O& o) -> int& { return o.diagnostics.min_residuals; }),
+    Int<O>("diagnostics_height_order", "batch: Legendre order of the drone's "
+           "height change in flight time that the height test looks for",
+           [](O& o) -> int& { return o.diagnostics.height_change_order; }),
+    Double<O>("diagnostics_sigma_truncation", "batch: sigma tests leave out "
+              "residuals beyond this many stated sigmas",
+              [](O& o) -> double& { return o.diagnostics.sigma_test_truncation; }),
   };
   // clang-format on
 }

@@ -14,6 +14,57 @@ namespace {
 
 using OrderedJson = nlohmann::ordered_json;
 
+// One residual test (estimators/diagnostics.h); NaN numbers become null.
+OrderedJson TestToJson(const DiagnosticTest& t) {
+  OrderedJson j;
+  j["tested"] = t.tested;
+  j["failed"] = t.failed;
+  if (!t.note.empty()) j["note"] = t.note;
+  if (t.tested) {
+    j["statistic"] = JsonNumberOrNull(t.statistic);
+    j["distribution"] = t.distribution;
+    j["dof"] = OrderedJson::array(
+        {JsonNumberOrNull(t.dof1), JsonNumberOrNull(t.dof2)});
+    j["p_value"] = JsonNumberOrNull(t.p_value);
+    j["conditional_p_value"] = JsonNumberOrNull(t.conditional_p_value);
+    j["given"] = t.given;
+  }
+  if (!std::isnan(t.effect)) {
+    j["effect"] = JsonNumberOrNull(t.effect);
+    j["effect_sigma"] = JsonNumberOrNull(t.effect_sigma);
+  }
+  j["unit"] = t.unit;
+  if (!t.coefficients.empty()) {
+    j["coefficients"] = OrderedJson::array();
+    j["coefficient_sigmas"] = OrderedJson::array();
+    for (size_t i = 0; i < t.coefficients.size(); ++i) {
+      j["coefficients"].push_back(JsonNumberOrNull(t.coefficients[i]));
+      j["coefficient_sigmas"].push_back(
+          JsonNumberOrNull(t.coefficient_sigmas[i]));
+    }
+  }
+  return j;
+}
+
+// A radar's residual diagnostics: per component (range, azimuth, elevation)
+// the lag-1 autocorrelation and variance inflation, and every test by name.
+OrderedJson DiagnosticsToJson(const RadarDiagnostics& d) {
+  OrderedJson j;
+  j["residuals"] = d.residuals;
+  j["p_threshold"] = JsonNumberOrNull(d.p_threshold);
+  j["autocorrelation"] = {
+      {"range", JsonNumberOrNull(d.range_autocorrelation)},
+      {"azimuth", JsonNumberOrNull(d.azimuth_autocorrelation)},
+      {"elevation", JsonNumberOrNull(d.elevation_autocorrelation)}};
+  j["variance_inflation"] = {
+      {"range", JsonNumberOrNull(d.range_variance_inflation)},
+      {"azimuth", JsonNumberOrNull(d.azimuth_variance_inflation)},
+      {"elevation", JsonNumberOrNull(d.elevation_variance_inflation)}};
+  j["tests"] = OrderedJson::object();
+  for (const DiagnosticTest& t : d.tests) j["tests"][t.name] = TestToJson(t);
+  return j;
+}
+
 OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
   auto valid = [usable](double value) {
     return usable ? JsonNumberOrNull(value) : nullptr;
@@ -41,6 +92,8 @@ OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
   if (!std::isnan(r.range_sigma_m) || !std::isnan(r.azimuth_sigma_rad)) {
     j["sigmas_estimated"] = r.sigmas_estimated;
   }
+  if (usable && r.diagnostics.computed)
+    j["diagnostics"] = DiagnosticsToJson(r.diagnostics);
   return j;
 }
 

@@ -103,6 +103,53 @@ const char* CalibrationStatusName(CalibrationStatus status);
 double CorrectionFromBias(double bias_rad);
 double BiasFromCorrection(double correction_rad);
 
+// One test of a radar's post-fit residuals (estimators/diagnostics.h): a
+// score test of one unmodelled effect, or of the noise sigma.
+struct DiagnosticTest {
+  std::string name;     // e.g. "azimuth_bearing_harmonic1"
+  bool tested = false;  // false: does not apply or cannot be tested (`note`)
+  std::string note;     // why not tested, or what the test allowed for
+  // The statistic and its law under "no such effect": "F" (dof1, dof2) or
+  // "chi2" (dof1); p_value = P(statistic >= observed).
+  std::string distribution;
+  double statistic = kNaN;
+  double dof1 = kNaN;
+  double dof2 = kNaN;
+  double p_value = kNaN;
+  // The same test once the radar's strongest effect (`given`) is allowed for;
+  // NaN for that effect itself.
+  std::string given;
+  double conditional_p_value = kNaN;
+  bool failed = false;  // the effect is there (see diagnostics.h for the rule)
+  // The estimated effect in `unit` (an amplitude, slope, offset or ratio) and
+  // its 1-sigma, and the raw coefficients of the test's regressors.
+  std::string unit;
+  double effect = kNaN;
+  double effect_sigma = kNaN;
+  std::vector<double> coefficients;
+  std::vector<double> coefficient_sigmas;
+};
+
+// The residual diagnostics of one radar (batch estimator).
+struct RadarDiagnostics {
+  bool computed = false;
+  int residuals = 0;          // inlier measurements tested
+  double p_threshold = kNaN;  // a test fails below this p-value
+  // Per component (range, azimuth, elevation): lag-1 autocorrelation of the
+  // residuals once every tested effect is removed, and the factor their
+  // variance was inflated by for it (1: none).
+  double range_autocorrelation = kNaN;
+  double azimuth_autocorrelation = kNaN;
+  double elevation_autocorrelation = kNaN;
+  double range_variance_inflation = kNaN;
+  double azimuth_variance_inflation = kNaN;
+  double elevation_variance_inflation = kNaN;
+  std::vector<DiagnosticTest> tests;
+
+  // The test of this name, or null.
+  const DiagnosticTest* Find(const std::string& name) const;
+};
+
 // The result for one radar. Optional estimates are NaN when not estimated.
 struct RadarCalibration {
   std::string id;
@@ -118,6 +165,7 @@ struct RadarCalibration {
   double azimuth_sigma_rad = kNaN;    // noise sigma used for whitening
   double elevation_sigma_rad = kNaN;  // noise sigma used (3D radars)
   bool sigmas_estimated = false;      // true when the sigmas came from the data
+  RadarDiagnostics diagnostics;       // residual tests (batch)
 };
 
 // What an estimator returns: one entry per radar of the network, in network

@@ -13,6 +13,7 @@
 
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/diagnostics.h"
 #include "radarcal/estimators/robust_loss.h"
 
 namespace radarcal {
@@ -37,6 +38,7 @@ struct BatchOptions {
   bool stop_on_reported_unknowns = true;
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
   double warn_sigma_deg = 1.0;      // warn when a bias's sigma exceeds this
+  DiagnosticsOptions diagnostics;   // residual tests after the fit
 
   bool Check(std::string* why) const;
 };

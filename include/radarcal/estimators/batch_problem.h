@@ -46,6 +46,10 @@ struct BatchModel {
   bool Check(std::string* why) const;
 };
 
+// The mean clock offset is held at zero this tightly (only differences are
+// observable; see MeanClockOffsetError).
+inline constexpr double kMeanClockOffsetSigmaS = 1e-4;
+
 // The noise sigmas each radar's residuals are whitened with.
 struct NoiseSigmas {
   double range_m = 1.0;
