@@ -1,6 +1,7 @@
 // Run records: JSON lines for the checkpoint, tidy CSV for notebooks.
 #include "radarcal/study/records.h"
 
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,60 @@ namespace {
 
 double NumberFrom(const nlohmann::json& j) {
   return j.is_number() ? j.get<double>() : kNaN;
+}
+
+// Six significant digits, locale-independent; "" for NaN (p-values reach
+// 1e-300, so fixed decimals will not do).
+std::string Significant(double value) {
+  if (!std::isfinite(value)) return "";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value,
+                                    std::chars_format::general, 6);
+  return std::string(buffer, result.ptr);
+}
+
+// A diagnostic number as the checkpoint keeps it: six significant digits
+// (what diagnostics.csv prints), null for NaN.
+nlohmann::ordered_json Rounded(double value) {
+  const std::string text = Significant(value);
+  return text.empty() ? nlohmann::ordered_json(nullptr)
+                      : nlohmann::ordered_json(std::stod(text));
+}
+
+// Per radar a list of [test, p, conditional p, failed, effect, sigma].
+nlohmann::ordered_json DiagnosticsToJson(
+    const std::vector<std::vector<DiagnosticOutcome>>& diagnostics) {
+  nlohmann::ordered_json radars = nlohmann::ordered_json::array();
+  for (const std::vector<DiagnosticOutcome>& tests : diagnostics) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const DiagnosticOutcome& d : tests) {
+      list.push_back({d.test, Rounded(d.p_value),
+                      Rounded(d.conditional_p_value), d.failed ? 1 : 0,
+                      Rounded(d.effect), Rounded(d.effect_sigma)});
+    }
+    radars.push_back(list);
+  }
+  return radars;
+}
+
+std::vector<std::vector<DiagnosticOutcome>> DiagnosticsFromJson(
+    const nlohmann::json& radars) {
+  std::vector<std::vector<DiagnosticOutcome>> diagnostics;
+  for (const nlohmann::json& tests : radars) {
+    std::vector<DiagnosticOutcome> list;
+    for (const nlohmann::json& t : tests) {
+      DiagnosticOutcome d;
+      d.test = t.at(0).get<std::string>();
+      d.p_value = NumberFrom(t.at(1));
+      d.conditional_p_value = NumberFrom(t.at(2));
+      d.failed = t.at(3).get<int>() != 0;
+      d.effect = NumberFrom(t.at(4));
+      d.effect_sigma = NumberFrom(t.at(5));
+      list.push_back(d);
+    }
+    diagnostics.push_back(std::move(list));
+  }
+  return diagnostics;
 }
 
 }  // namespace
@@ -43,6 +98,8 @@ std::string RecordToJsonLine(const RunRecord& record) {
     for (double v : o.error_after_rad)
       e["error_rad"].push_back(JsonNumberOrNull(v));
     for (double v : o.sigma_rad) e["sigma_rad"].push_back(JsonNumberOrNull(v));
+    if (!o.diagnostics.empty())
+      e["diagnostics"] = DiagnosticsToJson(o.diagnostics);
     j["outcomes"].push_back(e);
   }
   return j.dump();
@@ -75,8 +132,11 @@ bool RecordFromJsonLine(const std::string& line, RunRecord* record) {
         o.error_after_rad.push_back(NumberFrom(v));
       for (const nlohmann::json& v : e.at("sigma_rad"))
         o.sigma_rad.push_back(NumberFrom(v));
+      if (e.contains("diagnostics"))
+        o.diagnostics = DiagnosticsFromJson(e.at("diagnostics"));
       if (o.error_after_rad.size() != r.truth.size() ||
-          o.sigma_rad.size() != r.truth.size()) {
+          o.sigma_rad.size() != r.truth.size() ||
+          (!o.diagnostics.empty() && o.diagnostics.size() != r.truth.size())) {
         return false;
       }
       r.outcomes.push_back(std::move(o));
@@ -140,6 +200,33 @@ std::string TimingsCsv(const std::vector<RunRecord>& records) {
           .Integer(o.iterations)
           .Text(o.converged ? "converged" : "failed")
           .AppendTo(&csv);
+    }
+  }
+  return csv;
+}
+
+std::string DiagnosticsCsv(const std::vector<RunRecord>& records) {
+  std::string csv =
+      CsvHeader({"run", "seed", "radar_id", "estimator", "test", "p_value",
+                 "conditional_p_value", "failed", "effect", "effect_sigma"});
+  CsvLine line;
+  for (const RunRecord& record : records) {
+    for (const EstimatorOutcome& o : record.outcomes) {
+      for (size_t r = 0; r < o.diagnostics.size(); ++r) {
+        for (const DiagnosticOutcome& d : o.diagnostics[r]) {
+          line.Integer(record.run)
+              .Text(std::to_string(record.seed))
+              .Text(record.truth[r].id)
+              .Text(o.estimator)
+              .Text(d.test)
+              .Text(Significant(d.p_value))
+              .Text(Significant(d.conditional_p_value))
+              .Flag(d.failed)
+              .Text(Significant(d.effect))
+              .Text(Significant(d.effect_sigma))
+              .AppendTo(&csv);
+        }
+      }
     }
   }
   return csv;

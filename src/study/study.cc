@@ -84,6 +84,18 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
         o.converged && std::isfinite(rc.azimuth_correction_rad) ? error : kNaN);
     o.sigma_rad.push_back(o.converged ? rc.azimuth_correction_sigma_rad : kNaN);
   }
+  // The residual tests that ran, per radar (none: no list at all).
+  bool any = false;
+  std::vector<std::vector<DiagnosticOutcome>> diagnostics(truth.radars.size());
+  for (size_t r = 0; o.converged && r < truth.radars.size(); ++r) {
+    for (const DiagnosticTest& t : c.radars[r].diagnostics.tests) {
+      if (!t.tested) continue;
+      diagnostics[r].push_back({t.name, t.p_value, t.conditional_p_value,
+                                t.failed, t.effect, t.effect_sigma});
+      any = true;
+    }
+  }
+  if (any) o.diagnostics = std::move(diagnostics);
   return o;
 }
 
@@ -120,6 +132,8 @@ bool WriteOutputs(const std::string& dir, const std::string& problem,
                              error) &&
          WriteFileAtomically(JoinPath(dir, "timings.csv"), TimingsCsv(records),
                              error) &&
+         WriteFileAtomically(JoinPath(dir, "diagnostics.csv"),
+                             DiagnosticsCsv(records), error) &&
          WriteFileAtomically(JoinPath(dir, "timings.json"),
                              TimingsJson(records), error) &&
          WriteFileAtomically(JoinPath(dir, "summary.json"),

@@ -15,6 +15,16 @@
 
 namespace radarcal {
 
+// One residual test of one radar on one run (estimators/diagnostics.h).
+struct DiagnosticOutcome {
+  std::string test;
+  double p_value = kNaN;
+  double conditional_p_value = kNaN;
+  bool failed = false;
+  double effect = kNaN;  // in the test's unit
+  double effect_sigma = kNaN;
+};
+
 // One estimator's result on one run.
 struct EstimatorOutcome {
   std::string estimator;
@@ -24,6 +34,8 @@ struct EstimatorOutcome {
   // Per radar: estimated - true bias; NaN if failed.
   std::vector<double> error_after_rad;
   std::vector<double> sigma_rad;  // per radar: reported 1-sigma; NaN if none
+  // Per radar: its residual tests that ran (batch); empty when none did.
+  std::vector<std::vector<DiagnosticOutcome>> diagnostics;
 };
 
 struct RunRecord {
@@ -50,6 +62,11 @@ std::string RunsCsv(const std::vector<RunRecord>& records);
 
 // timings.csv: run, estimator, solve_ms, iterations.
 std::string TimingsCsv(const std::vector<RunRecord>& records);
+
+// diagnostics.csv: one row per run x radar x estimator x residual test that
+// ran: run, seed, radar_id, estimator, test, p_value, conditional_p_value,
+// failed, effect, effect_sigma (deterministic, like runs.csv).
+std::string DiagnosticsCsv(const std::vector<RunRecord>& records);
 
 }  // namespace radarcal
 
