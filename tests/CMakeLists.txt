@@ -29,6 +29,7 @@ radarcal_test(cli_test)
 radarcal_test(option_table_test)
 radarcal_test(noise_test)
 radarcal_test(initialization_test)
+radarcal_test(diagnostics_test)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke

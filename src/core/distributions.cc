@@ -103,7 +103,9 @@ double ChiSquareSurvival(double x, double dof) {
 double FSurvival(double x, double dof1, double dof2) {
   if (std::isnan(x) || !(dof1 > 0.0) || !(dof2 > 0.0)) return kNaNValue;
   if (x <= 0.0) return 1.0;
-  if (std::isinf(dof2)) return ChiSquareSurvival(x * dof1, dof1);
+  // Beyond ~1e7 the beta function's log-gammas lose more digits than the
+  // difference from the limit, chi-square(dof1) / dof1, is worth.
+  if (dof2 > 1e7) return ChiSquareSurvival(x * dof1, dof1);
   // P(F > x) = I_{d2 / (d2 + d1 x)}(d2 / 2, d1 / 2).
   return RegularizedBeta(dof2 / (dof2 + dof1 * x), 0.5 * dof2, 0.5 * dof1);
 }

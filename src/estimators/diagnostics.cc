@@ -293,9 +293,11 @@ struct Layout {
   int height_size = 0;
   TestSetup height_setup;
   // A height held fixed (or at its bound) is wrong by a constant whose
-  // effect differs by antenna height (the slant range is not linear in it):
-  // then each radar gets its own P0 column, first in the height columns.
+  // effect on the slant range is not linear in it and so differs by antenna
+  // height: once the height change is found, each radar's own P0 column
+  // (after the height's) is allowed for too, not tested.
   std::vector<int> height_slot;  // per radar, -1: none
+  int height_gain_offset = -1;
   int num_height_slots = 0;
   int num_test_columns = 0;  // m
 };
@@ -468,6 +470,8 @@ struct Effect {
   int radar = -1;  // -1: the flight's (the height change)
   int test = -1;   // into EffectTests()
   std::vector<int> columns;
+  // Columns allowed for with this effect once it is found, not tested.
+  std::vector<int> also_given;
 };
 
 // The diagnostics of one fit in passes over its rows: the information of the
@@ -501,8 +505,6 @@ class Diagnoser {
   bool ScoreTest(const Effect& effect, const std::vector<int>& given,
                  double* stat, double* dof2, double* p) const;
   DiagnosticTest MarginalTest(const Effect& effect) const;
-  void Summarize(const Effect& effect, const Eigen::VectorXd& theta,
-                 const Eigen::MatrixXd& cov, DiagnosticTest* result) const;
   const TestSetup& Setup(const Effect& effect) const {
     return effect.radar >= 0 ? layout_.setups[effect.radar]
                              : layout_.height_setup;
@@ -621,12 +623,6 @@ void Diagnoser::PlanHeightEffect() {
   l.height_offset = l.num_test_columns;
   l.height_size = HeightChange(l.height_setup, Geometry(), &counting);
   l.height_slot.assign(num_radars(), -1);
-  if (!fit_.height_free) {
-    for (int r = 0; r < num_radars(); ++r) {
-      if (l.inliers[r] > 0) l.height_slot[r] = l.num_height_slots++;
-    }
-    l.height_size += l.num_height_slots - 1;
-  }
   Effect effect;
   effect.test =
       static_cast<int>(std::find_if(EffectTests().begin(), EffectTests().end(),
@@ -636,8 +632,16 @@ void Diagnoser::PlanHeightEffect() {
                        EffectTests().begin());
   for (int j = 0; j < l.height_size; ++j)
     effect.columns.push_back(l.height_offset + j);
-  effects_.push_back(effect);
   l.num_test_columns += l.height_size;
+  if (!fit_.height_free) {
+    l.height_gain_offset = l.num_test_columns;
+    for (int r = 0; r < num_radars(); ++r) {
+      if (l.inliers[r] == 0) continue;
+      l.height_slot[r] = l.num_height_slots++;
+      effect.also_given.push_back(l.num_test_columns++);
+    }
+  }
+  effects_.push_back(effect);
 }
 
 bool Diagnoser::MakeGeometry(int i, Geometry* g) const {
@@ -685,10 +689,12 @@ int Diagnoser::MakeRows(int i, bool with_tests, Row* rows) const {
   const int r = g.radar;
   const Layout& l = layout_;
   if (l.bias[r] < 0) return 0;  // no inliers: not in the fit's information
-  // The radar's block, then the flight's height columns.
+  // The radar's block, then the flight's height columns and the radar's own
+  // height gain (if any).
   const int own = with_tests ? l.block_size[r] : 0;
-  const int size =
-      own + (with_tests && l.height_offset >= 0 ? l.height_size : 0);
+  const bool height = with_tests && l.height_offset >= 0;
+  const bool gain = height && l.height_slot[r] >= 0;
+  const int size = own + (height ? l.height_size : 0) + (gain ? 1 : 0);
   double x[kComponents][kMaxRadarColumns];
   if (size > 0) {
     std::fill(&x[0][0], &x[0][0] + kComponents * kMaxRadarColumns, 0.0);
@@ -697,16 +703,9 @@ int Diagnoser::MakeRows(int i, bool with_tests, Row* rows) const {
       regressors.offset = l.offsets[r][k];
       EffectTests()[l.tests[r][k]].regressors(l.setups[r], g, &regressors);
     }
-    if (size > own) {  // P_first .. P_n, from the last slot on
-      const int slots = l.num_height_slots;
-      regressors.offset = own + std::max(0, slots - 1);
-      HeightChange(l.height_setup, g, &regressors);
-      if (slots > 0) {  // P0 moves to the radar's own slot
-        const double p0 = x[kRange][regressors.offset];
-        x[kRange][regressors.offset] = 0.0;
-        x[kRange][own + l.height_slot[r]] = p0;
-      }
-    }
+    regressors.offset = own;
+    if (height) HeightChange(l.height_setup, g, &regressors);
+    if (gain) x[kRange][size - 1] = g.d_range.z();
   }
   const NoiseSigmas& sigma = fit_.sigmas[r];
   const int num_components = g.has_elevation ? 3 : 2;
@@ -744,8 +743,10 @@ int Diagnoser::MakeRows(int i, bool with_tests, Row* rows) const {
     row.num_x = 0;
     for (int j = 0; j < size; ++j) {
       if (x[c][j] == 0.0) continue;
-      row.x_column[row.num_x] =
-          j < own ? l.block_offset[r] + j : l.height_offset + (j - own);
+      row.x_column[row.num_x] = j < own ? l.block_offset[r] + j
+                                : j < own + l.height_size
+                                    ? l.height_offset + (j - own)
+                                    : l.height_gain_offset + l.height_slot[r];
       row.x[row.num_x++] = x[c][j] * w;
     }
   }
@@ -1020,25 +1021,6 @@ bool Diagnoser::ScoreTest(const Effect& effect, const std::vector<int>& given,
   return true;
 }
 
-// SummarizeEffect, with the height's per-radar P0 coefficients (if any)
-// replaced by their mean: the height error of the flight.
-void Diagnoser::Summarize(const Effect& effect, const Eigen::VectorXd& theta,
-                          const Eigen::MatrixXd& cov,
-                          DiagnosticTest* result) const {
-  const EffectTest& spec = EffectTests()[effect.test];
-  const int slots = layout_.num_height_slots;
-  if (effect.radar >= 0 || slots <= 1) {
-    SummarizeEffect(spec, Setup(effect), theta, cov, result);
-    return;
-  }
-  const int k = static_cast<int>(theta.size());
-  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(k - slots + 1, k);
-  t.row(0).head(slots).setConstant(1.0 / slots);
-  t.bottomRightCorner(k - slots, k - slots).setIdentity();
-  SummarizeEffect(spec, Setup(effect), t * theta, t * cov * t.transpose(),
-                  result);
-}
-
 // An effect's test against the fit alone, and its estimate M^-1 g with
 // covariance M^-1 V M^-1 in the test's unit.
 DiagnosticTest Diagnoser::MarginalTest(const Effect& effect) const {
@@ -1061,40 +1043,51 @@ DiagnosticTest Diagnoser::MarginalTest(const Effect& effect) const {
       m.ldlt().solve(Eigen::MatrixXd::Identity(m.rows(), m.cols()));
   const Eigen::MatrixXd cov =
       m_inverse * Gather(v_, effect.columns, effect.columns) * m_inverse;
-  Summarize(effect, m_inverse * Gather(g_, effect.columns), cov, &result);
+  SummarizeEffect(spec, Setup(effect), m_inverse * Gather(g_, effect.columns),
+                  cov, &result);
   return result;
 }
 
-// Forward selection over every radar's effects: the effect with the smallest
-// p-value given those already selected joins them while that p-value and its
-// own marginal one are below the threshold. An effect of one radar seen in
-// another's residuals (they share the trajectory) then counts once, for the
-// radar it belongs to. Returns the selected effects; each result gets its
-// p-value given the others selected.
+// Forward selection over every radar's effects: of the effects whose p-value
+// given those already selected (and own marginal one) is below the
+// threshold, the one that explains most joins them, by the statistic's
+// chi-square less ln(n) per coefficient (BIC: a one-coefficient range offset
+// does not beat a seven-coefficient height change that explains three times
+// as much; p-values of 1e-100 and 1e-160 do not rank reliably). An effect of
+// one radar seen in another's residuals (they share the trajectory) then counts
+// once, for the radar it belongs to. Returns the selected effects; each result
+// gets its p-value given the others selected.
 std::vector<int> Diagnoser::SelectEffects(
     std::vector<DiagnosticTest>* results) const {
   constexpr int kMaxSelected = 12;
   const double threshold = options_.p_threshold;
   std::vector<int> selected, given;
   std::vector<char> chosen(effects_.size(), 0);
+  int rows = 0;
+  for (const auto& radar : stats_) {
+    for (const ComponentStats& c : radar) rows += c.inliers;
+  }
+  const double penalty = std::log(std::max(rows, 2));
   while (static_cast<int>(selected.size()) < kMaxSelected) {
     int best = -1;
-    double best_p = threshold;
+    double best_score = -std::numeric_limits<double>::infinity();
     for (size_t e = 0; e < effects_.size(); ++e) {
       const DiagnosticTest& r = (*results)[e];
       if (chosen[e] || !r.tested || !(r.p_value < threshold)) continue;
       double stat = kNaN, dof2 = kNaN, p = 1.0;
-      if (!ScoreTest(effects_[e], given, &stat, &dof2, &p)) p = 1.0;
-      if (p < best_p) {
-        best_p = p;
+      if (!ScoreTest(effects_[e], given, &stat, &dof2, &p) || !(p < threshold))
+        continue;
+      const double k = static_cast<double>(effects_[e].columns.size());
+      const double score = k * (stat - penalty);
+      if (score > best_score) {
+        best_score = score;
         best = static_cast<int>(e);
       }
     }
     if (best < 0) break;
     chosen[best] = 1;
     selected.push_back(best);
-    given.insert(given.end(), effects_[best].columns.begin(),
-                 effects_[best].columns.end());
+    given = ColumnsOf(selected, -1);
   }
   Prune(&selected);
   std::fill(chosen.begin(), chosen.end(), 0);
@@ -1103,11 +1096,9 @@ std::vector<int> Diagnoser::SelectEffects(
   for (size_t e = 0; e < effects_.size(); ++e) {
     DiagnosticTest& r = (*results)[e];
     if (!r.tested) continue;
-    std::vector<int> others;
+    const std::vector<int> others = ColumnsOf(selected, static_cast<int>(e));
     for (int s : selected) {
       if (s == static_cast<int>(e)) continue;
-      others.insert(others.end(), effects_[s].columns.begin(),
-                    effects_[s].columns.end());
       const int radar = effects_[s].radar;
       r.given += (r.given.empty() ? "" : ", ") +
                  (radar >= 0 ? fit_.log->network.radars[radar].id + " "
@@ -1124,14 +1115,16 @@ std::vector<int> Diagnoser::SelectEffects(
   return selected;
 }
 
-// The columns of the effects in `set` but `skip`.
+// The columns the effects in `set` but `skip` are allowed for with.
 std::vector<int> Diagnoser::ColumnsOf(const std::vector<int>& set,
                                       int skip) const {
   std::vector<int> columns;
   for (int e : set) {
     if (e == skip) continue;
-    columns.insert(columns.end(), effects_[e].columns.begin(),
-                   effects_[e].columns.end());
+    const Effect& effect = effects_[e];
+    columns.insert(columns.end(), effect.columns.begin(), effect.columns.end());
+    columns.insert(columns.end(), effect.also_given.begin(),
+                   effect.also_given.end());
   }
   return columns;
 }
@@ -1180,8 +1173,9 @@ void Diagnoser::JointEffects(const std::vector<int>& selected,
     DiagnosticTest& r = (*results)[e];
     r.coefficients.clear();
     r.coefficient_sigmas.clear();
-    Summarize(effects_[e], theta.segment(offset, k),
-              cov.block(offset, offset, k, k), &r);
+    SummarizeEffect(EffectTests()[effects_[e].test], Setup(effects_[e]),
+                    theta.segment(offset, k), cov.block(offset, offset, k, k),
+                    &r);
     offset += k;
   }
 }

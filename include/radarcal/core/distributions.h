@@ -19,7 +19,8 @@ double RegularizedBeta(double x, double a, double b);
 // P(X > x) for X ~ chi-square with `dof` degrees of freedom (dof > 0).
 double ChiSquareSurvival(double x, double dof);
 
-// P(X > x) for X ~ F(dof1, dof2); dof2 = +inf gives chi-square(dof1) / dof1.
+// P(X > x) for X ~ F(dof1, dof2); dof2 = +inf (in practice > 1e7) gives
+// chi-square(dof1) / dof1.
 double FSurvival(double x, double dof1, double dof2);
 
 // P(|T| > |t|) for T ~ Student t with `dof` degrees of freedom.
