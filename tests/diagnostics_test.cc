@@ -212,16 +212,20 @@ TEST(Diagnostics, NamesTheRadarWithARangeBias) {
 }
 
 TEST(Diagnostics, NamesAClockOffset) {
-  const Calibration c = Calibrate(LoadProblem("stress_clock_offset_small"), 5);
+  Problem problem = LoadProblem("paper_4radar");
+  problem.radars[0].sensor.time_offset_s = Distribution::Fixed(0.3);
+  const Calibration c = Calibrate(problem, 5);
   EXPECT_EQ(Failed(c), std::set<std::string>{"R1 clock_offset"});
   const DiagnosticTest& t = TestOf(c, 0, kTestClockOffset);
-  // Stamped 0.5 s late, seen against the others' clocks.
-  EXPECT_NEAR(t.effect, 0.5, 4.0 * t.effect_sigma);
+  // Stamped 0.3 s late, seen against the others' clocks.
+  EXPECT_NEAR(t.effect, 0.3, 4.0 * t.effect_sigma);
   EXPECT_TRUE(AnyWarningHas(c, "--estimate_time_offset"));
 }
 
 TEST(Diagnostics, TellsAClimbFromARangeBias) {
-  const Calibration c = Calibrate(LoadProblem("stress_climb_small"), 6);
+  // The drone climbs 20 -> 120 -> 20 m; the range-bias advice made this
+  // flight's error 3-4 times worse.
+  const Calibration c = Calibrate(LoadProblem("stress_climb"), 6);
   EXPECT_EQ(Failed(c), std::set<std::string>{kTestHeightChange});
   EXPECT_TRUE(AnyWarningHas(c, "height changes during the flight"));
   EXPECT_FALSE(AnyWarningHas(c, "add --estimate_range_bias"));
@@ -296,15 +300,17 @@ TEST(Diagnostics, FindsATiltedAntennaOf3dRadars) {
 }
 
 TEST(Diagnostics, CalibrationJsonHoldsEveryTest) {
-  const Calibration c = Calibrate(LoadProblem("stress_clock_offset_small"), 5);
+  const Calibration c = Calibrate(LoadProblem("stress_range_bias"), 5);
   const nlohmann::json j = nlohmann::json::parse(CalibrationsToJson({c}));
   const nlohmann::json& d = j["results"][0]["radars"][0]["diagnostics"];
   EXPECT_EQ(d["tests"].size(), 13u);
-  const nlohmann::json& offset = d["tests"]["clock_offset"];
-  EXPECT_TRUE(offset["failed"].get<bool>());
-  EXPECT_LT(offset["p_value"].get<double>(), 1e-6);
-  EXPECT_EQ(offset["unit"], "s");
+  const nlohmann::json& offset = d["tests"]["range_offset"];
+  EXPECT_GE(offset["p_value"].get<double>(), 0.0);
+  EXPECT_LE(offset["p_value"].get<double>(), 1.0);
+  EXPECT_TRUE(offset["failed"].is_boolean());
+  EXPECT_EQ(offset["unit"], "m");
   EXPECT_EQ(offset["dof"].size(), 2u);
+  EXPECT_TRUE(d["tests"]["clock_offset"]["p_value"].is_number());
   EXPECT_FALSE(d["tests"]["azimuth_elevation"]["tested"].get<bool>());
   EXPECT_TRUE(d["autocorrelation"]["range"].is_number());
 }

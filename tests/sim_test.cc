@@ -590,7 +590,7 @@ TEST(Problems, StressProblemsCarryTheirDeviations) {
   EXPECT_TRUE(tilt.log.HasElevation());
   const SimulatedFlight clock =
       SimulateOrFail(LoadProblem("stress_clock_offset_small"), 1);
-  EXPECT_EQ(clock.truth.radars[0].time_offset_s, 0.5);
+  EXPECT_EQ(clock.truth.radars[0].time_offset_s, 0.03);
   EXPECT_EQ(clock.truth.radars[1].time_offset_s, 0.0);
   const SimulatedFlight large =
       SimulateOrFail(LoadProblem("stress_clock_offset_large"), 1);
@@ -602,7 +602,7 @@ TEST(Problems, StressProblemsCarryTheirDeviations) {
   EXPECT_GT(largest, 0.0);
   const SimulatedFlight bias =
       SimulateOrFail(LoadProblem("stress_range_bias_small"), 1);
-  EXPECT_EQ(bias.truth.radars[0].range_bias_m, 2.0);
+  EXPECT_EQ(bias.truth.radars[0].range_bias_m, 0.45);
   EXPECT_EQ(bias.truth.radars[3].range_bias_m, 0.0);
   const Problem terrain = LoadProblem("stress_terrain");
   EXPECT_EQ(terrain.radars[2].position_enu_m.z(), 80.0);
