@@ -1388,7 +1388,7 @@ std::vector<RadarDiagnostics> DiagnoseResiduals(
 namespace {
 // ---- Warnings. --------------------------------------------------------------
 
-// "0.21 +- 0.03 deg, p = 2e-06"
+// "0.21 +- 0.03 deg"
 std::string Size(const DiagnosticTest& test, int decimals, bool sign = true) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
@@ -1396,76 +1396,96 @@ std::string Size(const DiagnosticTest& test, int decimals, bool sign = true) {
   if (sign && test.effect > 0.0) out << '+';
   out << test.effect << " +- " << test.effect_sigma;
   if (test.unit != "ratio") out << ' ' << test.unit;
-  out.unsetf(std::ios::fixed);
+  return out.str();
+}
+
+// "p = 2e-06"
+std::string PValue(const DiagnosticTest& test) {
+  std::ostringstream out;
   out.precision(2);
-  out << ", p = " << test.p_value;
+  out << "p = " << test.p_value;
   return out.str();
 }
 
 // What a failed test means and what to do about it.
 std::string EffectWarning(const DiagnosticTest& t) {
+  const std::string p = ", " + PValue(t) + "): ";
   const std::string circle =
-      "not modelled yet, so the correction holds only for the bearings "
-      "of this route: fly a route that circles the radar";
+      "not modelled yet, so the correction holds only for the bearings of "
+      "this route: fly a route that circles the radar (off-centre, so that "
+      "its range changes too)";
   if (t.name == kTestBearingHarmonic1)
     return "azimuth error varies with bearing (first harmonic, amplitude " +
-           Size(t, 2, false) + "): " + circle;
+           Size(t, 2, false) + p + circle;
   if (t.name == kTestBearingHarmonic2)
     return "azimuth error varies with bearing (second harmonic, amplitude " +
-           Size(t, 2, false) + "): " + circle;
+           Size(t, 2, false) + p + circle;
   if (t.name == kTestAzimuthRangeSlope)
-    return "azimuth error changes with range (" + Size(t, 3) +
-           "): not modelled yet; the correction holds near this flight's "
-           "mean range only";
+    return "azimuth error changes with range (" + Size(t, 3) + p +
+           "not modelled yet; the correction holds near this flight's mean "
+           "range only";
   if (t.name == kTestAzimuthDrift)
-    return "azimuth error drifts during the flight (" + Size(t, 4) +
-           "): not modelled yet; the correction is the flight's mean (let "
-           "the compass settle before the flight)";
+    return "azimuth error drifts during the flight (" + Size(t, 4) + p +
+           "not modelled yet; the correction is the flight's mean (let the "
+           "compass settle before the flight)";
   if (t.name == kTestAzimuthElevation)
-    return "azimuth error changes with elevation (" + Size(t, 3) +
-           "): a tilted antenna? not modelled yet; level the antenna";
+    return "azimuth error changes with elevation (" + Size(t, 3) + p +
+           "a tilted antenna? not modelled yet; level the antenna";
   if (t.name == kTestElevationHarmonic1)
     return "elevation error varies with bearing (amplitude " +
-           Size(t, 2, false) +
-           "): the antenna leans by about that much; not modelled yet: level "
+           Size(t, 2, false) + p +
+           "the antenna leans by about that much; not modelled yet: level "
            "the antenna, or fly a route that circles the radar";
   if (t.name == kTestRangeOffset)
-    return "range residuals are offset (" + Size(t, 2) +
-           "): a range bias; add --estimate_range_bias";
+    return "range residuals are offset (" + Size(t, 2) + p +
+           "a range bias; add --estimate_range_bias";
   if (t.name == kTestRangeScale)
-    return "range error grows with range (" + Size(t, 3) +
-           "): a range scale error; not modelled yet";
+    return "range error grows with range (" + Size(t, 3) + p +
+           "a range scale error; not modelled yet";
   if (t.name == kTestClockOffset)
-    return "residuals follow the drone's motion as if the radar's clock were " +
-           Size(t, 3) + " off: a clock offset; add --estimate_time_offset";
-  std::string what = t.name == kTestRangeSigma     ? "range"
-                     : t.name == kTestAzimuthSigma ? "azimuth"
-                                                   : "elevation";
+    return "residuals follow the drone's motion as if the radar's clock ran " +
+           Size(t, 3) + " ahead (" + PValue(t) +
+           "): a clock offset; add --estimate_time_offset";
+  const std::string what = t.name == kTestRangeSigma     ? "range"
+                           : t.name == kTestAzimuthSigma ? "azimuth"
+                                                         : "elevation";
   return "the " + what + " sigma in network.json is " +
          (t.effect > 1.0 ? "too small" : "too large") + " (residuals are " +
-         Size(t, 3, false) +
-         " times it): correct it, or leave it out so that it is estimated";
+         Size(t, 3, false) + " times it" + p +
+         "correct it, or leave it out so that it is estimated";
 }
 
 // The flight's warning of a height that is not what the model holds.
+// `range_flags` names the flags of range offsets or clock offsets also found:
+// unmodelled, they pull the poorly determined height too, so they go first.
 std::string HeightWarning(const DiagnosticTest& t, const BatchModel& model,
-                          bool height_free) {
+                          bool height_free, const std::string& range_flags) {
   std::ostringstream out;
   out.precision(4);
-  if (height_free) {
-    out << "the drone's height changes during the flight (up to " << Size(t, 1)
-        << " from the fitted constant height): 2D radars are modelled with "
-           "one height, so this is not modelled yet; fly at a constant height "
-           "(--estimate_range_bias would absorb it wrongly)";
+  if (height_free && !range_flags.empty()) {
+    out << "the drone's height seems to change during the flight (by up to "
+        << Size(t, 1) << " from the fitted constant height, " << PValue(t)
+        << "), which the range or clock offsets found above can cause: "
+           "calibrate again with "
+        << range_flags
+        << " first; if this warning stays, the height changes (not modelled "
+           "yet: fly at a constant height)";
+  } else if (height_free) {
+    out << "the drone's height changes during the flight (by up to "
+        << Size(t, 1) << " from the fitted constant height, " << PValue(t)
+        << "): 2D radars are modelled with one height, so this is not "
+           "modelled yet; fly at a constant height (--estimate_range_bias "
+           "would absorb it wrongly)";
   } else if (model.target_height_m) {
     out << "the drone's height is not --target_height_m="
-        << *model.target_height_m << " (off by up to " << Size(t, 1)
+        << *model.target_height_m << " (off by up to " << Size(t, 1) << ", "
+        << PValue(t)
         << "): give the drone's true height (ENU up), or leave it out to "
            "have it estimated";
   } else {
     out << "the drone's height is not its estimate, which sits at its lower "
            "bound just above the highest antenna (off by up to "
-        << Size(t, 1)
+        << Size(t, 1) << ", " << PValue(t)
         << "): if the drone flew below an antenna, give its height with "
            "--target_height_m";
   }
@@ -1479,6 +1499,7 @@ std::vector<std::string> DiagnosticWarnings(
     const BatchModel& model, bool height_free) {
   std::vector<std::string> warnings;
   const DiagnosticTest* height = nullptr;  // one test of the flight
+  bool range_offset = false, clock_offset = false;
   for (size_t r = 0; r < diagnostics.size(); ++r) {
     for (const DiagnosticTest& test : diagnostics[r].tests) {
       if (!test.failed) continue;
@@ -1486,12 +1507,18 @@ std::vector<std::string> DiagnosticWarnings(
         height = &test;
         continue;
       }
+      range_offset |= test.name == kTestRangeOffset;
+      clock_offset |= test.name == kTestClockOffset;
       warnings.push_back("radar " + network.radars[r].id + ": " +
                          EffectWarning(test));
     }
   }
+  std::string flags = range_offset ? "--estimate_range_bias" : "";
+  if (clock_offset)
+    flags +=
+        (flags.empty() ? "" : " and ") + std::string("--estimate_time_offset");
   if (height != nullptr)
-    warnings.push_back(HeightWarning(*height, model, height_free));
+    warnings.push_back(HeightWarning(*height, model, height_free, flags));
   return warnings;
 }
 
