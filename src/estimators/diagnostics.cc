@@ -759,9 +759,10 @@ void Diagnoser::AddPriors(NuisanceInformation* info) const {
   const KnotGrid& grid = *fit_.grid;
   const BatchModel& model = fit_.model;
   const int dim = layout_.knot_dim;
-  // The motion prior over knot triples of one segment, per axis.
-  const double w =
-      1.0 / (grid.interval_s * grid.interval_s * model.accel_sigma_mps2);
+  // The motion prior over knot triples of one segment, per axis, looser than
+  // the fit's (DiagnosticsOptions::motion_prior_scale).
+  const double w = 1.0 / (grid.interval_s * grid.interval_s *
+                          model.accel_sigma_mps2 * options_.motion_prior_scale);
   const double coefficient[3] = {w, -2.0 * w, w};
   for (int k = 1; k + 1 < grid.count; ++k) {
     if (grid.EndsSegment(k - 1) || grid.EndsSegment(k)) continue;
@@ -1361,6 +1362,10 @@ bool DiagnosticsOptions::Check(std::string* why) const {
   }
   if (height_change_order < 1 || height_change_order > kMaxHeightOrder) {
     *why = "diagnostics height_change_order must lie in [1, 8]";
+    return false;
+  }
+  if (!(motion_prior_scale >= 1.0 && motion_prior_scale <= 100.0)) {
+    *why = "diagnostics motion_prior_scale must lie in [1, 100]";
     return false;
   }
   if (!(sigma_test_truncation >= 2.0 && sigma_test_truncation <= 10.0)) {

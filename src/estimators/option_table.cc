@@ -19,7 +19,7 @@ static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
                                           sizeof(DiagnosticsOptions),
               "BatchOptions changed: add the new field to MakeBatchTable()");
-static_assert(sizeof(DiagnosticsOptions) == 40,
+static_assert(sizeof(DiagnosticsOptions) == 48,
               "DiagnosticsOptions changed: add the new field to "
               "MakeBatchTable()");
 static_assert(sizeof(EpochAverageOptions) == 72,
@@ -238,6 +238,10 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Double<O>("diagnostics_sigma_truncation", "batch: sigma tests leave out "
               "residuals beyond this many stated sigmas",
               [](O& o) -> double& { return o.diagnostics.sigma_test_truncation; }),
+    Double<O>("diagnostics_motion_prior_scale", "batch: the residual tests' "
+              "trajectory follows a motion prior this many times looser than "
+              "the fit's (the fit's cuts corners)",
+              [](O& o) -> double& { return o.diagnostics.motion_prior_scale; }),
   };
   // clang-format on
 }

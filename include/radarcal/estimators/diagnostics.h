@@ -70,6 +70,12 @@ struct DiagnosticsOptions {
   int height_change_order = 6;
   // Sigma tests: residuals beyond this many stated sigmas are left out.
   double sigma_test_truncation = 3.0;
+  // The tests' trajectory follows a motion prior this many times looser than
+  // the fit's: the fit's prior cuts the drone's corners, which seen from a
+  // radar nearby looks like a late clock (22-53% false clock alarms on an
+  // orbit about one radar with 1 m/s^2 turns at scale 1, none at 3; the paper
+  // routes' rates do not change).
+  double motion_prior_scale = 3.0;
 
   bool Check(std::string* why) const;
 };
