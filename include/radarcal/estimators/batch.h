@@ -13,6 +13,7 @@
 
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/diagnostics.h"
 #include "radarcal/estimators/robust_loss.h"
 
 namespace radarcal {
@@ -52,6 +53,7 @@ struct BatchOptions {
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
   CovarianceKind covariance = CovarianceKind::kSandwich;
   double warn_sigma_deg = 1.0;  // warn when a bias's sigma exceeds this
+  DiagnosticsOptions diagnostics;  // residual tests after the fit
 
   bool Check(std::string* why) const;
 };
