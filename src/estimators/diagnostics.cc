@@ -433,18 +433,25 @@ struct TestInformation {
         test(Eigen::MatrixXd::Zero(l.num_test_columns, l.num_test_columns)),
         score(Eigen::VectorXd::Zero(l.num_test_columns)) {}
 
+  // X^T X is summed on the triangle of x_column order (a row's columns
+  // increase) and mirrored by Symmetric().
   void Add(const Row& row, double weight) {
+    double* knot_rows = knot_test.data() + row.knot_column * knot_test.cols();
     for (int a = 0; a < row.num_x; ++a) {
       const int j = row.x_column[a];
       const double x = weight * row.x[a];
       for (int p = 0; p < row.knot_width; ++p)
-        knot_test(row.knot_column + p, j) += x * row.jk[p];
+        knot_rows[p * knot_test.cols() + j] += x * row.jk[p];
       for (int e = 0; e < row.num_globals; ++e)
         global_test(row.global[e], j) += x * row.jg[e];
-      for (int b = 0; b < row.num_x; ++b)
-        test(j, row.x_column[b]) += x * row.x[b];
+      for (int b = 0; b <= a; ++b) test(row.x_column[b], j) += x * row.x[b];
       score(j) += x * row.y;
     }
+  }
+
+  // The full X^T X from its summed triangle.
+  void Symmetric() {
+    test.triangularView<Eigen::StrictlyLower>() = test.transpose();
   }
 };
 
@@ -936,6 +943,8 @@ void Diagnoser::ProjectTests() {
       heavy.Add(rows[c], weight);
     }
   }
+  plain.Symmetric();
+  heavy.Symmetric();
   KnotRows z_knot = plain.knot_test;
   Eigen::MatrixXd z_global = plain.global_test;
   inverse_.Solve(&z_knot, &z_global);
