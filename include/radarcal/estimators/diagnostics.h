@@ -1,26 +1,28 @@
 // Residual diagnostics of a batch fit: for each radar, score (Lagrange
-// multiplier) tests of the effects the model lacks, each on the radar's inlier
-// residuals, and a test of each stated noise sigma.
+// multiplier) tests of the effects the model lacks, on its inlier residuals,
+// and a test of each stated noise sigma.
 //
 // Each effect is a small set of regressors X (a column per coefficient, the
 // model's derivative with respect to that coefficient, whitened). With the
-// fit's whitened residuals y, the Jacobian J of everything the fit estimated
-// (knots, height, biases, range biases, clock offsets) and the fit's
-// information H = J^T J + priors, the score of the effect is g = X^T y. The fit
-// absorbs part of any effect; what is left is X~ = (I - J H^-1 J^T) X, so
-//   M = X^T X - X^T J H^-1 J^T X   (the effect's information),
-//   V = X~^T S X~                   (the score's variance, a sandwich),
+// whitened residuals y, the Jacobian J of everything the fit estimated (knots,
+// height, biases, range biases, clock offsets), its information H = J^T J +
+// priors and its gradient G on the inlier rows (the outliers' pull),
+//   Z = H^-1 J^T X,  M = X^T X - X^T J Z   (the effect's information),
+//   g = X^T y - Z^T G                      (the efficient score),
+//   V = X~^T S X~, X~ = X - J Z            (the score's variance, a sandwich),
 // where S is each radar component's residual variance, estimated from its
-// residuals with their leverage (so a wrong stated sigma does not make effects
-// appear) and inflated for the autocorrelation left once every tested effect is
-// removed. The statistic g^T V^-1 g / k is tested against F(k, dof of S); the
-// effect estimate is M^-1 g with covariance M^-1 V M^-1.
+// residuals with their leverage less the priors' share of it (so a wrong
+// stated sigma does not make effects appear) and inflated by the long-run
+// variance factor of their autocorrelation. The statistic g^T V^-1 g / k is
+// tested against F(k, dof of S); the effect estimate is M^-1 g with covariance
+// M^-1 V M^-1. The tests' trajectory has a motion prior looser than the fit's.
 //
-// Naming the cause: effects share regressors on most routes (a constant range
-// offset looks partly like a changing height; a bearing harmonic on a 60-degree
-// arc like a range slope). So of a radar's effect tests, the one with the
-// smallest p-value fails when p < p_threshold, and every other one fails only
-// when it is also significant once that strongest effect is allowed for.
+// Naming the cause: effects share regressors, and through the shared
+// trajectory one radar's effect shows in the others' residuals. So every
+// radar's effects are selected together: of those whose p-value given the ones
+// already selected is below p_threshold, the one explaining most (BIC) joins,
+// then any that the others explain leaves. Only selected effects fail. The
+// drone's height change is one effect of the flight.
 //
 // Sigma tests: the leverage-standardised residuals of one component, within
 // +-3 stated sigmas, against the truncated normal of the stated sigma (a scaled
