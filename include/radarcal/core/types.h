@@ -174,7 +174,7 @@ struct RadarCalibration {
   double clutter_share = kNaN;
   double clutter_range_spread_m = kNaN;
   double clutter_azimuth_spread_rad = kNaN;
-  RadarDiagnostics diagnostics;       // residual tests (batch)
+  RadarDiagnostics diagnostics;  // residual tests (batch)
 };
 
 // What an estimator returns: one entry per radar of the network, in network

@@ -52,7 +52,7 @@ struct BatchOptions {
   bool stop_on_reported_unknowns = true;
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
   CovarianceKind covariance = CovarianceKind::kSandwich;
-  double warn_sigma_deg = 1.0;  // warn when a bias's sigma exceeds this
+  double warn_sigma_deg = 1.0;     // warn when a bias's sigma exceeds this
   DiagnosticsOptions diagnostics;  // residual tests after the fit
 
   bool Check(std::string* why) const;
