@@ -468,11 +468,14 @@ bool MixtureSolves(const BatchOptions& options, BatchFit* fit,
       fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
                          fit->losses, &fit->parameters);
     }
-    if (settled) break;
+    if (settled) {
+      // The losses moved in place: classify with them.
+      result->residuals = Classify(options, fit);
+      break;
+    }
     if (!SolveUsably(options, fit, &result->summary, why)) return false;
     result->residuals = Classify(options, fit);
   }
-  result->residuals = Classify(options, fit);
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/estimators/noise.h"
 
 namespace radarcal {
 namespace {
@@ -116,21 +117,6 @@ double Maximize(const RadarResiduals& x, const std::vector<double>& inlier,
         Spread(x.elevation_rad, inlier, 0.0, sigma->elevation_rad, kPi / 2.0);
   }
   return change;
-}
-
-// Half the length of the shortest interval that holds half of `values`, and
-// its centre: a location and scale that up to half the values, wherever they
-// lie, do not move. For a normal sample the half-length is 0.674 sigma.
-void ShortestHalf(std::vector<double> values, double* centre,
-                  double* half_length) {
-  std::sort(values.begin(), values.end());
-  const size_t h = values.size() / 2;
-  size_t best = 0;
-  for (size_t i = 0; i + h < values.size(); ++i) {
-    if (values[i + h] - values[i] < values[best + h] - values[best]) best = i;
-  }
-  *centre = 0.5 * (values[best] + values[best + h]);
-  *half_length = 0.5 * (values[best + h] - values[best]);
 }
 
 // EM to convergence for one radar.

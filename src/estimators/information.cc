@@ -171,9 +171,11 @@ struct InformationParts {
       for (size_t b = 0; b < e.columns.size(); ++b) {
         if (e.columns[b] == nullptr) continue;
         for (int i = 0; i < e.columns[a]->size; ++i) {
-          for (int j = 0; j < e.columns[b]->size; ++j)
-            Add(e.columns[a]->offset + i, e.columns[b]->offset + j,
-                e.Information(a, i, b, j));
+          for (int j = 0; j < e.columns[b]->size; ++j) {
+            const int row = e.columns[a]->offset + i;
+            const int col = e.columns[b]->offset + j;
+            if (Kept(row, col)) Add(row, col, e.Information(a, i, b, j));
+          }
         }
       }
     }
@@ -202,12 +204,16 @@ struct InformationParts {
   Eigen::MatrixXd h_ii;
 
  private:
+  // Not kept: the upper triangle of H_nn and H_in.
+  bool Kept(int row, int col) const {
+    return col >= num_nuisance || (row < num_nuisance && col <= row);
+  }
+
   void Add(int row, int col, double h) {
     const bool nuisance_row = row < num_nuisance,
                nuisance_col = col < num_nuisance;
     if (nuisance_row && nuisance_col) {
-      if (col <= row)
-        h_nn_band[static_cast<size_t>(col) * band_rows + (row - col)] += h;
+      h_nn_band[static_cast<size_t>(col) * band_rows + (row - col)] += h;
     } else if (nuisance_row) {
       h_ni(row, col - num_nuisance) += h;
     } else if (!nuisance_col) {

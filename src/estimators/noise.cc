@@ -59,19 +59,27 @@ double RobustSigma(std::vector<double> values) {
   return std::sqrt(sum2 / count) / 0.98658;
 }
 
+void ShortestHalf(std::vector<double> values, double* centre,
+                  double* half_length) {
+  std::sort(values.begin(), values.end());
+  const size_t h = values.size() / 2;
+  size_t best = 0;
+  for (size_t i = 0; i + h < values.size(); ++i) {
+    if (values[i + h] - values[i] < values[best + h] - values[best]) best = i;
+  }
+  *centre = 0.5 * (values[best] + values[best + h]);
+  *half_length = 0.5 * (values[best + h] - values[best]);
+}
+
 double MixtureSigma(const std::vector<double>& values) {
   const double start = RobustSigma(values);
   if (!(start > 0.0)) return start;
   // The shortest half of the values bounds the sigma whatever the other half
   // does; EM starts from it.
-  std::vector<double> sorted(values);
-  std::sort(sorted.begin(), sorted.end());
-  const size_t h = sorted.size() / 2;
-  double shortest = sorted.back() - sorted.front();
-  for (size_t i = 0; i + h < sorted.size(); ++i)
-    shortest = std::min(shortest, sorted[i + h] - sorted[i]);
+  double centre, half_length;
+  ShortestHalf(values, &centre, &half_length);
   double sigma =
-      shortest > 0.0 ? std::min(start, 0.5 * shortest / 0.674) : start;
+      half_length > 0.0 ? std::min(start, half_length / 0.674) : start;
   // Clean values (the two scales agree, and beyond 4 sigma lies no more than a
   // normal puts there, ~6e-5, with a margin): RobustSigma is right and EM
   // would only confirm it.

@@ -21,6 +21,13 @@ namespace radarcal {
 // when empty.
 double RobustSigma(std::vector<double> values);
 
+// Half the length of the shortest interval that holds half of `values` (at
+// least one), and its centre: a location and scale that up to half the values,
+// wherever they lie, do not move. For a normal sample the half-length is 0.674
+// sigma.
+void ShortestHalf(std::vector<double> values, double* centre,
+                  double* half_length);
+
 // The sigma of the Gaussian part of `values` modelled as a mixture of N(0,
 // sigma^2) and a uniform share over their range, fitted by EM from
 // RobustSigma (or the shortest half, if narrower). Unlike RobustSigma it stays
