@@ -40,6 +40,25 @@ TEST(ResolveMirrorImages, KeepsTheImagesWhoseBiasesAgree) {
   EXPECT_EQ(ResolveMirrorImages(radars, implied, 2), truth);
 }
 
+// 1,200 ambiguous knots, enough that the density search subsamples, with the
+// true image always second: an even stride would see only the mirror images,
+// which here cluster too (the drone stays on one side of the baseline).
+TEST(ResolveMirrorImages, SamplesBothCandidatesOfEveryPair) {
+  Rng rng(5);
+  const double bias[2] = {DegToRad(3.0), DegToRad(-8.0)};
+  std::vector<std::vector<int>> radars(1200, std::vector<int>{0, 1});
+  std::vector<std::vector<std::vector<double>>> implied;
+  for (int k = 0; k < 1200; ++k) {
+    std::vector<double> good, mirror;
+    for (int r = 0; r < 2; ++r) {
+      good.push_back(WrapToPi(bias[r] + DegToRad(0.5) * rng.Normal()));
+      mirror.push_back(WrapToPi(bias[r] + DegToRad(30.0 + 0.005 * k)));
+    }
+    implied.push_back({mirror, good});
+  }
+  EXPECT_EQ(ResolveMirrorImages(radars, implied, 2), std::vector<int>(1200, 1));
+}
+
 // With three unambiguous fixes a radar's reference is their circular median,
 // even when the mirror images happen to cluster.
 TEST(ResolveMirrorImages, PrefersReferencesFromUnambiguousFixes) {

@@ -352,9 +352,10 @@ std::vector<int> ResolveMirrorImages(
     }
     // None: the densest implied bias among both candidates, the most within 2
     // degrees (subsampled): the true images agree across the flight, mirror
-    // images scatter.
+    // images scatter. The candidates come in pairs, so the stride is odd to
+    // sample both members of the pairs.
     const std::vector<double>& a = ambiguous[r];
-    const size_t stride = std::max<size_t>(1, a.size() / 400);
+    const size_t stride = std::max<size_t>(1, a.size() / 400) | 1;
     int best_count = -1;
     for (size_t i = 0; i < a.size(); i += stride) {
       int count = 0;
