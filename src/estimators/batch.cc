@@ -827,7 +827,9 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   const bool have_uncertainty = ComputeUncertainty(options, fit, &information);
   c.status = CalibrationStatus::kConverged;
   ReportRadars(options, fit, information, result.residuals, &c);
+  const double before_diagnostics_s = SecondsSince(start);
   Diagnose(options, fit, result.residuals, &c);
+  timings.diagnostics_s = SecondsSince(start) - before_diagnostics_s;
   ReportFlight(options, fit, information, have_uncertainty, &result);
   std::ostringstream summary;
   summary << fit.grid.count << " knots, " << fit.log->measurements.size()
@@ -839,7 +841,8 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
   }
   timings.total_s = SecondsSince(start);
   timings.uncertainty_s = timings.total_s - timings.initialization_s -
-                          timings.build_s - timings.solve_s;
+                          timings.build_s - timings.solve_s -
+                          timings.diagnostics_s;
   c.solve_time_s = timings.total_s;
   return result;
 }

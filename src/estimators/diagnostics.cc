@@ -501,6 +501,7 @@ class Diagnoser {
   void PlanHeightEffect();
   bool MakeGeometry(int i, Geometry* g) const;
   int MakeRows(int i, bool with_tests, Row* rows) const;
+  void MakeAllRows();
   void AddPriors(NuisanceInformation* info) const;
   bool Eliminate(const NuisanceInformation& rows,
                  const NuisanceInformation& priors);
@@ -545,6 +546,9 @@ class Diagnoser {
   Eigen::MatrixXd m_, v_;
   Eigen::VectorXd g_;
   std::vector<std::array<ComponentStats, kComponents>> stats_;
+  // Every component row of the fit, made once (with the test regressors) and
+  // read by each pass.
+  std::vector<Row> rows_;
 };
 
 void Diagnoser::PlanLayout() {
@@ -760,6 +764,17 @@ int Diagnoser::MakeRows(int i, bool with_tests, Row* rows) const {
   return num_components;
 }
 
+void Diagnoser::MakeAllRows() {
+  const size_t n = fit_.log->measurements.size();
+  rows_.clear();
+  rows_.reserve(2 * n);
+  Row rows[kComponents];
+  for (size_t i = 0; i < n; ++i) {
+    const int count = MakeRows(static_cast<int>(i), true, rows);
+    rows_.insert(rows_.end(), rows, rows + count);
+  }
+}
+
 // The fit's priors, as rows of the linearised problem: their information and
 // their part of the gradient, -j r for each prior residual r at the fit.
 void Diagnoser::AddPriors(NuisanceInformation* info) const {
@@ -848,32 +863,27 @@ double Diagnoser::Footprint(const Row& row, const Eigen::VectorXd& knot_part,
 // each radar component's variance and sigma test, and its residual series.
 void Diagnoser::MeasureResiduals() {
   stats_.assign(num_radars(), {});
-  Row rows[kComponents];
-  for (size_t i = 0; i < fit_.log->measurements.size(); ++i) {
-    const int count = MakeRows(static_cast<int>(i), false, rows);
-    for (int c = 0; c < count; ++c) {
-      const Row& row = rows[c];
-      ComponentStats& s = stats_[row.radar][c];
-      // A residual's variance: 1 - h fitted, 1 + h left out (h = j^T H^-1 j),
-      // less the priors' share q = j^T H^-1 Lambda H^-1 j = -dh/dt: they
-      // stiffen the fit but add no noise of their own (the drone flies
-      // straight between turns).
-      const double h = inverse_.Leverage(row);
-      const double q = (h - stepped_.Leverage(row)) / kPriorStep;
-      const double expected =
-          std::max(0.01, (row.inlier ? 1.0 - h : 1.0 + h) - q);
-      const double y = row.y - Footprint(row, delta_knot_, delta_global_);
-      const double u = y / std::sqrt(expected);
-      if (std::abs(u) <= options_.sigma_test_truncation) {
-        ++s.sigma_count;
-        s.sigma_sum_u2 += u * u;
-      }
-      if (!row.inlier) continue;
-      ++s.inliers;
-      s.sum_y2 += y * y;
-      s.dof += expected;
-      s.series.push_back(y);
+  for (const Row& row : rows_) {
+    ComponentStats& s = stats_[row.radar][row.component];
+    // A residual's variance: 1 - h fitted, 1 + h left out (h = j^T H^-1 j),
+    // less the priors' share q = j^T H^-1 Lambda H^-1 j = -dh/dt: they
+    // stiffen the fit but add no noise of their own (the drone flies
+    // straight between turns).
+    const double h = inverse_.Leverage(row);
+    const double q = (h - stepped_.Leverage(row)) / kPriorStep;
+    const double expected =
+        std::max(0.01, (row.inlier ? 1.0 - h : 1.0 + h) - q);
+    const double y = row.y - Footprint(row, delta_knot_, delta_global_);
+    const double u = y / std::sqrt(expected);
+    if (std::abs(u) <= options_.sigma_test_truncation) {
+      ++s.sigma_count;
+      s.sigma_sum_u2 += u * u;
     }
+    if (!row.inlier) continue;
+    ++s.inliers;
+    s.sum_y2 += y * y;
+    s.dof += expected;
+    s.series.push_back(y);
   }
   FinishComponents();
 }
@@ -931,17 +941,13 @@ void Diagnoser::ProjectTests() {
   const Layout& l = layout_;
   NuisanceInformation h_s(l);
   TestInformation plain(l), heavy(l);
-  Row rows[kComponents];
-  for (size_t i = 0; i < fit_.log->measurements.size(); ++i) {
-    const int count = MakeRows(static_cast<int>(i), true, rows);
-    for (int c = 0; c < count; ++c) {
-      if (!rows[c].inlier) continue;
-      const ComponentStats& s = stats_[rows[c].radar][c];
-      const double weight = s.variance * s.inflation;
-      h_s.Add(rows[c], weight);
-      plain.Add(rows[c], 1.0);
-      heavy.Add(rows[c], weight);
-    }
+  for (const Row& row : rows_) {
+    if (!row.inlier) continue;
+    const ComponentStats& s = stats_[row.radar][row.component];
+    const double weight = s.variance * s.inflation;
+    h_s.Add(row, weight);
+    plain.Add(row, 1.0);
+    heavy.Add(row, weight);
   }
   plain.Symmetric();
   heavy.Symmetric();
@@ -1333,14 +1339,11 @@ std::vector<RadarDiagnostics> Diagnoser::Run() {
   }
   if (!(t1_ > t0_)) t1_ = t0_ + 1.0;
   PlanLayout();
+  MakeAllRows();
   // Pass 1: the fit's information, with its priors, and its elimination.
   NuisanceInformation info(layout_);
-  Row rows[kComponents];
-  for (size_t i = 0; i < log.measurements.size(); ++i) {
-    const int count = MakeRows(static_cast<int>(i), false, rows);
-    for (int c = 0; c < count; ++c) {
-      if (rows[c].inlier) info.Add(rows[c], 1.0);
-    }
+  for (const Row& row : rows_) {
+    if (row.inlier) info.Add(row, 1.0);
   }
   NuisanceInformation priors(layout_);
   AddPriors(&priors);

@@ -106,7 +106,9 @@ int BenchPaper(const BatchOptions& base) {
   BatchOptions before = base;
   before.loss = LossKind::kQuadLog;
   before.covariance = CovarianceKind::kModel;
-  std::vector<double> init, build, solve, uncertainty, total, baseline;
+  before.diagnostics.enabled = false;
+  std::vector<double> init, build, solve, uncertainty, diagnostics, total,
+      baseline;
   std::vector<double> before_total, ratio;
   for (const SimulatedFlight& flight : flights) {
     const BatchResult r = CalibrateBatch(flight.log, base);
@@ -117,6 +119,7 @@ int BenchPaper(const BatchOptions& base) {
     build.push_back(1e3 * r.timings.build_s);
     solve.push_back(1e3 * r.timings.solve_s);
     uncertainty.push_back(1e3 * r.timings.uncertainty_s);
+    diagnostics.push_back(1e3 * r.timings.diagnostics_s);
     total.push_back(1e3 * r.timings.total_s);
     EpochAverageOptions baseline_options;
     const auto start = std::chrono::steady_clock::now();
@@ -127,12 +130,13 @@ int BenchPaper(const BatchOptions& base) {
   }
   std::printf(
       "  batch median total %.2f ms (init %.2f, build %.2f, solve %.2f, "
-      "uncertainty %.2f); epoch_average median %.2f ms\n",
+      "uncertainty %.2f, diagnostics %.2f); epoch_average median %.2f ms\n",
       Median(total), Median(init), Median(build), Median(solve),
-      Median(uncertainty), Median(baseline));
+      Median(uncertainty), Median(diagnostics), Median(baseline));
   std::printf(
-      "  same flights with --loss=quad_log --covariance=model (before issue "
-      "12): median %.2f ms; per-flight ratio, median %.3f\n",
+      "  same flights with --loss=quad_log --covariance=model "
+      "--diagnostics=false (before issue 12): median %.2f ms; per-flight "
+      "ratio, median %.3f\n",
       Median(before_total), Median(ratio));
   return kExitOk;
 }

@@ -64,6 +64,7 @@ struct BatchTimings {
   double build_s = 0.0;           // Ceres problem construction
   double solve_s = 0.0;           // ceres::Solve
   double uncertainty_s = 0.0;  // residual classification and Schur complement
+  double diagnostics_s = 0.0;  // the residual tests (diagnostics.h)
   double total_s = 0.0;
 };
 
