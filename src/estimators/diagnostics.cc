@@ -420,38 +420,54 @@ struct Elimination {
   }
 };
 
-// Every test's regressors against the fit's unknowns: J^T X (knot and
-// global rows), X^T X and X^T y, from rows each weighted.
+// Every test's regressors against the fit's unknowns, summed over the rows
+// twice: plainly, and with each row's sandwich weight (the "S-weighted" sums).
+// J^T X has the plain sums in its first m columns and the weighted ones in the
+// last m (knot and global rows), so that one product with Z serves both;
+// X^T X likewise in `test` and `test_s`; X^T y plainly.
 struct TestInformation {
+  int m = 0;
   KnotRows knot_test;
-  Eigen::MatrixXd global_test, test;
+  Eigen::MatrixXd global_test, test, test_s;
   Eigen::VectorXd score;
 
   explicit TestInformation(const Layout& l)
-      : knot_test(KnotRows::Zero(l.num_knot_columns, l.num_test_columns)),
-        global_test(Eigen::MatrixXd::Zero(l.num_globals, l.num_test_columns)),
-        test(Eigen::MatrixXd::Zero(l.num_test_columns, l.num_test_columns)),
-        score(Eigen::VectorXd::Zero(l.num_test_columns)) {}
+      : m(l.num_test_columns),
+        knot_test(KnotRows::Zero(l.num_knot_columns, 2 * m)),
+        global_test(Eigen::MatrixXd::Zero(l.num_globals, 2 * m)),
+        test(Eigen::MatrixXd::Zero(m, m)),
+        test_s(Eigen::MatrixXd::Zero(m, m)),
+        score(Eigen::VectorXd::Zero(m)) {}
 
   // X^T X is summed on the triangle of x_column order (a row's columns
   // increase) and mirrored by Symmetric().
   void Add(const Row& row, double weight) {
-    double* knot_rows = knot_test.data() + row.knot_column * knot_test.cols();
+    const int stride = static_cast<int>(knot_test.cols());
+    double* knot_rows = knot_test.data() + row.knot_column * stride;
     for (int a = 0; a < row.num_x; ++a) {
       const int j = row.x_column[a];
-      const double x = weight * row.x[a];
-      for (int p = 0; p < row.knot_width; ++p)
-        knot_rows[p * knot_test.cols() + j] += x * row.jk[p];
-      for (int e = 0; e < row.num_globals; ++e)
+      const double x = row.x[a], xs = weight * row.x[a];
+      for (int p = 0; p < row.knot_width; ++p) {
+        double* entry = knot_rows + p * stride + j;
+        entry[0] += x * row.jk[p];
+        entry[m] += xs * row.jk[p];
+      }
+      for (int e = 0; e < row.num_globals; ++e) {
         global_test(row.global[e], j) += x * row.jg[e];
-      for (int b = 0; b <= a; ++b) test(row.x_column[b], j) += x * row.x[b];
+        global_test(row.global[e], m + j) += xs * row.jg[e];
+      }
+      for (int b = 0; b <= a; ++b) {
+        test(row.x_column[b], j) += x * row.x[b];
+        test_s(row.x_column[b], j) += xs * row.x[b];
+      }
       score(j) += x * row.y;
     }
   }
 
-  // The full X^T X from its summed triangle.
+  // The full X^T X from its summed triangles.
   void Symmetric() {
     test.triangularView<Eigen::StrictlyLower>() = test.transpose();
+    test_s.triangularView<Eigen::StrictlyLower>() = test_s.transpose();
   }
 };
 
@@ -940,31 +956,31 @@ void Diagnoser::FinishComponents() {
 void Diagnoser::ProjectTests() {
   const Layout& l = layout_;
   NuisanceInformation h_s(l);
-  TestInformation plain(l), heavy(l);
+  TestInformation sums(l);
   for (const Row& row : rows_) {
     if (!row.inlier) continue;
     const ComponentStats& s = stats_[row.radar][row.component];
     const double weight = s.variance * s.inflation;
     h_s.Add(row, weight);
-    plain.Add(row, 1.0);
-    heavy.Add(row, weight);
+    sums.Add(row, weight);
   }
-  plain.Symmetric();
-  heavy.Symmetric();
-  KnotRows z_knot = plain.knot_test;
-  Eigen::MatrixXd z_global = plain.global_test;
+  sums.Symmetric();
+  const int m = l.num_test_columns;
+  KnotRows z_knot = sums.knot_test.leftCols(m);
+  Eigen::MatrixXd z_global = sums.global_test.leftCols(m);
   inverse_.Solve(&z_knot, &z_global);
-  const Eigen::MatrixXd m = plain.test - plain.knot_test.transpose() * z_knot -
-                            plain.global_test.transpose() * z_global;
-  m_ = 0.5 * (m + m.transpose());
-  g_ = plain.score - z_knot.transpose() * knot_gradient_ -
+  // [U^T Z; U_S^T Z] in one product.
+  const Eigen::MatrixXd u_z = sums.knot_test.transpose() * z_knot +
+                              sums.global_test.transpose() * z_global;
+  const Eigen::MatrixXd plain = sums.test - u_z.topRows(m);
+  m_ = 0.5 * (plain + plain.transpose());
+  g_ = sums.score - z_knot.transpose() * knot_gradient_ -
        z_global.transpose() * global_gradient_;
-  const Eigen::MatrixXd cross = heavy.knot_test.transpose() * z_knot +
-                                heavy.global_test.transpose() * z_global;
+  const auto cross = u_z.bottomRows(m);
   const KnotRows a_z = h_s.knots.Multiply(z_knot);
   const Eigen::MatrixXd bz = h_s.knot_global.transpose() * z_knot;
   const Eigen::MatrixXd v =
-      heavy.test - cross - cross.transpose() + z_knot.transpose() * a_z +
+      sums.test_s - cross - cross.transpose() + z_knot.transpose() * a_z +
       z_global.transpose() * bz + bz.transpose() * z_global +
       z_global.transpose() * h_s.global * z_global;
   v_ = 0.5 * (v + v.transpose());
