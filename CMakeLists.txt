@@ -44,6 +44,7 @@ target_link_libraries(radarcal_sapient_proto PUBLIC protobuf::libprotobuf)
 
 add_library(radarcal
   src/core/angles.cc
+  src/core/azimuth_model.cc
   src/core/distributions.cc
   src/core/geodesy.cc
   src/core/median.cc

@@ -44,3 +44,4 @@ add_test(NAME plot_routes_smoke
 add_test(NAME code_structure
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_structure_check.py
           --layers --function_length 80 ${PROJECT_SOURCE_DIR})
+radarcal_test(azimuth_model_test)

@@ -96,4 +96,21 @@ const DiagnosticTest* RadarDiagnostics::Find(const std::string& name) const {
   return nullptr;
 }
 
+AzimuthTerms RadarTruth::Terms() const {
+  AzimuthTerms terms;
+  terms[kHarmonic1Cos] = azimuth_harmonic1_cos_rad;
+  terms[kHarmonic1Sin] = azimuth_harmonic1_sin_rad;
+  terms[kHarmonic2Cos] = azimuth_harmonic2_cos_rad;
+  terms[kHarmonic2Sin] = azimuth_harmonic2_sin_rad;
+  terms[kRangeSlope] = azimuth_range_slope_rad_per_m;
+  return terms;
+}
+
+bool RadarCalibration::HasAzimuthTerms() const {
+  for (double c : azimuth_terms) {
+    if (!std::isnan(c)) return true;
+  }
+  return false;
+}
+
 }  // namespace radarcal

@@ -48,6 +48,9 @@ constexpr double kBiasToleranceRad = 1e-5;
 constexpr double kRangeBiasToleranceM = 1e-3;
 constexpr double kTimeOffsetToleranceS = 1e-4;
 constexpr double kHeightToleranceM = 1e-2;
+// Azimuth error terms that make the bias sigma this many times larger than
+// with the terms known are not separated by the route (a warning).
+constexpr double kTermInflationWarning = 3.0;
 // A segment of the trajectory with fewer measurements than this cannot fix the
 // drone there on its own (the motion prior does not bridge the gap to it): its
 // rows are left out, with a warning.
@@ -62,6 +65,15 @@ std::string FormatDeg(double angle_rad) {
   std::ostringstream out;
   out.precision(3);
   out << RadToDeg(angle_rad) << " deg";
+  return out.str();
+}
+
+// `value` with `decimals` fixed decimals.
+std::string Fixed(double value, int decimals) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << value;
   return out.str();
 }
 
@@ -363,6 +375,12 @@ void Solve(const BatchOptions& options, BatchFit* fit,
       if (model.estimate_time_offset) {
         converged.Watch(p.time_offset(r), kTimeOffsetToleranceS);
       }
+      // Azimuth error terms like the bias, a range slope by its effect at
+      // 1 km.
+      for (int term : model.AzimuthTermList()) {
+        converged.Watch(p.azimuth_term(r, term),
+                        (term == kRangeSlope ? 1e-3 : 1.0) * kBiasToleranceRad);
+      }
     }
     if (fit->knot_dim == 2 && !model.target_height_m)
       converged.Watch(p.height(), kHeightToleranceM);
@@ -589,6 +607,54 @@ void WarnAboutRadar(const BatchOptions& options, const BatchFit& fit, int r,
   }
 }
 
+// The largest arc of bearings from radar r to the fitted track that holds no
+// measurement is 360 deg less the returned span (degrees).
+double BearingSpanDeg(const BatchFit& fit, int r) {
+  std::vector<double> bearings;
+  const Eigen::Vector3d& q = fit.log->network.radars[r].position_enu_m;
+  for (const Measurement& m : fit.log->measurements) {
+    if (m.radar != r) continue;
+    const int a = fit.grid.Bracket(m.time_s);
+    const double w = (m.time_s - fit.grid.Time(a)) / fit.grid.interval_s;
+    const Eigen::Vector3d p = (1.0 - w) * fit.parameters.KnotPosition(a) +
+                              w * fit.parameters.KnotPosition(a + 1);
+    bearings.push_back(std::atan2(p.x() - q.x(), p.y() - q.y()));
+  }
+  if (bearings.size() < 2) return 0.0;
+  std::sort(bearings.begin(), bearings.end());
+  double gap = bearings.front() + 2.0 * kPi - bearings.back();
+  for (size_t i = 1; i < bearings.size(); ++i)
+    gap = std::max(gap, bearings[i] - bearings[i - 1]);
+  return RadToDeg(2.0 * kPi - gap);
+}
+
+// The azimuth error terms of radar r against its bias: when the route's
+// bearings (or ranges) cannot tell them apart, the bias sigma grows many times
+// over what it would be with the terms known. Says so, with the remedy.
+void WarnAboutAzimuthTerms(const BatchOptions& options, const BatchFit& fit,
+                           const ReducedInformation& information, int r,
+                           const RadarCalibration& rc,
+                           std::vector<std::string>* warnings) {
+  const std::vector<int> terms = options.model.AzimuthTermList();
+  if (terms.empty() || !options.compute_uncertainty) return;
+  const BatchParameters& p = fit.parameters;
+  std::vector<const double*> known;
+  for (int term : terms) known.push_back(p.azimuth_term(r, term));
+  const double alone = information.SigmaWithKnown(p.azimuth_bias(r), known);
+  const double with = rc.azimuth_correction_model_sigma_rad;
+  if (!(with > kTermInflationWarning * alone)) return;
+  warnings->push_back(
+      "radar " + rc.id + ": the route does not separate its azimuth model (" +
+      AzimuthModelName(options.model.azimuth_terms) +
+      ") from its bias: the bias sigma is " + FormatDeg(with) + ", " +
+      Fixed(with / alone, 1) +
+      " times what it would be with the terms "
+      "known; its bearings span " +
+      Fixed(BearingSpanDeg(fit, r), 0) +
+      " deg (a harmonic needs a route that circles the radar, 360 deg); fly "
+      "such a route, or drop the terms the diagnostics do not call for");
+}
+
 // Step 7: the calibration, radar by radar, with its warnings.
 void ReportRadars(const BatchOptions& options, const BatchFit& fit,
                   const ReducedInformation& information,
@@ -632,6 +698,11 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       rc.time_offset_sigma_s =
           ReportedSigma(options, information, p.time_offset(r));
     }
+    for (int term : model.AzimuthTermList()) {
+      rc.azimuth_terms[term] = *p.azimuth_term(r, term);
+      rc.azimuth_term_sigmas[term] =
+          ReportedSigma(options, information, p.azimuth_term(r, term));
+    }
     if (fit.mixture_fitted) {
       const ClutterMixture& m = fit.mixtures[r];
       rc.clutter_share = m.clutter_share;
@@ -639,6 +710,7 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       rc.clutter_azimuth_spread_rad = m.azimuth_spread_rad;
     }
     WarnAboutRadar(options, fit, r, rc, &c->warnings);
+    WarnAboutAzimuthTerms(options, fit, information, r, rc, &c->warnings);
     c->radars.push_back(rc);
   }
 }

@@ -40,7 +40,64 @@ bool BatchModel::Check(std::string* why) const {
   if (!(time_offset_prior_sigma_s > 0.0 && time_offset_prior_sigma_s <= 1e5)) {
     return fail("time_offset_prior_sigma_s must lie in (0, 1e5]");
   }
+  if (!(azimuth_harmonic_prior_sigma_deg > 0.0 &&
+        azimuth_harmonic_prior_sigma_deg <= 30.0)) {
+    return fail("azimuth_harmonic_prior_sigma_deg must lie in (0, 30]");
+  }
+  if (!(azimuth_range_slope_prior_sigma_deg_per_km > 0.0 &&
+        azimuth_range_slope_prior_sigma_deg_per_km <= 60.0)) {
+    return fail(
+        "azimuth_range_slope_prior_sigma_deg_per_km must lie in (0, 60]");
+  }
   return true;
+}
+
+std::vector<int> BatchModel::AzimuthTermList() const {
+  std::vector<int> list;
+  for (int k = 0; k < kNumAzimuthTerms; ++k) {
+    if (azimuth_terms[k]) list.push_back(k);
+  }
+  return list;
+}
+
+bool ParseAzimuthModel(const std::string& text,
+                       std::array<bool, kNumAzimuthTerms>* terms,
+                       std::string* why) {
+  terms->fill(false);
+  if (text == "constant") return true;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string part = text.substr(start, end - start);
+    if (part == "harmonic" || part == "harmonic2") {
+      (*terms)[kHarmonic1Cos] = (*terms)[kHarmonic1Sin] = true;
+      if (part == "harmonic2")
+        (*terms)[kHarmonic2Cos] = (*terms)[kHarmonic2Sin] = true;
+    } else if (part == "range") {
+      (*terms)[kRangeSlope] = true;
+    } else {
+      *why = "azimuth_model: unknown term '" + part +
+             "' (constant, or a comma-separated list of harmonic, harmonic2, "
+             "range)";
+      return false;
+    }
+    start = end + 1;
+  }
+  return true;
+}
+
+std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms) {
+  std::string name;
+  auto add = [&name](const char* part) {
+    name += (name.empty() ? "" : ",") + std::string(part);
+  };
+  if (terms[kHarmonic2Cos]) {
+    add("harmonic2");
+  } else if (terms[kHarmonic1Cos]) {
+    add("harmonic");
+  }
+  if (terms[kRangeSlope]) add("range");
+  return name.empty() ? "constant" : name;
 }
 
 bool KnotGrid::ForTimes(const std::vector<double>& times_s, double interval_s,
@@ -135,7 +192,8 @@ BatchParameters::BatchParameters(int num_knots, int knot_dim, int num_radars)
     : num_knots_(num_knots),
       knot_dim_(knot_dim),
       num_radars_(num_radars),
-      values_(num_knots * knot_dim + 1 + 3 * num_radars, 0.0) {}
+      values_(num_knots * knot_dim + 1 + (3 + kNumAzimuthTerms) * num_radars,
+              0.0) {}
 
 Eigen::Vector3d BatchParameters::KnotPosition(int k) const {
   const double* p = knot(k);
@@ -219,6 +277,27 @@ void AddAzimuthBiases(BuildContext& b) {
   }
 }
 
+// Each radar's azimuth error terms beyond its bias (BatchModel::azimuth_terms),
+// each a scalar block with a zero-mean prior.
+void AddAzimuthTerms(BuildContext& b) {
+  for (int r = 0; r < b.num_radars(); ++r) {
+    if (!b.HasData(r)) continue;
+    for (int term : b.model.AzimuthTermList()) {
+      double* x = b.p->azimuth_term(r, term);
+      b.problem->AddParameterBlock(x, 1);
+      const double sigma =
+          term == kRangeSlope
+              ? b.model.azimuth_range_slope_prior_sigma_deg_per_km /
+                    AzimuthTermUnitScale(kRangeSlope)
+              : b.model.azimuth_harmonic_prior_sigma_deg /
+                    AzimuthTermUnitScale(term);
+      b.blocks->priors.push_back(b.problem->AddResidualBlock(
+          ScalarPriorError::Create(0.0, sigma), nullptr, x));
+      b.blocks->variable_parameters.push_back(x);
+    }
+  }
+}
+
 // One scalar nuisance per radar (a range bias, a clock offset): estimated with
 // a zero-mean prior of `prior_sigma`, or held at zero. Returns the estimated
 // blocks, which are also appended to the variable blocks.
@@ -267,6 +346,7 @@ void AddClockOffsets(BuildContext& b) {
 void AddMeasurements(BuildContext& b,
                      const std::vector<ceres::LossFunction*>& losses) {
   BatchParameters& p = *b.p;
+  const std::vector<int> terms = b.model.AzimuthTermList();
   b.blocks->measurements.reserve(b.log.measurements.size());
   for (const Measurement& m : b.log.measurements) {
     const RadarSite& radar = b.log.network.radars[m.radar];
@@ -279,7 +359,16 @@ void AddMeasurements(BuildContext& b,
         m.elevation_rad,      sigma.range_m, sigma.azimuth_rad,
         sigma.elevation_rad};
     ceres::ResidualBlockId id;
-    if (p.knot_dim() == 2) {
+    if (!terms.empty()) {
+      std::vector<double*> blocks = {p.knot(a), p.knot(a + 1)};
+      if (p.knot_dim() == 2) blocks.push_back(p.height());
+      blocks.insert(blocks.end(),
+                    {p.azimuth_bias(m.radar), p.range_bias(m.radar),
+                     p.time_offset(m.radar)});
+      for (int term : terms) blocks.push_back(p.azimuth_term(m.radar, term));
+      id = b.problem->AddResidualBlock(
+          AzimuthModelError::Create(sample, p.knot_dim(), terms), loss, blocks);
+    } else if (p.knot_dim() == 2) {
       ceres::CostFunction* cost = b.model.analytic_derivatives
                                       ? new RangeAzimuthAnalyticCost(sample)
                                       : RangeAzimuthError::Create(sample);
@@ -310,12 +399,13 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                  parameters, problem, blocks, log.CountPerRadar()};
   // Each term adds its blocks, priors and variable blocks; the variable
   // blocks come in this order: knots, height, biases, range biases, clock
-  // offsets (the order of the marginal information).
+  // offsets, azimuth terms (the order of the marginal information).
   AddTrajectory(b);
   AddHeight(b);
   AddAzimuthBiases(b);
   AddRangeBiases(b);
   AddClockOffsets(b);
+  AddAzimuthTerms(b);
   AddMeasurements(b, losses);
 }
 

@@ -19,6 +19,7 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
   result.azimuth_bias_sigma_rad.assign(num_radars, kNaN);
   result.range_bias_sigma_m.assign(num_radars, kNaN);
   result.time_offset_sigma_s.assign(num_radars, kNaN);
+  result.azimuth_term_sigmas.assign(num_radars, NoAzimuthTerms());
   KnotGrid grid;
   std::string why;
   if (!BatchGrid(log, model, &grid, &why)) {
@@ -36,6 +37,12 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
     *parameters.azimuth_bias(r) = state.azimuth_bias_rad[r];
     *parameters.range_bias(r) = state.range_bias_m[r];
     *parameters.time_offset(r) = state.time_offset_s[r];
+    for (int k = 0; k < kNumAzimuthTerms; ++k) {
+      const double value = r < static_cast<int>(state.azimuth_terms.size())
+                               ? state.azimuth_terms[r][k]
+                               : kNaN;
+      *parameters.azimuth_term(r, k) = std::isnan(value) ? 0.0 : value;
+    }
   }
   ceres::Problem problem(BatchProblemOptions());
   BatchBlocks blocks;
@@ -63,6 +70,10 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
     if (model.estimate_time_offset) {
       result.time_offset_sigma_s[r] =
           information.Sigma(parameters.time_offset(r));
+    }
+    for (int term : model.AzimuthTermList()) {
+      result.azimuth_term_sigmas[r][term] =
+          information.Sigma(parameters.azimuth_term(r, term));
     }
   }
   return result;
@@ -96,6 +107,7 @@ CrlbResult CrlbAtEstimate(const FlightLog& log, const BatchModel& model,
                                                                : 0.0);
     state.time_offset_s.push_back(
         std::isfinite(r.time_offset_s) ? r.time_offset_s : 0.0);
+    state.azimuth_terms.push_back(r.azimuth_terms);
   }
   // The inlier rows span the same knot grid unless the first or last row was an
   // outlier; take each knot of the bound's grid from the estimate at that time.

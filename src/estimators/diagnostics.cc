@@ -57,6 +57,7 @@ struct TestSetup {
   int height_order = 2;
   bool estimate_range_bias = false;
   bool estimate_time_offset = false;
+  std::array<bool, kNumAzimuthTerms> modelled{};  // BatchModel::azimuth_terms
 };
 
 // Where a test writes its regressors at one measurement: d(model)/d(its
@@ -216,6 +217,12 @@ std::string NotApplicable(const EffectTest& test, const TestSetup& s) {
     return "range bias estimated (--estimate_range_bias)";
   if (name == kTestClockOffset && s.estimate_time_offset)
     return "clock offset estimated (--estimate_time_offset)";
+  if (name == kTestBearingHarmonic1 && s.modelled[kHarmonic1Cos])
+    return "modelled (--azimuth_model=harmonic)";
+  if (name == kTestBearingHarmonic2 && s.modelled[kHarmonic2Cos])
+    return "modelled (--azimuth_model=harmonic2)";
+  if (name == kTestAzimuthRangeSlope && s.modelled[kRangeSlope])
+    return "modelled (--azimuth_model=range)";
   if (name == kTestHeightChange && s.knot_dim == 3)
     return "3D knots: the height is estimated at every knot";
   return "";
@@ -609,6 +616,7 @@ void Diagnoser::PlanLayout() {
     setup.height_order = options_.height_change_order;
     setup.estimate_range_bias = fit_.model.estimate_range_bias;
     setup.estimate_time_offset = fit_.model.estimate_time_offset;
+    setup.modelled = fit_.model.azimuth_terms;
     int size = 0;
     if (l.inliers[r] >= options_.min_residuals) {
       for (size_t t = 0; t < EffectTests().size(); ++t) {

@@ -384,4 +384,29 @@ double ReducedInformation::SandwichSigma(const double* block) const {
   return SigmaIn(marginal_.sandwich_covariance, block);
 }
 
+double ReducedInformation::SigmaWithKnown(
+    const double* block, const std::vector<const double*>& known) const {
+  const Eigen::MatrixXd& s = marginal_.information;
+  std::vector<int> keep;
+  int target = -1;
+  for (size_t i = 0; i < interest_.size(); ++i) {
+    if (std::find(known.begin(), known.end(), interest_[i]) != known.end())
+      continue;
+    if (interest_[i] == block) target = static_cast<int>(keep.size());
+    keep.push_back(static_cast<int>(i));
+  }
+  if (target < 0 || s.rows() != static_cast<int>(interest_.size()))
+    return kNaN();
+  Eigen::MatrixXd kept(keep.size(), keep.size());
+  for (size_t a = 0; a < keep.size(); ++a) {
+    for (size_t b = 0; b < keep.size(); ++b) kept(a, b) = s(keep[a], keep[b]);
+  }
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(kept);
+  if (ldlt.info() != Eigen::Success) return kNaN();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(keep.size());
+  e(target) = 1.0;
+  const double variance = ldlt.solve(e)(target);
+  return variance > 0.0 ? std::sqrt(variance) : kNaN();
+}
+
 }  // namespace radarcal

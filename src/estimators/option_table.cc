@@ -13,7 +13,7 @@ namespace {
 // Every field of these structs is a setting in a table below (or, for the
 // baseline's target height and start radar, derived by the caller). A new
 // field changes the size: add it to its table, then update the size here.
-static_assert(sizeof(BatchModel) == 96,
+static_assert(sizeof(BatchModel) == 112,
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
@@ -173,6 +173,23 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Bool<O>("analytic_derivatives", "batch: hand-written Jacobians for 2D "
             "knots (false: Ceres autodiff; same model)",
             [](O& o) -> bool& { return o.model.analytic_derivatives; }),
+    Named<O>("azimuth_model", "batch: each radar's azimuth error: constant "
+             "(one bias) | a comma-separated list of harmonic (+ first "
+             "bearing harmonic, a1 cos b + b1 sin b), harmonic2 (+ first and "
+             "second), range (+ a slope in slant range); each term is "
+             "reported with its sigma and used by apply",
+             [](const O& o) { return AzimuthModelName(o.model.azimuth_terms); },
+             [](const std::string& text, O* o, std::string* why) {
+               return ParseAzimuthModel(text, &o->model.azimuth_terms, why);
+             }),
+    Double<O>("azimuth_harmonic_prior_sigma_deg", "batch: prior sigma of each "
+              "bearing-harmonic coefficient, degrees",
+              [](O& o) -> double& {
+                return o.model.azimuth_harmonic_prior_sigma_deg; }),
+    Double<O>("azimuth_range_slope_prior_sigma_deg_per_km", "batch: prior "
+              "sigma of the azimuth's range slope, degrees per km",
+              [](O& o) -> double& {
+                return o.model.azimuth_range_slope_prior_sigma_deg_per_km; }),
     Named<O>("loss", "batch: robust loss mixture (each radar's inliers and "
              "clutter fitted by EM, then the maximum-likelihood fit) | none | "
              "huber | cauchy | quad_log (quadratic within the scale, "

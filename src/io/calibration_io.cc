@@ -1,6 +1,7 @@
 // calibration.json and truth.json: writing, and validated reading.
 #include "radarcal/io/calibration_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -65,6 +66,26 @@ OrderedJson DiagnosticsToJson(const RadarDiagnostics& d) {
   return j;
 }
 
+// The azimuth error terms beyond the bias: "<term>_<unit>" and
+// "<term>_sigma_<unit>" for each term in the model (core/azimuth_model.h).
+std::string TermKey(int term, bool sigma) {
+  return std::string(AzimuthTermName(term)) + (sigma ? "_sigma_" : "_") +
+         AzimuthTermUnit(term);
+}
+
+OrderedJson AzimuthModelToJson(const RadarCalibration& r, bool usable) {
+  OrderedJson j = OrderedJson::object();
+  for (int k = 0; k < kNumAzimuthTerms; ++k) {
+    if (std::isnan(r.azimuth_terms[k])) continue;
+    const double scale = AzimuthTermUnitScale(k);
+    j[TermKey(k, false)] =
+        usable ? JsonNumberOrNull(r.azimuth_terms[k] * scale) : nullptr;
+    j[TermKey(k, true)] =
+        usable ? JsonNumberOrNull(r.azimuth_term_sigmas[k] * scale) : nullptr;
+  }
+  return j;
+}
+
 OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
   auto valid = [usable](double value) {
     return usable ? JsonNumberOrNull(value) : nullptr;
@@ -104,6 +125,7 @@ OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
     j["clutter_azimuth_spread_deg"] =
         JsonNumberOrNull(RadToDeg(r.clutter_azimuth_spread_rad));
   }
+  if (r.HasAzimuthTerms()) j["azimuth_model"] = AzimuthModelToJson(r, usable);
   if (usable && r.diagnostics.computed)
     j["diagnostics"] = DiagnosticsToJson(r.diagnostics);
   return j;
@@ -147,6 +169,37 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   return j;
 }
 
+// The optional "azimuth_model" object of a radar result (AzimuthModelToJson):
+// a term's coefficient and sigma, each within a plausible range.
+void ReadAzimuthModel(const std::string& path, const std::string& pointer,
+                      const nlohmann::json* json, JsonFields* parent,
+                      RadarCalibration* r) {
+  if (json == nullptr) return;
+  JsonFields f(path, pointer + "/azimuth_model", *json);
+  std::vector<std::string> keys;
+  for (int k = 0; k < kNumAzimuthTerms; ++k) {
+    keys.push_back(TermKey(k, false));
+    keys.push_back(TermKey(k, true));
+  }
+  for (auto it = json->begin(); it != json->end(); ++it) {
+    if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
+      f.Fail(nullptr, "unknown key \"" + Printable(it.key()) +
+                          "\" (azimuth model terms: " + TermKey(0, false) +
+                          " ... " + TermKey(kRangeSlope, true) + ")");
+      break;
+    }
+  }
+  for (int k = 0; k < kNumAzimuthTerms && f.ok(); ++k) {
+    const double scale = AzimuthTermUnitScale(k);
+    double value = kNaN, sigma = kNaN;
+    f.OptionalNumberIn(TermKey(k, false).c_str(), -90.0, 90.0, &value);
+    f.OptionalNumberIn(TermKey(k, true).c_str(), 0.0, 90.0, &sigma);
+    r->azimuth_terms[k] = value / scale;
+    r->azimuth_term_sigmas[k] = sigma / scale;
+  }
+  parent->Absorb(f);
+}
+
 bool ReadRadarResult(const std::string& path, const std::string& pointer,
                      const nlohmann::json& json, bool usable,
                      RadarCalibration* r, std::string* error) {
@@ -172,6 +225,9 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
       f.Fail(key, "must be a count in [0, 2147483647]");
     }
   }
+  if (usable) f.OptionalNumberIn("range_bias_m", -1e5, 1e5, &r->range_bias_m);
+  if (usable && f.ok() && f.Has("azimuth_model"))
+    ReadAzimuthModel(path, pointer, f.Object("azimuth_model", true), &f, r);
   if (!f.ok()) {
     *error = f.error();
     return false;

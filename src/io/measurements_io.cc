@@ -247,16 +247,35 @@ bool WriteMeasurements(const std::string& path, const FlightLog& log,
 std::string CorrectedMeasurementsCsv(
     const CsvTable& table, const Network& network,
     const std::vector<double>& correction_rad) {
+  std::vector<RadarCalibration> radars(correction_rad.size());
+  for (size_t r = 0; r < radars.size(); ++r)
+    radars[r].azimuth_correction_rad = correction_rad[r];
+  return CorrectedMeasurementsCsv(table, network, radars);
+}
+
+std::string CorrectedMeasurementsCsv(
+    const CsvTable& table, const Network& network,
+    const std::vector<RadarCalibration>& radars) {
   const int radar_column = table.Column("radar_id");
   const int azimuth_column = table.Column("azimuth_deg");
+  const int range_column = table.Column("range_m");
   std::string csv = CsvHeader(table.header);
   for (const CsvRow& row : table.rows) {
     std::vector<std::string> fields = row.fields;
-    const int radar = network.FindRadar(fields[radar_column]);
-    double azimuth_deg = 0.0;
+    const RadarCalibration& c = radars[network.FindRadar(fields[radar_column])];
+    double azimuth_deg = 0.0, range_m = 0.0;
     ParseFiniteDouble(fields[azimuth_column], &azimuth_deg);
-    // Eq. (24): corrected azimuth = measured + correction.
-    const double corrected_rad = DegToRad(azimuth_deg) + correction_rad[radar];
+    ParseFiniteDouble(fields[range_column], &range_m);
+    // Eq. (24): corrected azimuth = measured + correction; with error terms,
+    // the bearing the whole model puts behind the measurement.
+    double corrected_rad = DegToRad(azimuth_deg) + c.azimuth_correction_rad;
+    if (c.HasAzimuthTerms()) {
+      const double slant_m =
+          range_m - (std::isnan(c.range_bias_m) ? 0.0 : c.range_bias_m);
+      corrected_rad =
+          TrueBearing(DegToRad(azimuth_deg), -c.azimuth_correction_rad,
+                      c.azimuth_terms, slant_m);
+    }
     fields[azimuth_column] = FormatAzimuthDeg(corrected_rad);
     csv += CsvHeader(fields);
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/azimuth_model.h"
 
 namespace radarcal {
 namespace {
@@ -87,14 +88,11 @@ void DrawRadarExtras(const ProblemRadar& radar, Rng* rng, RadarTruth* t) {
   t->tilt_direction_rad = WrapToPi(DegToRad(s.tilt_direction_deg.Draw(rng)));
 }
 
-// The unmodelled bearing- and range-dependent azimuth error.
+// The bearing- and range-dependent azimuth error (core/azimuth_model.h, the
+// terms --azimuth_model fits).
 double AzimuthDistortionRad(const RadarTruth& t, double bearing_rad,
                             double slant_m) {
-  return t.azimuth_harmonic1_cos_rad * std::cos(bearing_rad) +
-         t.azimuth_harmonic1_sin_rad * std::sin(bearing_rad) +
-         t.azimuth_harmonic2_cos_rad * std::cos(2.0 * bearing_rad) +
-         t.azimuth_harmonic2_sin_rad * std::sin(2.0 * bearing_rad) +
-         t.azimuth_range_slope_rad_per_m * slant_m;
+  return AzimuthDistortion(t.Terms(), bearing_rad, slant_m);
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ CrlbResult CrlbAtTruth(const SimulatedFlight& flight, const BatchModel& model) {
     state.azimuth_bias_rad.push_back(r.azimuth_bias_rad);
     state.range_bias_m.push_back(r.range_bias_m);
     state.time_offset_s.push_back(r.time_offset_s);
+    state.azimuth_terms.push_back(r.Terms());
   }
   KnotGrid grid;
   std::string why;

@@ -45,13 +45,13 @@ int RunApply() {
   // Radars without a correction are left out, so their rows fail as unknown
   // ids.
   Network network;
-  std::vector<double> corrections;
+  std::vector<RadarCalibration> corrections;
   for (const RadarCalibration& r : chosen->radars) {
     if (!std::isfinite(r.azimuth_correction_rad)) continue;
     RadarSite site;
     site.id = r.id;
     network.radars.push_back(site);
-    corrections.push_back(r.azimuth_correction_rad);
+    corrections.push_back(r);
   }
   std::vector<Measurement> measurements;
   if (!ReadMeasurements(FLAGS_measurements, network, &measurements, &error,

@@ -48,6 +48,12 @@ int Report(const std::string& source, const Network& network,
     if (std::isfinite(bound.time_offset_sigma_s[r])) {
       entry["time_offset_crlb_s"] = bound.time_offset_sigma_s[r];
     }
+    for (int k = 0; k < kNumAzimuthTerms; ++k) {
+      const double sigma = bound.azimuth_term_sigmas[r][k];
+      if (!std::isfinite(sigma)) continue;
+      entry[std::string(AzimuthTermName(k)) + "_crlb_" + AzimuthTermUnit(k)] =
+          sigma * AzimuthTermUnitScale(k);
+    }
     json["radars"].push_back(entry);
   }
   if (bound.singular) std::printf("warning: the information is singular\n");

@@ -70,6 +70,22 @@ std::string CalibrationTable(const Network& network,
     out += "\n";
   }
   for (const Calibration& c : results) {
+    if (!c.IsUsable()) continue;
+    for (const RadarCalibration& rc : c.radars) {
+      if (!rc.HasAzimuthTerms()) continue;
+      out += c.estimator + " " + rc.id + " azimuth model:";
+      for (int k = 0; k < kNumAzimuthTerms; ++k) {
+        if (std::isnan(rc.azimuth_terms[k])) continue;
+        const double scale = AzimuthTermUnitScale(k);
+        out += std::string(" ") + AzimuthTermName(k) +
+               Printf(" %+.4f +- %.4f", rc.azimuth_terms[k] * scale,
+                      rc.azimuth_term_sigmas[k] * scale) +
+               (k == kRangeSlope ? " deg/km" : " deg");
+      }
+      out += "\n";
+    }
+  }
+  for (const Calibration& c : results) {
     out += c.estimator + ": " + CalibrationStatusName(c.status) +
            (c.message.empty() ? "" : " (" + c.message + ")");
     if (c.solve_time_s > 0.0) out += Printf(", %.1f ms", 1e3 * c.solve_time_s);

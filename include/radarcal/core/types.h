@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "radarcal/core/azimuth_model.h"
 #include "radarcal/core/geodetic_point.h"
 
 namespace radarcal {
@@ -175,6 +176,12 @@ struct RadarCalibration {
   double clutter_range_spread_m = kNaN;
   double clutter_azimuth_spread_rad = kNaN;
   RadarDiagnostics diagnostics;  // residual tests (batch)
+  // The azimuth error terms beyond the bias (core/azimuth_model.h) and their
+  // sigmas; NaN for a term not in the model. The correction of a measurement
+  // is then TrueBearing(measured, -correction, terms, range) - measured.
+  AzimuthTerms azimuth_terms = NoAzimuthTerms();
+  AzimuthTerms azimuth_term_sigmas = NoAzimuthTerms();
+  bool HasAzimuthTerms() const;
 };
 
 // What an estimator returns: one entry per radar of the network, in network
@@ -264,6 +271,8 @@ struct RadarTruth {
   double azimuth_harmonic1_cos_rad = 0.0, azimuth_harmonic1_sin_rad = 0.0;
   double azimuth_harmonic2_cos_rad = 0.0, azimuth_harmonic2_sin_rad = 0.0;
   double azimuth_range_slope_rad_per_m = 0.0;
+  // The five above as core/azimuth_model.h terms.
+  AzimuthTerms Terms() const;
   // Levelling error: the antenna's up axis leans by tilt_rad toward the
   // azimuth tilt_direction_rad (clockwise from north).
   double tilt_rad = 0.0;

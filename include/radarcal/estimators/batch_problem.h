@@ -7,11 +7,13 @@
 
 #include <ceres/ceres.h>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "radarcal/core/azimuth_model.h"
 #include "radarcal/core/types.h"
 
 namespace radarcal {
@@ -42,9 +44,28 @@ struct BatchModel {
   // Use the hand-written Jacobian for 2D knots (same model as the autodiff
   // functor).
   bool analytic_derivatives = true;
+  // Azimuth error terms estimated beyond each radar's constant bias
+  // (core/azimuth_model.h), each with a zero-mean Gaussian prior: the
+  // harmonic coefficients with sigma azimuth_harmonic_prior_sigma_deg, the
+  // range slope with azimuth_range_slope_prior_sigma_deg_per_km. None: the
+  // constant model, built exactly as before these terms existed.
+  std::array<bool, kNumAzimuthTerms> azimuth_terms{};
+  double azimuth_harmonic_prior_sigma_deg = 5.0;
+  double azimuth_range_slope_prior_sigma_deg_per_km = 2.0;
 
   bool Check(std::string* why) const;
+  // The estimated terms, in AzimuthTerm order.
+  std::vector<int> AzimuthTermList() const;
 };
+
+// Parses --azimuth_model: "constant", or a comma-separated list of
+// "harmonic" (first bearing harmonic), "harmonic2" (first and second) and
+// "range" (a slope in range); false with a reason otherwise.
+bool ParseAzimuthModel(const std::string& text,
+                       std::array<bool, kNumAzimuthTerms>* terms,
+                       std::string* why);
+// The inverse: "constant" or the list.
+std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms);
 
 // The mean clock offset is held at zero this tightly (only differences are
 // observable; see MeanClockOffsetError).
@@ -113,6 +134,8 @@ double HeightPriorMean(const Network& network, const BatchModel& model);
 //   [azimuth bias 0 .. n-1]             n blocks of 1 (rad)
 //   [range bias 0 .. n-1]               n blocks of 1 (m)
 //   [time offset 0 .. n-1]              n blocks of 1 (s)
+//   [azimuth terms 0 .. n-1]            n x kNumAzimuthTerms blocks of 1
+//                                       (rad, rad/m; core/azimuth_model.h)
 // clang-format on
 class BatchParameters {
  public:
@@ -140,6 +163,13 @@ class BatchParameters {
   double* time_offset(int r) { return azimuth_bias(r) + 2 * num_radars_; }
   const double* time_offset(int r) const {
     return azimuth_bias(r) + 2 * num_radars_;
+  }
+
+  double* azimuth_term(int r, int term) {
+    return azimuth_bias(0) + 3 * num_radars_ + r * kNumAzimuthTerms + term;
+  }
+  const double* azimuth_term(int r, int term) const {
+    return azimuth_bias(0) + 3 * num_radars_ + r * kNumAzimuthTerms + term;
   }
 
   // True when `block` is one of the knots.

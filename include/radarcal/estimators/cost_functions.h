@@ -19,6 +19,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <vector>
+
+#include "radarcal/core/azimuth_model.h"
 
 namespace radarcal {
 
@@ -141,6 +144,76 @@ class RangeAzimuthElevationError {
 
  private:
   const MeasurementSample s_;
+};
+
+// The measurement model with azimuth error terms beyond the constant bias
+// (core/azimuth_model.h, BatchModel::azimuth_terms):
+//   azimuth = bearing + azimuth_bias + sum_k c_k f_k(bearing, slant),
+// bearing and slant the geometric ones (the slant without the range bias);
+// range and elevation as above. Used only when a term is estimated, so the
+// constant model keeps its own functors. Parameter blocks: knot_a[D],
+// knot_b[D], height[1] (D = 2 only), azimuth_bias[1], range_bias[1],
+// time_offset[1], then one block [1] per term in `terms`. Residuals:
+// [range, azimuth] (D = 2) or [range, azimuth, elevation] (D = 3).
+class AzimuthModelError {
+ public:
+  AzimuthModelError(const MeasurementSample& s, int knot_dim,
+                    const std::vector<int>& terms)
+      : s_(s), knot_dim_(knot_dim), terms_(terms) {}
+
+  template <typename T>
+  bool operator()(T const* const* p, T* residual) const {
+    const int dim = knot_dim_;
+    const int scalars = dim == 2 ? 3 : 2;  // first scalar block
+    const T* const azimuth_bias = p[scalars];
+    const T alpha = (T(s_.stamp_s) - p[scalars + 2][0] - T(s_.knot_a_time_s)) /
+                    T(s_.knot_interval_s);
+    T d[3];
+    for (int k = 0; k < 3; ++k) {
+      const T at =
+          k < dim ? (T(1.0) - alpha) * p[0][k] + alpha * p[1][k] : p[2][0];
+      d[k] = at - T(s_.antenna_enu_m[k]);
+    }
+    const T horizontal = ceres::sqrt(d[0] * d[0] + d[1] * d[1]);
+    const T slant = ceres::sqrt(horizontal * horizontal + d[2] * d[2]);
+    residual[0] =
+        (slant + p[scalars + 1][0] - T(s_.range_m)) / T(s_.range_sigma_m);
+    const T bearing = ceres::atan2(d[0], d[1]);
+    T azimuth = bearing + azimuth_bias[0];
+    for (size_t t = 0; t < terms_.size(); ++t) {
+      azimuth +=
+          p[scalars + 3 + t][0] * AzimuthTermBasis(terms_[t], bearing, slant);
+    }
+    residual[1] =
+        NormalizeAngle(azimuth - T(s_.azimuth_rad)) / T(s_.azimuth_sigma_rad);
+    if (dim == 3) {
+      residual[2] = std::isnan(s_.elevation_rad)
+                        ? T(0.0)
+                        : NormalizeAngle(ceres::atan2(d[2], horizontal) -
+                                         T(s_.elevation_rad)) /
+                              T(s_.elevation_sigma_rad);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasurementSample& s, int knot_dim,
+                                     const std::vector<int>& terms) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<AzimuthModelError, 8>(
+        new AzimuthModelError(s, knot_dim, terms));
+    cost->AddParameterBlock(knot_dim);
+    cost->AddParameterBlock(knot_dim);
+    for (int b = 0;
+         b < (knot_dim == 2 ? 4 : 3) + static_cast<int>(terms.size()); ++b) {
+      cost->AddParameterBlock(1);
+    }
+    cost->SetNumResiduals(knot_dim == 2 ? 2 : 3);
+    return cost;
+  }
+
+ private:
+  const MeasurementSample s_;
+  const int knot_dim_;
+  const std::vector<int> terms_;
 };
 
 // Motion prior over three consecutive knots: the mean acceleration over one

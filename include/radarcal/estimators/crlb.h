@@ -23,14 +23,17 @@ struct BatchState {
   std::vector<double> azimuth_bias_rad;         // per radar
   std::vector<double> range_bias_m;             // per radar
   std::vector<double> time_offset_s;            // per radar
+  // Per radar, the azimuth error terms (NaN or empty: 0).
+  std::vector<AzimuthTerms> azimuth_terms;
 };
 
 // Bounds per radar, NaN where a radar has no measurements or the information is
 // singular.
 struct CrlbResult {
   std::vector<double> azimuth_bias_sigma_rad;
-  std::vector<double> range_bias_sigma_m;   // NaN unless estimated
-  std::vector<double> time_offset_sigma_s;  // NaN unless estimated
+  std::vector<double> range_bias_sigma_m;         // NaN unless estimated
+  std::vector<double> time_offset_sigma_s;        // NaN unless estimated
+  std::vector<AzimuthTerms> azimuth_term_sigmas;  // NaN unless estimated
   bool singular = false;
   double min_scaled_eigenvalue = 0.0;
 };

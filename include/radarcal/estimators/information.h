@@ -86,6 +86,10 @@ class ReducedInformation {
   double Sigma(const double* block) const;
   // The same from the sandwich covariance (NaN when not computed).
   double SandwichSigma(const double* block) const;
+  // The model sigma of `block` were the blocks `known` known exactly: from S
+  // with their rows and columns left out (how much they cost `block`).
+  double SigmaWithKnown(const double* block,
+                        const std::vector<const double*>& known) const;
 
   const MarginalInformation& marginal() const { return marginal_; }
   const std::vector<double*>& interest() const { return interest_; }

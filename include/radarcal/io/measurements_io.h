@@ -40,6 +40,13 @@ bool WriteMeasurements(const std::string& path, const FlightLog& log,
 std::string CorrectedMeasurementsCsv(const CsvTable& table,
                                      const Network& network,
                                      const std::vector<double>& correction_rad);
+// The same with each radar's full azimuth model (`radars` indexed like
+// `network.radars`): with azimuth error terms the corrected azimuth is the
+// true bearing the model puts behind the measured one at its slant range
+// (TrueBearing, core/azimuth_model.h; the range less any range bias).
+std::string CorrectedMeasurementsCsv(
+    const CsvTable& table, const Network& network,
+    const std::vector<RadarCalibration>& radars);
 
 // The columns measurements.csv starts with, formatted as it holds them:
 // time_s, radar_id, range_m, azimuth_deg and, with `elevation_column`,
