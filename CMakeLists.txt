@@ -79,6 +79,7 @@ add_library(radarcal
   src/estimators/noise.cc
   src/estimators/option_table.cc
   src/estimators/initialization.cc
+  src/plan/expected_bound.cc
   src/study/records.cc
   src/study/simulated_crlb.cc
   src/study/statistics.cc
