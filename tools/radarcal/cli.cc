@@ -16,6 +16,7 @@
 #include "common_flags.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
+#include "route_flags.h"
 
 namespace radarcal::cli {
 namespace {
@@ -93,9 +94,13 @@ const std::vector<Command>& Commands() {
        "Cramer-Rao lower bound of each radar's bias for a problem or a logged "
        "flight",
        "--problem=F --seed=N [--output_dir=D] | --network=F --measurements=F "
-       "[--target_height_m=H] [--output_dir=D]",
+       "[--target_height_m=H] [--output_dir=D] | expected bound of a route: "
+       "--network=F --route=route.csv|mission.plan [--speed_mps=V] "
+       "[--height_m=H] [--scan_rate_hz=R] | --problem=F --expected",
        Concat({{"problem", "seed", "output_dir", "network", "measurements",
-                "track_id"},
+                "track_id", "route", "expected"},
+               kRouteShapeFlags,
+               kNominalRadarFlags,
                kBatchFlags}),
        RunCrlb},
       {"bench",

@@ -8,6 +8,7 @@ int RunApply();
 int RunBench();
 int RunCalibrate();
 int RunCrlb();
+int RunExpectedCrlb();  // crlb --route / --expected
 int RunDemo();
 int RunImport();
 int RunMerge();

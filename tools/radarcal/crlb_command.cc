@@ -16,6 +16,9 @@
 #include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/study/simulated_crlb.h"
+#include "route_flags.h"
+
+DECLARE_bool(expected);
 
 namespace radarcal::cli {
 namespace {
@@ -64,6 +67,7 @@ int Report(const std::string& source, const Network& network,
 }  // namespace
 
 int RunCrlb() {
+  if (!FLAGS_route.empty() || FLAGS_expected) return RunExpectedCrlb();
   const bool from_log = !FLAGS_network.empty() || !FLAGS_measurements.empty();
   if (from_log && (FLAGS_network.empty() || FLAGS_measurements.empty())) {
     return BadInput(
