@@ -80,6 +80,7 @@ add_library(radarcal
   src/estimators/option_table.cc
   src/estimators/initialization.cc
   src/plan/expected_bound.cc
+  src/plan/planner.cc
   src/plan/route_files.cc
   src/study/records.cc
   src/study/simulated_crlb.cc
@@ -108,6 +109,7 @@ add_executable(radarcal_cli
   tools/radarcal/import_command.cc
   tools/radarcal/merge_command.cc
   tools/radarcal/output_folder.cc
+  tools/radarcal/plan_command.cc
   tools/radarcal/route_flags.cc
   tools/radarcal/simulate_command.cc
   tools/radarcal/study_command.cc

@@ -407,4 +407,99 @@ bool ReadRouteFile(const std::string& path, const Network& network,
                  : ReadRouteCsv(path, network, options, route, error);
 }
 
+namespace {
+
+// One outer ring [[lon, lat], ...] at `pointer`.
+bool ReadRing(const std::string& path, const std::string& pointer,
+              const nlohmann::json& ring, const LocalFrame& frame,
+              std::vector<std::vector<Eigen::Vector2d>>* polygons,
+              std::string* error) {
+  if (!ring.is_array() || ring.size() < 4) {
+    *error = JsonError(path, pointer,
+                       "a polygon ring needs 4 or more [lon, lat] positions");
+    return false;
+  }
+  std::vector<Eigen::Vector2d> polygon;
+  for (size_t k = 0; k < ring.size(); ++k) {
+    const nlohmann::json& p = ring[k];
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() ||
+        !p[1].is_number() || std::abs(p[0].get<double>()) > 180.0 ||
+        std::abs(p[1].get<double>()) > 90.0) {
+      *error = JsonError(path, pointer + "/" + std::to_string(k),
+                         "must be [lon_deg, lat_deg] within range");
+      return false;
+    }
+    polygon.push_back(frame.ToEnu({p[1], p[0], 0.0}).head<2>());
+  }
+  polygons->push_back(polygon);
+  return true;
+}
+
+bool ReadGeometry(const std::string& path, const std::string& pointer,
+                  const nlohmann::json& geometry, const LocalFrame& frame,
+                  std::vector<std::vector<Eigen::Vector2d>>* polygons,
+                  std::string* error) {
+  const std::string type = geometry.is_object() && geometry.contains("type") &&
+                                   geometry["type"].is_string()
+                               ? geometry["type"].get<std::string>()
+                               : "";
+  if (type == "FeatureCollection" || type == "Feature") {
+    const char* key = type == "Feature" ? "geometry" : "features";
+    if (!geometry.contains(key) ||
+        (type == "FeatureCollection" && !geometry[key].is_array())) {
+      *error = JsonError(path, pointer, type + " without \"" + key + "\"");
+      return false;
+    }
+    if (type == "Feature")
+      return ReadGeometry(path, pointer + "/geometry", geometry[key], frame,
+                          polygons, error);
+    for (size_t i = 0; i < geometry[key].size(); ++i) {
+      if (!ReadGeometry(path, pointer + "/features/" + std::to_string(i),
+                        geometry[key][i], frame, polygons, error))
+        return false;
+    }
+    return true;
+  }
+  if (type != "Polygon" && type != "MultiPolygon") {
+    *error = JsonError(path, pointer,
+                       "keep-out areas must be Polygon or MultiPolygon "
+                       "geometries, got \"" +
+                           Printable(type) + "\"");
+    return false;
+  }
+  const nlohmann::json* c =
+      geometry.contains("coordinates") ? &geometry["coordinates"] : nullptr;
+  if (c == nullptr || !c->is_array() || c->empty()) {
+    *error = JsonError(path, pointer + "/coordinates", "missing or empty");
+    return false;
+  }
+  if (type == "Polygon")
+    return ReadRing(path, pointer + "/coordinates/0", (*c)[0], frame, polygons,
+                    error);
+  for (size_t i = 0; i < c->size(); ++i) {
+    if (!(*c)[i].is_array() || (*c)[i].empty() ||
+        !ReadRing(path, pointer + "/coordinates/" + std::to_string(i) + "/0",
+                  (*c)[i][0], frame, polygons, error))
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ReadKeepOutGeoJson(const std::string& path, const GeodeticPoint& origin,
+                        std::vector<std::vector<Eigen::Vector2d>>* polygons,
+                        std::string* error) {
+  nlohmann::json json;
+  if (!ReadJsonFile(path, &json, error)) return false;
+  polygons->clear();
+  if (!ReadGeometry(path, "", json, LocalFrame(origin), polygons, error))
+    return false;
+  if (polygons->empty()) {
+    *error = InputError(path, 0, "no keep-out polygon in the file");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace radarcal

@@ -103,6 +103,19 @@ const std::vector<Command>& Commands() {
                kNominalRadarFlags,
                kBatchFlags}),
        RunCrlb},
+      {"plan",
+       "plan the shortest calibration flight that reaches a target bound on "
+       "every radar (route.csv, mission.plan, route.kml, plan.json)",
+       "--network=F|--problem=F --target_sigma_deg=T --output_dir=D "
+       "[--speed_mps=10] [--height_m=20] [--min_turn_radius_m=50] "
+       "[--detection_range_m=2500] [--keep_out=F.geojson] "
+       "[--takeoff=lat,lon] [--max_flight_s=3600]",
+       Concat({{"network", "problem", "output_dir", "target_sigma_deg",
+                "takeoff", "keep_out", "max_flight_s"},
+               kRouteShapeFlags,
+               kNominalRadarFlags,
+               kBatchFlags}),
+       RunPlan},
       {"bench",
        "time the batch solver on simulated flights (linear solvers, "
        "derivatives, scale) and the SAPIENT import",

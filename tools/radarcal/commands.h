@@ -12,6 +12,7 @@ int RunExpectedCrlb();  // crlb --route / --expected
 int RunDemo();
 int RunImport();
 int RunMerge();
+int RunPlan();
 int RunSimulate();
 int RunStudy();
 

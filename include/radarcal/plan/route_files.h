@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "radarcal/core/geodetic_point.h"
 #include "radarcal/core/types.h"
@@ -48,6 +49,13 @@ std::string RouteKml(const FlightPath& path, const Network& network,
 bool ReadRouteFile(const std::string& path, const Network& network,
                    const RouteReadOptions& options, Route* route,
                    std::string* error);
+
+// Keep-out areas of a GeoJSON file (a FeatureCollection, Feature or geometry
+// of Polygons and MultiPolygons; outer rings, [lon, lat]) as ENU polygons
+// about `origin`. Errors "path:/json/pointer: reason".
+bool ReadKeepOutGeoJson(const std::string& path, const GeodeticPoint& origin,
+                        std::vector<std::vector<Eigen::Vector2d>>* polygons,
+                        std::string* error);
 
 }  // namespace radarcal
 
