@@ -415,9 +415,10 @@ bool FindClusters(const Planner& planner, Plan* plan) {
       keep_out_is_why
           ? "the keep-out areas cover all the coverage " +
                 Names(planner.network, uncovered) + " shares with another radar"
-          : Names(planner.network, uncovered) +
-                " never share coverage with another radar at this height "
-                "(detection ranges); no flight calibrates them";
+          : "no other radar shares coverage with " +
+                Names(planner.network, uncovered) +
+                " at this height (detection ranges): no flight calibrates " +
+                (uncovered.size() == 1 ? "it" : "them");
   return false;
 }
 

@@ -47,9 +47,12 @@ const std::vector<Command>& Commands() {
        "measurements.csv (or a SAPIENT or ASTERIX log), truth.json and "
        "trajectory_truth.csv",
        "--problem=F --seed=N --output_dir=D [--format=csv|sapient|asterix048] "
-       "[--start_time_utc=T] [--trajectory_step_s=S]",
-       {"problem", "seed", "output_dir", "write_sigmas", "format",
-        "start_time_utc", "trajectory_step_s"},
+       "[--start_time_utc=T] [--trajectory_step_s=S] | a route file: "
+       "--network=F|--problem=F --route=route.csv|mission.plan",
+       Concat({{"problem", "seed", "output_dir", "write_sigmas", "format",
+                "start_time_utc", "trajectory_step_s", "network", "route"},
+               kRouteShapeFlags,
+               kNominalRadarFlags}),
        RunSimulate},
       {"import",
        "read a field log (SAPIENT BSI Flex 335 v2.0, ASTERIX CAT048 raw or "

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common_flags.h"
 #include "radarcal/core/angles.h"
 #include "radarcal/core/limits.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/network_io.h"
 
 DEFINE_string(route, "",
               "route.csv (waypoint, time_s, east_m/north_m/up_m or "
@@ -76,6 +78,42 @@ RouteReadOptions RouteReadOptionsFromFlags() {
   options.height_m = FLAGS_height_m;
   options.turn_radius_m = FLAGS_min_turn_radius_m;
   return options;
+}
+
+bool ProblemForRoute(Problem* problem, std::string* error) {
+  if (FLAGS_problem.empty() == FLAGS_network.empty()) {
+    *error = "--route needs --network (nominal sensors) or --problem";
+    return false;
+  }
+  Network network;
+  if (!FLAGS_problem.empty()) {
+    if (!ReadProblem(FLAGS_problem, problem, error)) return false;
+    network = NetworkOfProblem(*problem);
+    network.origin = problem->origin;
+  } else {
+    std::vector<NominalRadar> nominal;
+    if (!ReadNetwork(FLAGS_network, &network, error) ||
+        !NominalFromFlags(network, &nominal, error))
+      return false;
+    *problem = Problem();
+    problem->name = "route";
+    problem->origin = network.origin;
+    for (size_t r = 0; r < network.radars.size(); ++r) {
+      ProblemRadar radar;
+      radar.id = network.radars[r].id;
+      radar.position_enu_m = network.radars[r].position_enu_m;
+      SensorModel& s = radar.sensor;
+      s.range_sigma_m = Distribution::Fixed(nominal[r].range_sigma_m);
+      s.azimuth_sigma_deg =
+          Distribution::Fixed(RadToDeg(nominal[r].azimuth_sigma_rad));
+      s.scan_rate_hz = Distribution::Fixed(nominal[r].scan_rate_hz);
+      s.azimuth_bias_deg = {Distribution::Kind::kUniform, {-15.0, 15.0}};
+      problem->radars.push_back(radar);
+    }
+    problem->faults.detection_range_m = FLAGS_detection_range_m;
+  }
+  return ReadRouteFile(FLAGS_route, network, RouteReadOptionsFromFlags(),
+                       &problem->route, error);
 }
 
 nlohmann::ordered_json ReportExpectedBound(

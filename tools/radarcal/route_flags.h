@@ -13,6 +13,7 @@
 #include "radarcal/core/types.h"
 #include "radarcal/plan/expected_bound.h"
 #include "radarcal/plan/route_files.h"
+#include "radarcal/sim/problem.h"
 
 DECLARE_string(route);
 DECLARE_double(speed_mps);
@@ -37,6 +38,11 @@ bool NominalFromFlags(const Network& network, std::vector<NominalRadar>* out,
 // What --speed_mps, --height_m and --min_turn_radius_m override in a route
 // file (a flag left at its default NaN keeps the file's value).
 RouteReadOptions RouteReadOptionsFromFlags();
+
+// The problem simulate and study fly for --route: --problem with its route
+// replaced, or --network with each radar's nominal sensor fixed (flags for
+// what it does not state) and a bias uniform in +-15 deg.
+bool ProblemForRoute(Problem* problem, std::string* error);
 
 // Prints the per-radar table of an expected bound and returns it as JSON
 // (radars: id, coverage_s, detections, scan_rate_hz, azimuth_sigma_deg,

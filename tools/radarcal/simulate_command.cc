@@ -20,6 +20,7 @@
 #include "radarcal/io/tables_io.h"
 #include "radarcal/io/utc_time.h"
 #include "radarcal/sim/simulator.h"
+#include "route_flags.h"
 
 DEFINE_bool(write_sigmas, false,
             "simulate: put the drawn noise sigmas into network.json "
@@ -105,16 +106,22 @@ int RunSimulate() {
       FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
   Problem problem;
   std::string error;
-  if (!ReadProblem(path, &problem, &error)) return BadInput(error);
+  if (!FLAGS_route.empty()) {
+    if (!ProblemForRoute(&problem, &error)) return BadInput(error);
+  } else if (!ReadProblem(path, &problem, &error)) {
+    return BadInput(error);
+  }
   SimulatedFlight flight;
   SimulateOptions options;
   options.write_sigmas = FLAGS_write_sigmas;
   if (!Simulate(problem, FLAGS_seed, options, &flight, &error)) {
-    return BadInput(InputError(path, 0, error));
+    return BadInput(
+        InputError(FLAGS_route.empty() ? path : FLAGS_route, 0, error));
   }
   if (flight.log.RadarsSeen() < 2) {
-    return BadInput(InputError(
-        path, 0, "fewer than 2 radars detect the drone in this flight"));
+    return BadInput(
+        InputError(FLAGS_route.empty() ? path : FLAGS_route, 0,
+                   "fewer than 2 radars detect the drone in this flight"));
   }
   const std::string& dir = FLAGS_output_dir;
   OutputFolder out(dir);
