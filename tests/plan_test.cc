@@ -10,6 +10,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/io/csv.h"
 #include "radarcal/plan/expected_bound.h"
+#include "radarcal/plan/planner.h"
 #include "radarcal/plan/route_files.h"
 #include "radarcal/sim/simulator.h"
 #include "radarcal/study/simulated_crlb.h"
@@ -249,6 +250,203 @@ TEST_F(RouteFilesTest, BadRoutesNameTheFileAndTheLine) {
   EXPECT_EQ(ReadError(WriteFile("h.plan", plan.dump())),
             Dir("h.plan") +
                 ":/fileType: must be \"Plan\" (a QGroundControl plan file)");
+}
+
+// Radars at the given ENU points (2 m up), 1 m / 1 deg, 1 Hz, 2.5 km.
+Network NetworkAt(const std::vector<Eigen::Vector2d>& points,
+                  std::vector<NominalRadar>* nominal) {
+  Network network;
+  nominal->clear();
+  for (size_t r = 0; r < points.size(); ++r) {
+    RadarSite site;
+    site.id = "R" + std::to_string(r + 1);
+    site.position_enu_m = {points[r].x(), points[r].y(), 2.0};
+    network.radars.push_back(site);
+    NominalRadar n;
+    n.azimuth_sigma_rad = DegToRad(1.0);
+    n.detection_range_m = 2500.0;
+    nominal->push_back(n);
+  }
+  return network;
+}
+
+PlanOptions Target(double tau_deg) {
+  PlanOptions options;
+  options.target_sigma_rad = DegToRad(tau_deg);
+  options.grid_step_m = 100.0;
+  return options;
+}
+
+void ExpectReachesTarget(const Plan& plan, double tau_deg) {
+  ASSERT_EQ(plan.status, PlanStatus::kOk) << plan.message;
+  for (const ExpectedRadarBound& b : plan.bound.radars) {
+    EXPECT_LE(b.azimuth_bias_sigma_rad, DegToRad(tau_deg));
+  }
+  FlightPath path = PathOf(plan.route);
+  EXPECT_NEAR(path.duration_s(), plan.flight_s, 1e-9);
+}
+
+TEST(Planner, CommonCoverageFliesPetalsNearTheFloor) {
+  std::vector<NominalRadar> nominal;
+  const Network network = NetworkAt(
+      {{-1000, -1000}, {1000, -1000}, {1000, 1000}, {-1000, 1000}}, &nominal);
+  nominal[2].scan_rate_hz = 0.5;  // the slowest radar sets the time
+  const Plan plan = PlanCalibrationFlight(network, nominal, Target(0.1));
+  ExpectReachesTarget(plan, 0.1);
+  ASSERT_EQ(plan.clusters.size(), 1u);
+  EXPECT_EQ(plan.clusters[0].shape, "petals");
+  EXPECT_EQ(plan.clusters[0].radars.size(), 4u);
+  // floor: (1 deg / 0.1 deg)^2 / 0.5 Hz = 200 s.
+  EXPECT_NEAR(plan.floor_s, 200.0, 1e-9);
+  EXPECT_GE(plan.flight_s, plan.floor_s);
+  EXPECT_LE(plan.flight_s, 1.15 * (plan.floor_s + plan.transit_s));
+  // The slowest radar sits at the target, the others are better.
+  EXPECT_GT(plan.bound.radars[2].azimuth_bias_sigma_rad, DegToRad(0.095));
+  EXPECT_LT(plan.bound.radars[0].azimuth_bias_sigma_rad, DegToRad(0.08));
+}
+
+TEST(Planner, SeparatePairsAreVisitedInTurn) {
+  std::vector<NominalRadar> nominal;
+  const Network network =
+      NetworkAt({{-1000, 0}, {1000, 0}, {9000, 0}, {11000, 0}}, &nominal);
+  PlanOptions options = Target(0.1);
+  options.takeoff_enu_m = {12000, 500};
+  const Plan plan = PlanCalibrationFlight(network, nominal, options);
+  ExpectReachesTarget(plan, 0.1);
+  ASSERT_EQ(plan.clusters.size(), 2u);
+  // Nearest first from the take-off in the east.
+  EXPECT_EQ(plan.clusters[0].radars, (std::vector<int>{2, 3}));
+  EXPECT_EQ(plan.clusters[1].radars, (std::vector<int>{0, 1}));
+  for (const PlanCluster& c : plan.clusters) EXPECT_EQ(c.shape, "diamond");
+  // From the take-off to the first pair, then about 10 km to the second.
+  EXPECT_GT(plan.transit_s, 900.0);
+  EXPECT_LE(plan.flight_s, 1.15 * (2.0 * plan.floor_s + plan.transit_s));
+}
+
+TEST(Planner, RefusesWhatNoFlightCanDo) {
+  std::vector<NominalRadar> nominal;
+  const Network network =
+      NetworkAt({{-1000, 0}, {1000, 0}, {20000, 0}}, &nominal);
+  Plan plan = PlanCalibrationFlight(network, nominal, Target(0.1));
+  EXPECT_EQ(plan.status, PlanStatus::kNoSharedCoverage);
+  EXPECT_NE(plan.message.find("with R3 at this height"), std::string::npos)
+      << plan.message;
+
+  const Network pair = NetworkAt({{-1000, 0}, {1000, 0}}, &nominal);
+  PlanOptions options = Target(0.05);
+  options.max_flight_s = 300.0;  // the floor alone is 400 s
+  plan = PlanCalibrationFlight(pair, nominal, options);
+  EXPECT_EQ(plan.status, PlanStatus::kUnreachable);
+  EXPECT_NE(plan.message.find("floor alone: 400 s"), std::string::npos)
+      << plan.message;
+
+  options = Target(0.1);
+  options.keep_out_enu_m = {
+      {{-5000, -5000}, {5000, -5000}, {5000, 5000}, {-5000, 5000}}};
+  plan = PlanCalibrationFlight(pair, nominal, options);
+  EXPECT_EQ(plan.status, PlanStatus::kBlocked);
+  EXPECT_NE(plan.message.find("keep-out"), std::string::npos) << plan.message;
+}
+
+TEST(Planner, KeepOutAreasAreAvoided) {
+  std::vector<NominalRadar> nominal;
+  const Network network = NetworkAt(
+      {{-1000, -1000}, {1000, -1000}, {1000, 1000}, {-1000, 1000}}, &nominal);
+  PlanOptions options = Target(0.1);
+  // The southern half of the square is kept out.
+  const std::vector<Eigen::Vector2d> south = {
+      {-3000, -3000}, {3000, -3000}, {3000, -100}, {-3000, -100}};
+  options.keep_out_enu_m = {south};
+  options.takeoff_enu_m = {0, 500};
+  const Plan plan = PlanCalibrationFlight(network, nominal, options);
+  ExpectReachesTarget(plan, 0.1);
+  const FlightPath path = PathOf(plan.route);
+  for (double t = 0.0; t < path.duration_s(); t += 1.0)
+    EXPECT_FALSE(InsidePolygon(south, path.Position(t).head<2>())) << t;
+}
+
+TEST(Planner, InsidePolygonUsesTheEvenOddRule) {
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  EXPECT_TRUE(InsidePolygon(square, {1, 1}));
+  EXPECT_FALSE(InsidePolygon(square, {3, 1}));
+  EXPECT_FALSE(InsidePolygon(square, {1, -0.1}));
+}
+
+class PlanCliTest : public testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    std::ofstream(Dir("network.json"))
+        << R"({"origin": {"lat_deg": 54.352, "lon_deg": 18.6466, "height_m": 10},
+ "radars": [{"id": "R1", "east_m": -1000, "north_m": -1000, "up_m": 2},
+  {"id": "R2", "east_m": 1000, "north_m": -1000, "up_m": 2},
+  {"id": "R3", "east_m": 0, "north_m": 1000, "up_m": 2,
+   "azimuth_sigma_deg": 1.5}]})";
+  }
+  // crlb_deg of every radar in a plan.json or crlb.json.
+  std::vector<double> Bounds(const std::string& path) {
+    std::vector<double> bounds;
+    const nlohmann::json json = nlohmann::json::parse(testing::Slurp(path));
+    for (const auto& r : json["radars"])
+      bounds.push_back(r["crlb_deg"].get<double>());
+    return bounds;
+  }
+};
+
+TEST_F(PlanCliTest, PlanWritesAFlyableRouteWhoseBoundCrlbConfirms) {
+  const std::string network = "--network=" + Dir("network.json");
+  const testing::CliResult plan =
+      RunCli({"plan", network, "--target_sigma_deg=0.1", "--scan_rate_hz=1.5",
+              "--output_dir=" + Dir("plan")});
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  for (const char* file : {"route.csv", "mission.plan", "route.kml",
+                           "plan.json", "problem.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(Dir("plan/") + file)) << file;
+  }
+  const std::vector<double> planned = Bounds(Dir("plan/plan.json"));
+  ASSERT_EQ(planned.size(), 3u);
+  for (double b : planned) EXPECT_LE(b, 0.1);
+  // R3 is the noisiest: it sets the time and sits at the target.
+  EXPECT_GT(planned[2], 0.095);
+  for (const char* route : {"route.csv", "mission.plan"}) {
+    const testing::CliResult crlb =
+        RunCli({"crlb", network, "--route=" + Dir("plan/") + route,
+                "--scan_rate_hz=1.5", "--output_dir=" + Dir(route)});
+    ASSERT_EQ(crlb.code, 0) << crlb.err;
+    const std::vector<double> bound = Bounds(Dir(route) + "/crlb.json");
+    for (size_t r = 0; r < bound.size(); ++r)
+      EXPECT_NEAR(bound[r] / planned[r], 1.0, 0.01) << route << " " << r;
+  }
+  const testing::CliResult sim =
+      RunCli({"simulate", network, "--route=" + Dir("plan/mission.plan"),
+              "--scan_rate_hz=1.5", "--output_dir=" + Dir("sim")});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  EXPECT_TRUE(std::filesystem::exists(Dir("sim/measurements.csv")));
+  const testing::CliResult study =
+      RunCli({"simulate", "--problem=" + Dir("plan/problem.json"),
+              "--output_dir=" + Dir("sim2")});
+  EXPECT_EQ(study.code, 0) << study.err;
+}
+
+TEST_F(PlanCliTest, RefusalsExitWithCode2AndWriteNothing) {
+  const std::string network = "--network=" + Dir("network.json");
+  testing::CliResult r =
+      RunCli({"plan", network, "--target_sigma_deg=0.05", "--max_flight_s=100",
+              "--output_dir=" + Dir("out")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("longer than --max_flight_s=100 s"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(Dir("out")));
+  std::ofstream(Dir("bad.csv")) << "east_m,north_m\n0,0\n10,nan\n";
+  r = RunCli({"crlb", network, "--route=" + Dir("bad.csv")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(Dir("bad.csv") + ":3: north_m is not a finite number"),
+            std::string::npos)
+      << r.err;
+  r = RunCli({"plan", network, "--target_sigma_deg=0.1", "--takeoff=54.3,nope",
+              "--output_dir=" + Dir("out")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(std::filesystem::exists(Dir("out")));
 }
 
 }  // namespace

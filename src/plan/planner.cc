@@ -18,6 +18,11 @@ constexpr int kMaxIterations = 8;
 // Each cluster's time is scaled by (bound / tau)^2 times this, so that the
 // last iteration lands just under tau.
 constexpr double kTimeSafety = 1.01;
+// A cluster flies at least this share of its radars' floor time: the legs
+// to, from and between clusters add detections, but a radar's bound must not
+// rest on a straight transit alone (a straight pass on one side of two radars
+// is mirror-ambiguous for range-only fixes).
+constexpr double kMinFloorShare = 0.5;
 
 struct Planner {
   const Network& network;
@@ -304,16 +309,21 @@ void OrderClusters(const Eigen::Vector2d& takeoff,
 }
 
 // The route: take-off, then each cluster's loop flown for its time.
+// *between_m: the straight legs from one cluster's last waypoint to the next
+// cluster's first.
 Route BuildRoute(const PlanOptions& options,
                  const std::vector<PlanCluster>& clusters,
-                 const std::vector<std::vector<Eigen::Vector2d>>& loops) {
+                 const std::vector<std::vector<Eigen::Vector2d>>& loops,
+                 double* between_m) {
   Route route;
   route.speed_mps = options.speed_mps;
   route.height_m = options.height_m;
   route.turn_radius_m = options.turn_radius_m;
   std::vector<Eigen::Vector2d>& w = route.waypoints_enu_m;
   w.push_back(options.takeoff_enu_m);
+  *between_m = 0.0;
   for (size_t c = 0; c < clusters.size(); ++c) {
+    if (c > 0) *between_m += (loops[c][0] - w.back()).norm();
     AppendLoop(loops[c], clusters[c].time_s * options.speed_mps,
                options.turn_radius_m, &w);
   }
@@ -321,19 +331,14 @@ Route BuildRoute(const PlanOptions& options,
   return route;
 }
 
-// Seconds of the flight outside every cluster's common coverage (sampled every
-// second): the transit from take-off and between clusters.
-double TransitTime(const Planner& planner, const FlightPath& path,
-                   const std::vector<PlanCluster>& clusters) {
-  double transit = 0.0;
+// The time from take-off until the drone first enters the first cluster's
+// common coverage (sampled every second).
+double TimeToCoverage(const Planner& planner, const FlightPath& path,
+                      const PlanCluster& first) {
   for (double t = 0.0; t < path.duration_s(); t += 1.0) {
-    const Eigen::Vector2d p = path.Position(t).head<2>();
-    bool inside = false;
-    for (const PlanCluster& c : clusters)
-      inside = inside || planner.InRegion(c.radars, p);
-    if (!inside) transit += std::min(1.0, path.duration_s() - t);
+    if (planner.InRegion(first.radars, path.Position(t).head<2>())) return t;
   }
-  return transit;
+  return path.duration_s();
 }
 
 // Names of radars, "R1, R2".
@@ -380,8 +385,10 @@ std::vector<double> FloorTimes(const std::vector<NominalRadar>& nominal,
 }
 
 // Rescales each cluster's time by the worst (bound / tau)^2 of its owned
-// radars; returns the worst ratio bound / tau over all radars.
+// radars, never below kMinFloorShare of their floor time; returns the worst
+// ratio bound / tau over all radars.
 double RescaleTimes(const ExpectedBound& bound, double tau_rad,
+                    const std::vector<double>& floor_s,
                     std::vector<PlanCluster>* clusters) {
   double worst = 0.0;
   for (PlanCluster& cluster : *clusters) {
@@ -393,6 +400,8 @@ double RescaleTimes(const ExpectedBound& bound, double tau_rad,
       scale = std::max(scale, ratio * ratio * kTimeSafety);
     }
     cluster.time_s *= std::clamp(scale, 0.5, 4.0);
+    for (int r : cluster.owned)
+      cluster.time_s = std::max(cluster.time_s, kMinFloorShare * floor_s[r]);
   }
   return worst;
 }
@@ -449,40 +458,86 @@ void Explain(const Planner& planner, Plan* plan) {
       "(bound / tau)^2 of the expected bound until every radar reaches tau");
 }
 
-// Rescales the clusters' times until every radar's expected bound is within
-// tau, keeping the shortest flight that reaches it.
+// The route of `clusters` and its bound, as a candidate plan; the worst
+// bound / tau over the radars (2 when the route does not fly).
+double Evaluate(const Planner& planner,
+                const std::vector<std::vector<Eigen::Vector2d>>& loops,
+                const std::vector<PlanCluster>& clusters, Plan* candidate) {
+  double between_m = 0.0;
+  candidate->route = BuildRoute(planner.options, clusters, loops, &between_m);
+  candidate->clusters = clusters;
+  FlightPath path;
+  std::string why;
+  if (!FlightPath::FromRoute(candidate->route, &path, &why)) {
+    candidate->message = "internal: the planned route does not fly: " + why;
+    return 2.0;
+  }
+  candidate->bound = ComputeExpectedBound(planner.network, planner.nominal,
+                                          path, planner.options.model);
+  candidate->flight_s = path.duration_s();
+  candidate->transit_s = TimeToCoverage(planner, path, clusters[0]) +
+                         between_m / planner.options.speed_mps;
+  double worst = 0.0;
+  for (const ExpectedRadarBound& b : candidate->bound.radars) {
+    const double ratio =
+        b.azimuth_bias_sigma_rad / planner.options.target_sigma_rad;
+    worst = std::max(worst, std::isfinite(ratio) ? ratio : 2.0);
+  }
+  return worst;
+}
+
+// Every cluster's time times `m`, never below half its radars' floor times.
+std::vector<PlanCluster> Scaled(const std::vector<PlanCluster>& clusters,
+                                const std::vector<double>& floor_s, double m) {
+  std::vector<PlanCluster> scaled = clusters;
+  for (PlanCluster& c : scaled) {
+    c.time_s *= m;
+    for (int r : c.owned)
+      c.time_s = std::max(c.time_s, kMinFloorShare * floor_s[r]);
+  }
+  return scaled;
+}
+
+// Rescales the clusters' times by (bound / tau)^2 until every radar's expected
+// bound is within tau, then scans a common factor for the shortest flight
+// that reaches it (the route's length moves in steps where a short last leg
+// is left out).
 bool FitDurations(const Planner& planner,
                   const std::vector<std::vector<Eigen::Vector2d>>& loops,
-                  Plan* plan) {
+                  const std::vector<double>& floor_s, Plan* plan) {
   const double tau = planner.options.target_sigma_rad;
   bool found = false;
+  double worst_found = 0.0;
   std::vector<PlanCluster> clusters = plan->clusters;
-  for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
-    const Route route = BuildRoute(planner.options, clusters, loops);
-    FlightPath path;
-    std::string why;
-    if (!FlightPath::FromRoute(route, &path, &why)) {
-      plan->message = "internal: the planned route does not fly: " + why;
-      return false;
-    }
-    const ExpectedBound bound = ComputeExpectedBound(
-        planner.network, planner.nominal, path, planner.options.model);
-    std::vector<PlanCluster> scaled = clusters;
-    const double worst = RescaleTimes(bound, tau, &scaled);
-    if (worst <= 1.0 && (!found || path.duration_s() < plan->flight_s)) {
-      found = true;
-      plan->route = route;
-      plan->bound = bound;
-      plan->flight_s = path.duration_s();
-      plan->clusters = clusters;
-      plan->iterations = iteration;
-      plan->transit_s = TransitTime(planner, path, clusters);
-    }
-    if (found && worst <= 1.0 && worst > 0.985) break;
-    if (path.duration_s() > 3.0 * planner.options.max_flight_s) break;
-    clusters = scaled;
+  Plan candidate;
+  auto keep = [&](double worst, int iteration) {
+    if (worst > 1.0 || (found && candidate.flight_s >= plan->flight_s)) return;
+    found = true;
+    worst_found = worst;
+    candidate.iterations = iteration;
+    candidate.floor_s = plan->floor_s;
+    *plan = candidate;
+  };
+  int iteration = 0;
+  while (++iteration <= kMaxIterations) {
+    const double worst = Evaluate(planner, loops, clusters, &candidate);
+    keep(worst, iteration);
+    if (found && worst_found > 0.985) return true;
+    if (candidate.flight_s > 3.0 * planner.options.max_flight_s) break;
+    RescaleTimes(candidate.bound, tau, floor_s, &clusters);
   }
-  return found;
+  if (!found) return false;
+  // The bound is not monotone in the time at the percent level (where the
+  // route ends matters): scan factors of the best plan's times upwards and
+  // keep the first that reaches tau.
+  const std::vector<PlanCluster> best = plan->clusters;
+  for (double m = 0.80; m < 0.999 && worst_found <= 0.985; m += 0.02) {
+    const double worst =
+        Evaluate(planner, loops, Scaled(best, floor_s, m), &candidate);
+    keep(worst, ++iteration);
+    if (worst <= 1.0) break;
+  }
+  return true;
 }
 
 }  // namespace
@@ -539,7 +594,7 @@ Plan PlanCalibrationFlight(const Network& network,
   for (PlanCluster& c : plan.clusters) {
     for (int r : c.owned) c.time_s = std::max(c.time_s, floor_s[r]);
   }
-  if (!FitDurations(planner, loops, &plan) ||
+  if (!FitDurations(planner, loops, floor_s, &plan) ||
       plan.flight_s > options.max_flight_s) {
     plan.status = PlanStatus::kUnreachable;
     std::ostringstream s;

@@ -66,8 +66,10 @@ struct Plan {
   Route route;
   ExpectedBound bound;
   std::vector<PlanCluster> clusters;
-  double floor_s = 0.0;    // max_i sigma_i^2 / (rate_i tau^2)
-  double transit_s = 0.0;  // take-off to the first cluster's common coverage
+  double floor_s = 0.0;  // max_i sigma_i^2 / (rate_i tau^2)
+  // Take-off to the first cluster's common coverage, plus the straight legs
+  // between clusters (s).
+  double transit_s = 0.0;
   double flight_s = 0.0;
   int iterations = 0;
   std::vector<std::string> reasons;  // why the route has its shape
