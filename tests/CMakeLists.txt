@@ -40,6 +40,9 @@ add_test(NAME plot_study_smoke
 add_test(NAME plot_routes_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_routes_smoke.sh $<TARGET_FILE:radarcal_cli>
           ${PROJECT_SOURCE_DIR})
+add_test(NAME plot_plan_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_plan_smoke.sh $<TARGET_FILE:radarcal_cli>
+          ${PROJECT_SOURCE_DIR})
 
 # Layers, include cycles and function length (tests/code_structure_check.py).
 add_test(NAME code_structure

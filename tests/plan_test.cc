@@ -358,11 +358,16 @@ TEST(Planner, KeepOutAreasAreAvoided) {
       {-3000, -3000}, {3000, -3000}, {3000, -100}, {-3000, -100}};
   options.keep_out_enu_m = {south};
   options.takeoff_enu_m = {0, 500};
-  const Plan plan = PlanCalibrationFlight(network, nominal, options);
+  Plan plan = PlanCalibrationFlight(network, nominal, options);
   ExpectReachesTarget(plan, 0.1);
   const FlightPath path = PathOf(plan.route);
   for (double t = 0.0; t < path.duration_s(); t += 1.0)
     EXPECT_FALSE(InsidePolygon(south, path.Position(t).head<2>())) << t;
+  // A take-off beyond the area: the straight transit would cross it.
+  options.takeoff_enu_m = {0, -2000};
+  plan = PlanCalibrationFlight(network, nominal, options);
+  EXPECT_EQ(plan.status, PlanStatus::kBlocked);
+  EXPECT_NE(plan.message.find("crosses a keep-out area"), std::string::npos);
 }
 
 TEST(Planner, InsidePolygonUsesTheEvenOddRule) {

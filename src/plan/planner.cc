@@ -540,6 +540,19 @@ bool FitDurations(const Planner& planner,
   return true;
 }
 
+// True when the flown path (rounded turns included) enters a keep-out area.
+bool EntersKeepOut(const Planner& planner, const Route& route) {
+  if (planner.options.keep_out_enu_m.empty()) return false;
+  FlightPath path;
+  std::string why;
+  if (!FlightPath::FromRoute(route, &path, &why)) return true;
+  const double step_s = 5.0 / planner.options.speed_mps;  // every 5 m
+  for (double t = 0.0; t <= path.duration_s(); t += step_s) {
+    if (planner.Blocked(path.Position(t).head<2>())) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool InsidePolygon(const std::vector<Eigen::Vector2d>& polygon,
@@ -602,6 +615,14 @@ Plan PlanCalibrationFlight(const Network& network,
       << options.max_flight_s
       << " s (floor alone: " << std::lround(plan.floor_s) << " s)";
     if (plan.message.empty()) plan.message = s.str();
+    return plan;
+  }
+  if (EntersKeepOut(planner, plan.route)) {
+    plan.status = PlanStatus::kBlocked;
+    plan.message =
+        "the straight leg from the take-off or between clusters crosses a "
+        "keep-out area (transits are not routed around them); choose another "
+        "--takeoff";
     return plan;
   }
   Explain(planner, &plan);

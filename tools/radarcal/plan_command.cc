@@ -5,6 +5,7 @@
 // (the network and the planned route as a problem file, for simulate and
 // study). The radars and their nominal sigmas and rates come from --network
 // (and the flags) or from --problem (the root mean square of its draws).
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -204,13 +205,18 @@ int RunPlan() {
     return BadInput(error);
   OutputFolder out(FLAGS_output_dir);
   if (!out.CheckUsable(&error)) return BadInput(error);
+  const auto start = std::chrono::steady_clock::now();
   const Plan plan = PlanCalibrationFlight(in.network, in.nominal, options);
+  const double planning_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   if (plan.status != PlanStatus::kOk) return BadInput("plan: " + plan.message);
-  std::printf("%s\n", plan.message.c_str());
+  std::printf("%s; planned in %.2f s\n", plan.message.c_str(), planning_s);
   FlightPath path;
   if (!FlightPath::FromRoute(plan.route, &path, &error))
     return BadInput("plan: internal: " + error);
-  const nlohmann::ordered_json json = PlanJson(in, options, plan);
+  nlohmann::ordered_json json = PlanJson(in, options, plan);
+  json["planning_s"] = planning_s;
   nlohmann::ordered_json problem = in.problem;
   nlohmann::ordered_json waypoints = nlohmann::ordered_json::array();
   for (const Eigen::Vector2d& w : plan.route.waypoints_enu_m)
