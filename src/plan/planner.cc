@@ -311,10 +311,13 @@ void OrderClusters(const Eigen::Vector2d& takeoff,
 // The route: take-off, then each cluster's loop flown for its time.
 // *between_m: the straight legs from one cluster's last waypoint to the next
 // cluster's first.
-Route BuildRoute(const PlanOptions& options,
+Route BuildRoute(const Planner& planner,
                  const std::vector<PlanCluster>& clusters,
                  const std::vector<std::vector<Eigen::Vector2d>>& loops,
                  double* between_m) {
+  const PlanOptions& options = planner.options;
+  std::vector<bool> inside(clusters.size(), false);
+  inside[0] = planner.InRegion(clusters[0].radars, options.takeoff_enu_m);
   Route route;
   route.speed_mps = options.speed_mps;
   route.height_m = options.height_m;
@@ -323,8 +326,18 @@ Route BuildRoute(const PlanOptions& options,
   w.push_back(options.takeoff_enu_m);
   *between_m = 0.0;
   for (size_t c = 0; c < clusters.size(); ++c) {
-    if (c > 0) *between_m += (loops[c][0] - w.back()).norm();
-    AppendLoop(loops[c], clusters[c].time_s * options.speed_mps,
+    // Coming from outside the cluster's coverage, enter the loop at its
+    // corner nearest to where the drone comes from; from inside, at its
+    // designed start.
+    std::vector<Eigen::Vector2d> loop = loops[c];
+    size_t nearest = 0;
+    for (size_t k = 1; k < loop.size() && !inside[c]; ++k) {
+      if ((loop[k] - w.back()).norm() < (loop[nearest] - w.back()).norm())
+        nearest = k;
+    }
+    std::rotate(loop.begin(), loop.begin() + nearest, loop.end());
+    if (c > 0) *between_m += (loop[0] - w.back()).norm();
+    AppendLoop(loop, clusters[c].time_s * options.speed_mps,
                options.turn_radius_m, &w);
   }
   MakeFlyable(options.turn_radius_m, &w);
@@ -464,7 +477,7 @@ double Evaluate(const Planner& planner,
                 const std::vector<std::vector<Eigen::Vector2d>>& loops,
                 const std::vector<PlanCluster>& clusters, Plan* candidate) {
   double between_m = 0.0;
-  candidate->route = BuildRoute(planner.options, clusters, loops, &between_m);
+  candidate->route = BuildRoute(planner, clusters, loops, &between_m);
   candidate->clusters = clusters;
   FlightPath path;
   std::string why;
