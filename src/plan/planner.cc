@@ -594,7 +594,7 @@ bool PlanOptions::Check(std::string* why) const {
     *why = "the longest flight must be in (0, 86400] s";
   } else if (!(grid_step_m >= 5.0 && grid_step_m <= 1000.0)) {
     *why = "the grid step must be in [5, 1000] m";
-  } else if (!std::isfinite(height_m) || !takeoff_enu_m.allFinite()) {
+  } else if (!(std::abs(height_m) <= 2e4) || !takeoff_enu_m.allFinite()) {
     *why = "the height and the take-off point must be finite";
   } else {
     return true;

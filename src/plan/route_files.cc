@@ -49,6 +49,14 @@ bool FinishRoute(const std::string& path, const std::vector<FileWaypoint>& w,
     heights_equal =
         heights_equal && std::abs(p.enu_m.z() - w[0].enu_m.z()) <= 0.02;
   }
+  if (!(options.turn_radius_m >= 0.0 && options.turn_radius_m <= 1000.0) ||
+      !(std::isnan(options.height_m) ||
+        std::abs(options.height_m) <= limits::kMaxAbsHeightM)) {
+    *error = InputError(path, 0,
+                        "the turn radius must be in [0, 1000] m and the "
+                        "height within 20 km");
+    return false;
+  }
   route->turn_radius_m = options.turn_radius_m;
   route->height_m = std::isfinite(options.height_m) ? options.height_m
                     : heights_given                 ? w[0].enu_m.z()
@@ -334,7 +342,10 @@ void ReadMissionItems(const std::string& path, const nlohmann::json& items,
     }
     f.OptionalInteger("command", &command);
     if (!f.ok()) {
-    } else if (command == kNavWaypoint) {
+      mission->Absorb(f);
+      return;
+    }
+    if (command == kNavWaypoint) {
       ReadWaypointItem(&f, frame, home_height_m, w);
     } else if (command == kDoChangeSpeed) {
       const nlohmann::json* params = f.Array("params", true);
