@@ -252,6 +252,44 @@ TEST_F(RouteFilesTest, BadRoutesNameTheFileAndTheLine) {
                 ":/fileType: must be \"Plan\" (a QGroundControl plan file)");
 }
 
+TEST_F(RouteFilesTest, KeepOutGeoJsonGivesEnuPolygonsOrAPointer) {
+  const GeodeticPoint origin = *OriginNetwork().origin;
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
+  std::string error;
+  const std::string good =
+      WriteFile("good.geojson",
+                R"({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon",
+         "coordinates": [[[18.6466, 54.3520], [18.6620, 54.3520],
+                          [18.6620, 54.3610], [18.6466, 54.3520]]]}},
+        {"type": "Feature", "geometry": {"type": "MultiPolygon",
+         "coordinates": [[[[18.60, 54.30], [18.61, 54.30], [18.61, 54.31],
+                           [18.60, 54.30]]]]}}]})");
+  ASSERT_TRUE(ReadKeepOutGeoJson(good, origin, &polygons, &error)) << error;
+  ASSERT_EQ(polygons.size(), 2u);
+  ASSERT_EQ(polygons[0].size(), 4u);
+  EXPECT_NEAR(polygons[0][0].norm(), 0.0, 0.01);  // the origin itself
+  // 0.0154 deg of longitude at 54.35 N is about 1 km east.
+  EXPECT_NEAR(polygons[0][1].x(), 1000.0, 5.0);
+  EXPECT_NEAR(polygons[0][1].y(), 0.0, 1.0);
+  const std::string point = WriteFile(
+      "point.geojson",
+      R"({"type": "FeatureCollection", "features": [{"type": "Feature",
+          "geometry": {"type": "Point", "coordinates": [18.6, 54.3]}}]})");
+  EXPECT_FALSE(ReadKeepOutGeoJson(point, origin, &polygons, &error));
+  EXPECT_EQ(error, point +
+                       ":/features/0/geometry: keep-out areas must be Polygon "
+                       "or MultiPolygon geometries, got \"Point\"");
+  const std::string ring = WriteFile(
+      "ring.geojson",
+      R"({"type": "Polygon", "coordinates": [[[18.6, 54.3], [18.7, 95],
+          [18.7, 54.4], [18.6, 54.3]]]})");
+  EXPECT_FALSE(ReadKeepOutGeoJson(ring, origin, &polygons, &error));
+  EXPECT_EQ(
+      error,
+      ring + ":/coordinates/0/1: must be [lon_deg, lat_deg] within range");
+}
+
 // Radars at the given ENU points (2 m up), 1 m / 1 deg, 1 Hz, 2.5 km.
 Network NetworkAt(const std::vector<Eigen::Vector2d>& points,
                   std::vector<NominalRadar>* nominal) {
@@ -451,6 +489,24 @@ TEST_F(PlanCliTest, RefusalsExitWithCode2AndWriteNothing) {
   r = RunCli({"plan", network, "--target_sigma_deg=0.1", "--takeoff=54.3,nope",
               "--output_dir=" + Dir("out")});
   EXPECT_EQ(r.code, 2);
+  // A keep-out area over the whole network.
+  std::ofstream(Dir("all.geojson"))
+      << R"({"type": "Polygon", "coordinates": [[[18.5, 54.2], [18.8, 54.2],
+             [18.8, 54.5], [18.5, 54.5], [18.5, 54.2]]]})";
+  r = RunCli({"plan", network, "--target_sigma_deg=0.1",
+              "--keep_out=" + Dir("all.geojson"),
+              "--output_dir=" + Dir("out")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("plan: the keep-out areas cover all the coverage"),
+            std::string::npos)
+      << r.err;
+  // Detection ranges too short for any two radars to share coverage.
+  r = RunCli({"plan", network, "--target_sigma_deg=0.1",
+              "--detection_range_m=500", "--output_dir=" + Dir("out")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no other radar shares coverage with R1, R2, R3"),
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(std::filesystem::exists(Dir("out")));
 }
 
