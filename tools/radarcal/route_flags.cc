@@ -21,8 +21,10 @@ DEFINE_double(height_m, NAN,
 DEFINE_double(min_turn_radius_m, 50.0,
               "turn radius of the drone at a waypoint (m)");
 DEFINE_double(detection_range_m, 2500.0,
-              "slant detection range of every radar (m); 0: unlimited");
-DEFINE_double(scan_rate_hz, 1.0, "nominal scan rate of every radar (Hz)");
+              "slant detection range of every radar (m), 0: unlimited; with "
+              "--network (a --problem gives its own)");
+DEFINE_double(scan_rate_hz, 1.0,
+              "nominal scan rate of every radar (Hz), with --network");
 DEFINE_double(azimuth_sigma_deg, 1.0,
               "nominal azimuth noise sigma (deg) of radars network.json "
               "gives none");
