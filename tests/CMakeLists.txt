@@ -31,6 +31,7 @@ radarcal_test(noise_test)
 radarcal_test(initialization_test)
 radarcal_test(clutter_mixture_test)
 radarcal_test(diagnostics_test)
+radarcal_test(plan_test)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke
@@ -38,6 +39,9 @@ add_test(NAME plot_study_smoke
           ${PROJECT_SOURCE_DIR})
 add_test(NAME plot_routes_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_routes_smoke.sh $<TARGET_FILE:radarcal_cli>
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME plot_plan_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_plan_smoke.sh $<TARGET_FILE:radarcal_cli>
           ${PROJECT_SOURCE_DIR})
 
 # Layers, include cycles and function length (tests/code_structure_check.py).

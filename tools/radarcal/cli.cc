@@ -16,6 +16,7 @@
 #include "common_flags.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
+#include "route_flags.h"
 
 namespace radarcal::cli {
 namespace {
@@ -46,9 +47,12 @@ const std::vector<Command>& Commands() {
        "measurements.csv (or a SAPIENT or ASTERIX log), truth.json and "
        "trajectory_truth.csv",
        "--problem=F --seed=N --output_dir=D [--format=csv|sapient|asterix048] "
-       "[--start_time_utc=T] [--trajectory_step_s=S]",
-       {"problem", "seed", "output_dir", "write_sigmas", "format",
-        "start_time_utc", "trajectory_step_s"},
+       "[--start_time_utc=T] [--trajectory_step_s=S] | a route file: "
+       "--network=F|--problem=F --route=route.csv|mission.plan",
+       Concat({{"problem", "seed", "output_dir", "write_sigmas", "format",
+                "start_time_utc", "trajectory_step_s", "network", "route"},
+               kRouteShapeFlags,
+               kNominalRadarFlags}),
        RunSimulate},
       {"import",
        "read a field log (SAPIENT BSI Flex 335 v2.0, ASTERIX CAT048 raw or "
@@ -93,11 +97,28 @@ const std::vector<Command>& Commands() {
        "Cramer-Rao lower bound of each radar's bias for a problem or a logged "
        "flight",
        "--problem=F --seed=N [--output_dir=D] | --network=F --measurements=F "
-       "[--target_height_m=H] [--output_dir=D]",
+       "[--target_height_m=H] [--output_dir=D] | expected bound of a route: "
+       "--network=F --route=route.csv|mission.plan [--speed_mps=V] "
+       "[--height_m=H] [--scan_rate_hz=R] | --problem=F --expected",
        Concat({{"problem", "seed", "output_dir", "network", "measurements",
-                "track_id"},
+                "track_id", "route", "expected"},
+               kRouteShapeFlags,
+               kNominalRadarFlags,
                kBatchFlags}),
        RunCrlb},
+      {"plan",
+       "plan the shortest calibration flight that reaches a target bound on "
+       "every radar (route.csv, mission.plan, route.kml, plan.json)",
+       "--network=F|--problem=F --target_sigma_deg=T --output_dir=D "
+       "[--speed_mps=10] [--height_m=20] [--min_turn_radius_m=50] "
+       "[--detection_range_m=2500] [--keep_out=F.geojson] "
+       "[--takeoff=lat,lon] [--max_flight_s=3600]",
+       Concat({{"network", "problem", "output_dir", "target_sigma_deg",
+                "takeoff", "keep_out", "max_flight_s"},
+               kRouteShapeFlags,
+               kNominalRadarFlags,
+               kBatchFlags}),
+       RunPlan},
       {"bench",
        "time the batch solver on simulated flights (linear solvers, "
        "derivatives, scale) and the SAPIENT import",

@@ -8,9 +8,11 @@ int RunApply();
 int RunBench();
 int RunCalibrate();
 int RunCrlb();
+int RunExpectedCrlb();  // crlb --route / --expected
 int RunDemo();
 int RunImport();
 int RunMerge();
+int RunPlan();
 int RunSimulate();
 int RunStudy();
 
