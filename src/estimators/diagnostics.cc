@@ -1463,8 +1463,8 @@ std::string EffectWarning(const DiagnosticTest& t) {
            Size(t, 2, false) + p + circle;
   if (t.name == kTestAzimuthRangeSlope)
     return "azimuth error changes with range (" + Size(t, 3) + p +
-           "not modelled yet; the correction holds near this flight's mean "
-           "range only";
+           "add --azimuth_model=range (without it the correction holds near "
+           "this flight's mean range only)";
   if (t.name == kTestAzimuthDrift)
     return "azimuth error drifts during the flight (" + Size(t, 4) + p +
            "not modelled yet; the correction is the flight's mean (let the "
