@@ -218,3 +218,50 @@ TEST(AzimuthModel, CorrectedAzimuthIsTheTrueBearing) {
 
 }  // namespace
 }  // namespace radarcal
+
+namespace radarcal {
+namespace {
+
+// --azimuth_model=auto: on a flight whose route flies out from R1 and back, a
+// 1.5 deg/km range slope on R1 is found by its diagnostics and modelled for R1
+// alone; the bias is then at its bound. A clean flight stays constant, with
+// the constant model's corrections to the last bit.
+TEST(AzimuthModel, AutoAddsTheTermTheDiagnosticsFindForThatRadarOnly) {
+  Problem problem = testing::SquareNetworkProblem("auto", 4.0);
+  problem.route.waypoints_enu_m = {{-800.0, -900.0},  {900.0, 700.0},
+                                   {700.0, 900.0},    {-900.0, -800.0},
+                                   {-700.0, -1000.0}, {900.0, 600.0}};
+  problem.route.height_m = 40.0;
+  problem.radars[0].sensor.azimuth_range_slope_deg_per_km =
+      Distribution::Fixed(1.5);
+  const SimulatedFlight flight = testing::SimulateOrFail(problem, 21);
+  BatchOptions options;
+  std::string why;
+  ASSERT_TRUE(ParseAzimuthModelOption("auto", &options.model, &why));
+  const Calibration c = CalibrateBatch(flight.log, options).calibration;
+  ASSERT_TRUE(c.IsUsable()) << c.message;
+  EXPECT_EQ(c.azimuth_model, "auto: R1 range; the others constant");
+  EXPECT_NEAR(c.radars[0].azimuth_terms[kRangeSlope] *
+                  AzimuthTermUnitScale(kRangeSlope),
+              1.5,
+              4.0 * c.radars[0].azimuth_term_sigmas[kRangeSlope] *
+                  AzimuthTermUnitScale(kRangeSlope));
+  for (int r = 1; r < 4; ++r) EXPECT_FALSE(c.radars[r].HasAzimuthTerms());
+  const double error = WrapToPi(c.radars[0].azimuth_correction_rad +
+                                flight.truth.radars[0].azimuth_bias_rad);
+  EXPECT_LT(std::abs(error), 4.0 * c.radars[0].azimuth_correction_sigma_rad);
+
+  problem.radars[0].sensor.azimuth_range_slope_deg_per_km =
+      Distribution::Fixed(0.0);
+  const SimulatedFlight clean = testing::SimulateOrFail(problem, 21);
+  const Calibration a = CalibrateBatch(clean.log, options).calibration;
+  const Calibration b = CalibrateBatch(clean.log, BatchOptions()).calibration;
+  EXPECT_EQ(a.azimuth_model, "auto: constant for every radar");
+  for (int r = 0; r < 4; ++r) {
+    EXPECT_EQ(a.radars[r].azimuth_correction_rad,
+              b.radars[r].azimuth_correction_rad);
+  }
+}
+
+}  // namespace
+}  // namespace radarcal

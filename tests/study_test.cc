@@ -89,8 +89,11 @@ TEST_F(StudyTest, StatisticsOfASmallStudy) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    ASSERT_EQ(f.size(), 14u) << line;
+    // The last column, azimuth_model, is empty for the baseline (getline
+    // drops a trailing empty cell).
+    ASSERT_EQ(f.size(), f[3] == "batch" ? 15u : 14u) << line;
     if (f[3] != "batch") continue;
+    EXPECT_EQ(f[14], "constant");
     const double after = std::stod(f[8]);
     sum2 += after * after;
     ++rows;

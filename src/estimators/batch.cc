@@ -15,6 +15,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/median.h"
+#include "radarcal/estimators/azimuth_model_choice.h"
 #include "radarcal/estimators/clutter_mixture.h"
 #include "radarcal/estimators/diagnostics.h"
 #include "radarcal/estimators/information.h"
@@ -48,9 +49,6 @@ constexpr double kBiasToleranceRad = 1e-5;
 constexpr double kRangeBiasToleranceM = 1e-3;
 constexpr double kTimeOffsetToleranceS = 1e-4;
 constexpr double kHeightToleranceM = 1e-2;
-// Azimuth error terms that make the bias sigma this many times larger than
-// with the terms known are not separated by the route (a warning).
-constexpr double kTermInflationWarning = 3.0;
 // A segment of the trajectory with fewer measurements than this cannot fix the
 // drone there on its own (the motion prior does not bridge the gap to it): its
 // rows are left out, with a warning.
@@ -377,7 +375,7 @@ void Solve(const BatchOptions& options, BatchFit* fit,
       }
       // Azimuth error terms like the bias, a range slope by its effect at
       // 1 km.
-      for (int term : model.AzimuthTermList()) {
+      for (int term : model.AzimuthTermList(r)) {
         converged.Watch(p.azimuth_term(r, term),
                         (term == kRangeSlope ? 1e-3 : 1.0) * kBiasToleranceRad);
       }
@@ -632,22 +630,15 @@ double BearingSpanDeg(const BatchFit& fit, int r) {
 // bearings (or ranges) cannot tell them apart, the bias sigma grows many times
 // over what it would be with the terms known. Says so, with the remedy.
 void WarnAboutAzimuthTerms(const BatchOptions& options, const BatchFit& fit,
-                           const ReducedInformation& information, int r,
-                           const RadarCalibration& rc,
+                           int r, const RadarCalibration& rc,
                            std::vector<std::string>* warnings) {
-  const std::vector<int> terms = options.model.AzimuthTermList();
-  if (terms.empty() || !options.compute_uncertainty) return;
-  const BatchParameters& p = fit.parameters;
-  std::vector<const double*> known;
-  for (int term : terms) known.push_back(p.azimuth_term(r, term));
-  const double alone = information.SigmaWithKnown(p.azimuth_bias(r), known);
   const double with = rc.azimuth_correction_model_sigma_rad;
-  if (!(with > kTermInflationWarning * alone)) return;
+  if (!(rc.azimuth_term_inflation > kTermInflationLimit)) return;
   warnings->push_back(
       "radar " + rc.id + ": the route does not separate its azimuth model (" +
-      AzimuthModelName(options.model.azimuth_terms) +
+      AzimuthModelName(options.model.AzimuthTermsOf(r)) +
       ") from its bias: the bias sigma is " + FormatDeg(with) + ", " +
-      Fixed(with / alone, 1) +
+      Fixed(rc.azimuth_term_inflation, 1) +
       " times what it would be with the terms "
       "known; its bearings span " +
       Fixed(BearingSpanDeg(fit, r), 0) +
@@ -698,10 +689,17 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       rc.time_offset_sigma_s =
           ReportedSigma(options, information, p.time_offset(r));
     }
-    for (int term : model.AzimuthTermList()) {
+    std::vector<const double*> terms;
+    for (int term : model.AzimuthTermList(r)) {
       rc.azimuth_terms[term] = *p.azimuth_term(r, term);
       rc.azimuth_term_sigmas[term] =
           ReportedSigma(options, information, p.azimuth_term(r, term));
+      terms.push_back(p.azimuth_term(r, term));
+    }
+    if (!terms.empty()) {
+      rc.azimuth_term_inflation =
+          rc.azimuth_correction_model_sigma_rad /
+          information.SigmaWithKnown(p.azimuth_bias(r), terms);
     }
     if (fit.mixture_fitted) {
       const ClutterMixture& m = fit.mixtures[r];
@@ -710,7 +708,7 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       rc.clutter_azimuth_spread_rad = m.azimuth_spread_rad;
     }
     WarnAboutRadar(options, fit, r, rc, &c->warnings);
-    WarnAboutAzimuthTerms(options, fit, information, r, rc, &c->warnings);
+    WarnAboutAzimuthTerms(options, fit, r, rc, &c->warnings);
     c->radars.push_back(rc);
   }
 }
@@ -856,7 +854,10 @@ bool BatchOptions::Check(std::string* why) const {
   return solver.IsValid(why);
 }
 
-BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
+namespace {
+
+// One fit of the model `options` states (CalibrateBatch's steps 1-8).
+BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   BatchResult result;
   Calibration& c = result.calibration;
@@ -870,6 +871,9 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
     return result;
   };
   c.estimator = "batch";
+  c.azimuth_model = options.model.radar_azimuth_terms.empty()
+                        ? AzimuthModelName(options.model.azimuth_terms)
+                        : "per radar";
   std::string why;
   if (!options.Check(&why)) return fail("invalid options: " + why);
   if (log.RadarsSeen() < 2)
@@ -917,6 +921,60 @@ BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
                           timings.diagnostics_s;
   c.solve_time_s = timings.total_s;
   return result;
+}
+
+// --azimuth_model=auto (azimuth_model_choice.h): the constant fit, then at
+// most two more, with the terms the diagnostics call for and without those
+// that are not kept.
+BatchResult FitChosenAzimuthModel(const FlightLog& log,
+                                  const BatchOptions& options) {
+  BatchOptions stated = options;
+  stated.model.auto_azimuth_model = false;
+  stated.model.azimuth_terms.fill(false);
+  stated.model.radar_azimuth_terms.clear();
+  BatchResult result = FitBatchOnce(log, stated);
+  std::vector<AzimuthTermSet> chosen = TermsCalledFor(result.calibration);
+  const std::vector<AzimuthTermSet> none(chosen.size(), AzimuthTermSet{});
+  std::vector<std::string> notes;
+  for (int round = 0; round < 2 && chosen != none; ++round) {
+    stated.model.radar_azimuth_terms = chosen;
+    BatchResult with = FitBatchOnce(log, stated);
+    if (!with.calibration.IsUsable()) {
+      notes.push_back(
+          "the fit with the terms the diagnostics call for failed "
+          "(" +
+          with.calibration.message + "); kept constant");
+      chosen = none;
+      break;
+    }
+    bool dropped = false;
+    for (size_t r = 0; r < chosen.size(); ++r) {
+      const RadarCalibration& rc = with.calibration.radars[r];
+      const std::string why =
+          TermRejection(rc, options.diagnostics.p_threshold);
+      if (why.empty()) continue;
+      notes.push_back("radar " + rc.id + ": " + AzimuthModelName(chosen[r]) +
+                      " " + why + "; kept constant");
+      chosen[r] = AzimuthTermSet{};
+      dropped = true;
+    }
+    if (!dropped) {
+      result = std::move(with);
+      break;
+    }
+    if (round == 1) chosen = none;  // the second fit dropped more: constant
+  }
+  result.calibration.azimuth_model = DescribeChoice(log.network, chosen);
+  for (const std::string& note : notes)
+    result.calibration.warnings.push_back("azimuth model: " + note);
+  return result;
+}
+
+}  // namespace
+
+BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
+  if (!options.model.auto_azimuth_model) return FitBatchOnce(log, options);
+  return FitChosenAzimuthModel(log, options);
 }
 
 }  // namespace radarcal

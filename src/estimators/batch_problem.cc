@@ -52,12 +52,38 @@ bool BatchModel::Check(std::string* why) const {
   return true;
 }
 
-std::vector<int> BatchModel::AzimuthTermList() const {
+const std::array<bool, kNumAzimuthTerms>& BatchModel::AzimuthTermsOf(
+    int r) const {
+  return r < static_cast<int>(radar_azimuth_terms.size())
+             ? radar_azimuth_terms[r]
+             : azimuth_terms;
+}
+
+std::vector<int> BatchModel::AzimuthTermList(int r) const {
   std::vector<int> list;
   for (int k = 0; k < kNumAzimuthTerms; ++k) {
-    if (azimuth_terms[k]) list.push_back(k);
+    if (AzimuthTermsOf(r)[k]) list.push_back(k);
   }
   return list;
+}
+
+bool BatchModel::HasAzimuthTerms() const {
+  auto any = [](const std::array<bool, kNumAzimuthTerms>& terms) {
+    return std::find(terms.begin(), terms.end(), true) != terms.end();
+  };
+  if (radar_azimuth_terms.empty()) return any(azimuth_terms);
+  return std::any_of(radar_azimuth_terms.begin(), radar_azimuth_terms.end(),
+                     any);
+}
+
+bool ParseAzimuthModelOption(const std::string& text, BatchModel* model,
+                             std::string* why) {
+  model->auto_azimuth_model = text == "auto";
+  if (model->auto_azimuth_model) {
+    model->azimuth_terms.fill(false);
+    return true;
+  }
+  return ParseAzimuthModel(text, &model->azimuth_terms, why);
 }
 
 bool ParseAzimuthModel(const std::string& text,
@@ -282,7 +308,7 @@ void AddAzimuthBiases(BuildContext& b) {
 void AddAzimuthTerms(BuildContext& b) {
   for (int r = 0; r < b.num_radars(); ++r) {
     if (!b.HasData(r)) continue;
-    for (int term : b.model.AzimuthTermList()) {
+    for (int term : b.model.AzimuthTermList(r)) {
       double* x = b.p->azimuth_term(r, term);
       b.problem->AddParameterBlock(x, 1);
       const double sigma =
@@ -346,7 +372,9 @@ void AddClockOffsets(BuildContext& b) {
 void AddMeasurements(BuildContext& b,
                      const std::vector<ceres::LossFunction*>& losses) {
   BatchParameters& p = *b.p;
-  const std::vector<int> terms = b.model.AzimuthTermList();
+  std::vector<std::vector<int>> radar_terms;
+  for (int r = 0; r < b.num_radars(); ++r)
+    radar_terms.push_back(b.model.AzimuthTermList(r));
   b.blocks->measurements.reserve(b.log.measurements.size());
   for (const Measurement& m : b.log.measurements) {
     const RadarSite& radar = b.log.network.radars[m.radar];
@@ -359,6 +387,7 @@ void AddMeasurements(BuildContext& b,
         m.elevation_rad,      sigma.range_m, sigma.azimuth_rad,
         sigma.elevation_rad};
     ceres::ResidualBlockId id;
+    const std::vector<int>& terms = radar_terms[m.radar];
     if (!terms.empty()) {
       std::vector<double*> blocks = {p.knot(a), p.knot(a + 1)};
       if (p.knot_dim() == 2) blocks.push_back(p.height());

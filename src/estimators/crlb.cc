@@ -71,7 +71,7 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
       result.time_offset_sigma_s[r] =
           information.Sigma(parameters.time_offset(r));
     }
-    for (int term : model.AzimuthTermList()) {
+    for (int term : model.AzimuthTermList(r)) {
       result.azimuth_term_sigmas[r][term] =
           information.Sigma(parameters.azimuth_term(r, term));
     }

@@ -616,7 +616,7 @@ void Diagnoser::PlanLayout() {
     setup.height_order = options_.height_change_order;
     setup.estimate_range_bias = fit_.model.estimate_range_bias;
     setup.estimate_time_offset = fit_.model.estimate_time_offset;
-    setup.modelled = fit_.model.azimuth_terms;
+    setup.modelled = fit_.model.AzimuthTermsOf(r);
     int size = 0;
     if (l.inliers[r] >= options_.min_residuals) {
       for (size_t t = 0; t < EffectTests().size(); ++t) {

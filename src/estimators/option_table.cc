@@ -11,9 +11,10 @@ namespace radarcal {
 namespace {
 
 // Every field of these structs is a setting in a table below (or, for the
-// baseline's target height and start radar, derived by the caller). A new
-// field changes the size: add it to its table, then update the size here.
-static_assert(sizeof(BatchModel) == 112,
+// baseline's target height and start radar and batch's per-radar azimuth
+// terms, derived by the caller; auto_azimuth_model is set by azimuth_model). A
+// new field changes the size: add it to its table, then update the size here.
+static_assert(sizeof(BatchModel) == 136,
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
@@ -173,14 +174,20 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Bool<O>("analytic_derivatives", "batch: hand-written Jacobians for 2D "
             "knots (false: Ceres autodiff; same model)",
             [](O& o) -> bool& { return o.model.analytic_derivatives; }),
-    Named<O>("azimuth_model", "batch: each radar's azimuth error: constant "
+    Named<O>("azimuth_model", "batch: each radar's azimuth error: auto "
+             "(constant, plus per radar the terms its residual tests call for "
+             "and the route can separate) | constant "
              "(one bias) | a comma-separated list of harmonic (+ first "
              "bearing harmonic, a1 cos b + b1 sin b), harmonic2 (+ first and "
              "second), range (+ a slope in slant range); each term is "
              "reported with its sigma and used by apply",
-             [](const O& o) { return AzimuthModelName(o.model.azimuth_terms); },
+             [](const O& o) {
+               return o.model.auto_azimuth_model
+                          ? std::string("auto")
+                          : AzimuthModelName(o.model.azimuth_terms);
+             },
              [](const std::string& text, O* o, std::string* why) {
-               return ParseAzimuthModel(text, &o->model.azimuth_terms, why);
+               return ParseAzimuthModelOption(text, &o->model, why);
              }),
     Double<O>("azimuth_harmonic_prior_sigma_deg", "batch: prior sigma of each "
               "bearing-harmonic coefficient, degrees",

@@ -83,6 +83,8 @@ OrderedJson AzimuthModelToJson(const RadarCalibration& r, bool usable) {
     j[TermKey(k, true)] =
         usable ? JsonNumberOrNull(r.azimuth_term_sigmas[k] * scale) : nullptr;
   }
+  j["bias_sigma_inflation"] =
+      usable ? JsonNumberOrNull(r.azimuth_term_inflation) : nullptr;
   return j;
 }
 
@@ -137,6 +139,7 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   j["estimator"] = c.estimator;
   j["status"] = CalibrationStatusName(c.status);
   if (!c.message.empty()) j["message"] = c.message;
+  if (!c.azimuth_model.empty()) j["azimuth_model"] = c.azimuth_model;
   j["radars"] = OrderedJson::array();
   for (const RadarCalibration& r : c.radars)
     j["radars"].push_back(RadarToJson(r, usable));
@@ -176,7 +179,7 @@ void ReadAzimuthModel(const std::string& path, const std::string& pointer,
                       RadarCalibration* r) {
   if (json == nullptr) return;
   JsonFields f(path, pointer + "/azimuth_model", *json);
-  std::vector<std::string> keys;
+  std::vector<std::string> keys = {"bias_sigma_inflation"};
   for (int k = 0; k < kNumAzimuthTerms; ++k) {
     keys.push_back(TermKey(k, false));
     keys.push_back(TermKey(k, true));
@@ -279,6 +282,7 @@ bool ReadCalibrations(const std::string& path,
                            Printable(status) + "\"");
     }
     f.OptionalString("message", &c.message);
+    f.OptionalString("azimuth_model", &c.azimuth_model);
     const nlohmann::json* radars = f.Array("radars", true);
     if (!f.ok()) {
       *error = f.error();

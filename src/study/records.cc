@@ -98,6 +98,7 @@ std::string RecordToJsonLine(const RunRecord& record) {
     for (double v : o.error_after_rad)
       e["error_rad"].push_back(JsonNumberOrNull(v));
     for (double v : o.sigma_rad) e["sigma_rad"].push_back(JsonNumberOrNull(v));
+    if (!o.azimuth_models.empty()) e["azimuth_models"] = o.azimuth_models;
     if (!o.diagnostics.empty())
       e["diagnostics"] = DiagnosticsToJson(o.diagnostics);
     j["outcomes"].push_back(e);
@@ -134,9 +135,15 @@ bool RecordFromJsonLine(const std::string& line, RunRecord* record) {
         o.sigma_rad.push_back(NumberFrom(v));
       if (e.contains("diagnostics"))
         o.diagnostics = DiagnosticsFromJson(e.at("diagnostics"));
+      if (e.contains("azimuth_models")) {
+        o.azimuth_models =
+            e.at("azimuth_models").get<std::vector<std::string>>();
+      }
       if (o.error_after_rad.size() != r.truth.size() ||
           o.sigma_rad.size() != r.truth.size() ||
-          (!o.diagnostics.empty() && o.diagnostics.size() != r.truth.size())) {
+          (!o.diagnostics.empty() && o.diagnostics.size() != r.truth.size()) ||
+          (!o.azimuth_models.empty() &&
+           o.azimuth_models.size() != r.truth.size())) {
         return false;
       }
       r.outcomes.push_back(std::move(o));
@@ -160,7 +167,7 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
       CsvHeader({"run", "seed", "radar_id", "estimator", "range_sigma_m",
                  "azimuth_sigma_deg", "scan_rate_hz", "bias_before_deg",
                  "error_after_deg", "sigma_deg", "improvement_pct", "crlb_deg",
-                 "status", "iterations"});
+                 "status", "iterations", "azimuth_model"});
   CsvLine line;
   for (const RunRecord& record : records) {
     for (const EstimatorOutcome& o : record.outcomes) {
@@ -181,6 +188,7 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
             .Cell(RadToDeg(record.crlb_rad[r]), 6)
             .Text(o.converged ? "converged" : "failed")
             .Integer(o.iterations)
+            .Text(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
             .AppendTo(&csv);
       }
     }

@@ -83,6 +83,12 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
     o.error_after_rad.push_back(
         o.converged && std::isfinite(rc.azimuth_correction_rad) ? error : kNaN);
     o.sigma_rad.push_back(o.converged ? rc.azimuth_correction_sigma_rad : kNaN);
+    if (!c.azimuth_model.empty()) {
+      std::array<bool, kNumAzimuthTerms> terms{};
+      for (int k = 0; k < kNumAzimuthTerms; ++k)
+        terms[k] = !std::isnan(rc.azimuth_terms[k]);
+      o.azimuth_models.push_back(AzimuthModelName(terms));
+    }
   }
   // The residual tests that ran, per radar (none: no list at all).
   bool any = false;

@@ -71,6 +71,8 @@ std::string CalibrationTable(const Network& network,
   }
   for (const Calibration& c : results) {
     if (!c.IsUsable()) continue;
+    if (c.azimuth_model != "constant" && !c.azimuth_model.empty())
+      out += c.estimator + " azimuth model: " + c.azimuth_model + "\n";
     for (const RadarCalibration& rc : c.radars) {
       if (!rc.HasAzimuthTerms()) continue;
       out += c.estimator + " " + rc.id + " azimuth model:";

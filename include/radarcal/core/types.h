@@ -181,6 +181,9 @@ struct RadarCalibration {
   // is then TrueBearing(measured, -correction, terms, range) - measured.
   AzimuthTerms azimuth_terms = NoAzimuthTerms();
   AzimuthTerms azimuth_term_sigmas = NoAzimuthTerms();
+  // The bias's model sigma over what it would be with the terms known: how
+  // well the route separates them from the bias (1: fully).
+  double azimuth_term_inflation = kNaN;
   bool HasAzimuthTerms() const;
 };
 
@@ -192,6 +195,9 @@ struct Calibration {
   std::string message;  // why it failed, or a short summary
   std::vector<RadarCalibration> radars;
   std::vector<std::string> warnings;  // observability and data warnings
+  // The azimuth model fitted ("constant", a list, or "auto: ..." with what the
+  // automatic choice did per radar); empty for the baseline.
+  std::string azimuth_model;
 
   // Solver report.
   int iterations = 0;

@@ -50,20 +50,32 @@ struct BatchModel {
   // range slope with azimuth_range_slope_prior_sigma_deg_per_km. None: the
   // constant model, built exactly as before these terms existed.
   std::array<bool, kNumAzimuthTerms> azimuth_terms{};
+  // --azimuth_model=auto: start from the constant model and add, radar by
+  // radar, the terms its residual diagnostics call for (batch.h).
+  bool auto_azimuth_model = false;
+  // Per radar, the terms that radar gets (set by the automatic choice; empty:
+  // azimuth_terms for every radar).
+  std::vector<std::array<bool, kNumAzimuthTerms>> radar_azimuth_terms;
   double azimuth_harmonic_prior_sigma_deg = 5.0;
   double azimuth_range_slope_prior_sigma_deg_per_km = 2.0;
 
   bool Check(std::string* why) const;
-  // The estimated terms, in AzimuthTerm order.
-  std::vector<int> AzimuthTermList() const;
+  // The terms radar r estimates, in AzimuthTerm order.
+  std::vector<int> AzimuthTermList(int r) const;
+  const std::array<bool, kNumAzimuthTerms>& AzimuthTermsOf(int r) const;
+  // True when some radar estimates a term.
+  bool HasAzimuthTerms() const;
 };
 
-// Parses --azimuth_model: "constant", or a comma-separated list of
+// Parses a list of azimuth terms: "constant", or a comma-separated list of
 // "harmonic" (first bearing harmonic), "harmonic2" (first and second) and
 // "range" (a slope in range); false with a reason otherwise.
 bool ParseAzimuthModel(const std::string& text,
                        std::array<bool, kNumAzimuthTerms>* terms,
                        std::string* why);
+// --azimuth_model: "auto" or such a list, into `model`.
+bool ParseAzimuthModelOption(const std::string& text, BatchModel* model,
+                             std::string* why);
 // The inverse: "constant" or the list.
 std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms);
 

@@ -34,6 +34,9 @@ struct EstimatorOutcome {
   // Per radar: estimated - true bias; NaN if failed.
   std::vector<double> error_after_rad;
   std::vector<double> sigma_rad;  // per radar: reported 1-sigma; NaN if none
+  // Per radar: the azimuth model it was fitted with ("constant", "harmonic",
+  // ...; --azimuth_model=auto chooses it); empty when the estimator has none.
+  std::vector<std::string> azimuth_models;
   // Per radar: its residual tests that ran (batch); empty when none did.
   std::vector<std::vector<DiagnosticOutcome>> diagnostics;
 };

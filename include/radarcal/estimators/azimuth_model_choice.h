@@ -1,0 +1,46 @@
+// --azimuth_model=auto: which azimuth error terms each radar gets
+// (CalibrateBatch drives it, batch.cc). The flight is fitted with the constant
+// model; each radar whose residual diagnostics find a bearing harmonic or a
+// range slope (a failed test, diagnostics.h) gets that term and the flight is
+// fitted again. A radar keeps its terms when
+//  - they are supported: sum (term / sigma)^2 against chi-square with one dof
+//    per term at the diagnostics' p threshold (a Wald test, the terms taken
+//    as uncorrelated), and
+//  - the route separates them from its bias: its bias sigma is at most
+//    kTermInflationLimit times the sigma with the terms known;
+// otherwise it goes back to the constant model, with a warning that says why,
+// and the flight is fitted once more with the terms that stay. What was chosen
+// is in Calibration::azimuth_model.
+#ifndef RADARCAL_ESTIMATORS_AZIMUTH_MODEL_CHOICE_H_
+#define RADARCAL_ESTIMATORS_AZIMUTH_MODEL_CHOICE_H_
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/azimuth_model.h"
+#include "radarcal/core/types.h"
+
+namespace radarcal {
+
+// A radar whose terms make its bias sigma grow by more than this over the
+// sigma with the terms known is not separated from them by the route.
+inline constexpr double kTermInflationLimit = 3.0;
+
+using AzimuthTermSet = std::array<bool, kNumAzimuthTerms>;
+
+// Per radar, the terms its failed diagnostics call for.
+std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c);
+
+// Why radar `rc`'s fitted terms are not kept ("" when they are, or it has
+// none).
+std::string TermRejection(const RadarCalibration& rc, double p_threshold);
+
+// "auto: R1 harmonic, R3 range; the others constant" (or "auto: constant for
+// every radar").
+std::string DescribeChoice(const Network& network,
+                           const std::vector<AzimuthTermSet>& chosen);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_AZIMUTH_MODEL_CHOICE_H_

@@ -1,0 +1,75 @@
+// The rules of the automatic azimuth model choice (azimuth_model_choice.h).
+#include "radarcal/estimators/azimuth_model_choice.h"
+
+#include <cmath>
+
+#include "radarcal/core/distributions.h"
+#include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/diagnostics.h"
+
+namespace radarcal {
+namespace {
+
+bool Any(const AzimuthTermSet& terms) {
+  for (bool on : terms) {
+    if (on) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c) {
+  std::vector<AzimuthTermSet> chosen(c.radars.size(), AzimuthTermSet{});
+  if (!c.IsUsable()) return chosen;
+  for (size_t r = 0; r < c.radars.size(); ++r) {
+    AzimuthTermSet& terms = chosen[r];
+    for (const DiagnosticTest& t : c.radars[r].diagnostics.tests) {
+      if (!t.failed) continue;
+      if (t.name == kTestBearingHarmonic1 || t.name == kTestBearingHarmonic2)
+        terms[kHarmonic1Cos] = terms[kHarmonic1Sin] = true;
+      if (t.name == kTestBearingHarmonic2)
+        terms[kHarmonic2Cos] = terms[kHarmonic2Sin] = true;
+      if (t.name == kTestAzimuthRangeSlope) terms[kRangeSlope] = true;
+    }
+  }
+  return chosen;
+}
+
+std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
+  double statistic = 0.0;
+  int dof = 0;
+  for (int k = 0; k < kNumAzimuthTerms; ++k) {
+    if (std::isnan(rc.azimuth_terms[k])) continue;
+    statistic += std::pow(rc.azimuth_terms[k] / rc.azimuth_term_sigmas[k], 2);
+    ++dof;
+  }
+  if (dof == 0) return "";
+  if (!(rc.azimuth_term_inflation <= kTermInflationLimit)) {
+    const double grow = std::isfinite(rc.azimuth_term_inflation)
+                            ? rc.azimuth_term_inflation
+                            : 0.0;
+    return "not separated from the bias by the route (its bias sigma would "
+           "grow " +
+           std::to_string(static_cast<int>(std::round(grow))) + "x)";
+  }
+  const double p = ChiSquareSurvival(statistic, dof);
+  if (!(p < p_threshold))
+    return "not supported once fitted (Wald p = " + std::to_string(p) + ")";
+  return "";
+}
+
+std::string DescribeChoice(const Network& network,
+                           const std::vector<AzimuthTermSet>& chosen) {
+  std::string text = "auto:";
+  bool any = false;
+  for (size_t r = 0; r < chosen.size(); ++r) {
+    if (!Any(chosen[r])) continue;
+    text += std::string(any ? ", " : " ") + network.radars[r].id + " " +
+            AzimuthModelName(chosen[r]);
+    any = true;
+  }
+  return text + (any ? "; the others constant" : " constant for every radar");
+}
+
+}  // namespace radarcal
