@@ -119,3 +119,9 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# libFuzzer harnesses of the readers (tests/fuzz/, run by tools/fuzz; clang).
+option(RADARCAL_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+if(RADARCAL_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

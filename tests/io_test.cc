@@ -454,5 +454,64 @@ TEST_F(IoTest, MeasurementsAreSortedInPlaceKeepingTiesInFileOrder) {
   EXPECT_EQ(m[1].line, 3);
 }
 
+// The in-memory readers (the fuzz harnesses' entry points, tests/fuzz/) give
+// what the file readers give, name the input as told, and keep the limits.
+TEST_F(IoTest, TextReadersAgreeWithFileReaders) {
+  std::string error;
+  Network from_file, from_text;
+  ASSERT_TRUE(ReadNetwork(Write("n.json", kNetwork), &from_file, &error));
+  ASSERT_TRUE(ParseNetwork(kNetwork, "text", &from_text, &error)) << error;
+  ASSERT_EQ(from_text.radars.size(), 2u);
+  EXPECT_EQ(from_text.radars[1].position_enu_m,
+            from_file.radars[1].position_enu_m);
+  EXPECT_FALSE(ParseNetwork("{\"radars\": [}", "text", &from_text, &error));
+  EXPECT_EQ(error.rfind("text:1: invalid JSON", 0), 0u) << error;
+  EXPECT_FALSE(
+      ParseNetwork(std::string(65u << 20, ' '), "big", &from_text, &error));
+  EXPECT_EQ(error, "big:0: larger than the 64 MiB this input may have");
+
+  // Rows spanning several 64 KiB read chunks, one row cut at a chunk edge.
+  std::string csv = "time_s,radar_id,range_m,azimuth_deg\n";
+  for (int i = 0; i < 5000; ++i)
+    csv += std::to_string(5000 - i) + ".25,R" + std::to_string(1 + i % 2) +
+           ",1000.5,12.25\n";
+  std::vector<Measurement> rows_file, rows_text;
+  ASSERT_TRUE(
+      ReadMeasurements(Write("m.csv", csv), from_file, &rows_file, &error))
+      << error;
+  ASSERT_TRUE(ParseMeasurements(csv, "m", from_file, &rows_text, &error))
+      << error;
+  ASSERT_EQ(rows_text.size(), 5000u);
+  for (size_t i = 0; i < rows_text.size(); ++i) {
+    EXPECT_EQ(rows_text[i].time_s, rows_file[i].time_s);
+    EXPECT_EQ(rows_text[i].radar, rows_file[i].radar);
+  }
+  EXPECT_FALSE(ParseMeasurements(csv + "1,R3,5,5\n", "m", from_file, &rows_text,
+                                 &error));
+  EXPECT_EQ(error.rfind("m:5002: unknown radar id 'R3'", 0), 0u) << error;
+  EXPECT_FALSE(ParseMeasurements(
+      "time_s,radar_id,range_m,azimuth_deg\n1," + std::string(3 << 20, '7'),
+      "m", from_file, &rows_text, &error));
+  EXPECT_EQ(error, "m:2: line longer than 1 MiB (is this a CSV file?)");
+  EXPECT_FALSE(ParseMeasurements("", "m", from_file, &rows_text, &error));
+  EXPECT_EQ(error.rfind("m:0: empty file", 0), 0u) << error;
+
+  Calibration c;
+  c.estimator = "batch";
+  c.status = CalibrationStatus::kConverged;
+  RadarCalibration r;
+  r.id = "R1";
+  r.azimuth_correction_rad = DegToRad(-5.0);
+  c.radars.push_back(r);
+  std::vector<Calibration> results;
+  ASSERT_TRUE(ParseCalibrations(CalibrationsToJson({c}), "c", &results, &error))
+      << error;
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_NEAR(RadToDeg(results[0].radars[0].azimuth_correction_rad), -5.0,
+              1e-9);
+  EXPECT_FALSE(ParseCalibrations("{}", "c", &results, &error));
+  EXPECT_EQ(error, "c:/results: required list is missing");
+}
+
 }  // namespace
 }  // namespace radarcal

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <utility>
 
 #include "radarcal/core/angles.h"
 #include "radarcal/io/file_util.h"
@@ -200,10 +201,11 @@ bool WriteCalibrations(const std::string& path,
   return WriteFileAtomically(path, CalibrationsToJson(results), error);
 }
 
-bool ReadCalibrations(const std::string& path,
-                      std::vector<Calibration>* results, std::string* error) {
-  nlohmann::json json;
-  if (!ReadJsonFile(path, &json, error)) return false;
+namespace {
+
+bool CalibrationsFromJson(const std::string& path, const nlohmann::json& json,
+                          std::vector<Calibration>* results,
+                          std::string* error) {
   JsonFields root(path, "", json);
   const nlohmann::json* list = root.Array("results", true);
   if (!root.ok()) {
@@ -249,6 +251,22 @@ bool ReadCalibrations(const std::string& path,
     results->push_back(std::move(c));
   }
   return true;
+}
+
+}  // namespace
+
+bool ReadCalibrations(const std::string& path,
+                      std::vector<Calibration>* results, std::string* error) {
+  nlohmann::json json;
+  return ReadJsonFile(path, &json, error) &&
+         CalibrationsFromJson(path, json, results, error);
+}
+
+bool ParseCalibrations(std::string text, const std::string& name,
+                       std::vector<Calibration>* results, std::string* error) {
+  nlohmann::json json;
+  return ParseJsonText(std::move(text), name, &json, error) &&
+         CalibrationsFromJson(name, json, results, error);
 }
 
 std::string TruthToJson(const SimulationTruth& truth) {

@@ -47,6 +47,19 @@ bool CsvReader::Open(const std::string& path, std::string* error,
   path_ = path;
   max_bytes_ = max_bytes;
   if (!OpenInputFile(path, max_bytes, &file_, error)) return false;
+  return ReadHeader(error);
+}
+
+bool CsvReader::OpenText(std::string_view text, const std::string& name,
+                         std::string* error, std::size_t max_bytes) {
+  path_ = name;
+  max_bytes_ = max_bytes;
+  text_ = text;
+  return ReadHeader(error);
+}
+
+bool CsvReader::ReadHeader(std::string* error) {
+  const std::string& path = path_;
   std::string_view text;
   if (!NextLine(&text, error)) {
     if (error->empty())
@@ -85,6 +98,18 @@ int CsvReader::Column(const std::string& name) const {
   return it == header_.end() ? -1 : static_cast<int>(it - header_.begin());
 }
 
+bool CsvReader::ReadChunk(char* destination, std::size_t size,
+                          std::size_t* got) {
+  if (file_ == nullptr) {
+    *got = std::min(size, text_.size());
+    std::copy_n(text_.data(), *got, destination);
+    text_.remove_prefix(*got);
+    return true;
+  }
+  *got = std::fread(destination, 1, size, file_);
+  return *got == size || !std::ferror(file_);
+}
+
 bool CsvReader::NextLine(std::string_view* text, std::string* error) {
   error->clear();
   while (true) {
@@ -100,16 +125,13 @@ bool CsvReader::NextLine(std::string_view* text, std::string* error) {
       }
       const size_t old_size = buffer_.size();
       buffer_.resize(old_size + kChunkBytes);
-      const size_t got =
-          std::fread(buffer_.data() + old_size, 1, kChunkBytes, file_);
-      buffer_.resize(old_size + got);
-      if (got < kChunkBytes) {
-        if (std::ferror(file_)) {
-          *error = InputError(path_, 0, "read error");
-          return false;
-        }
-        end_of_file_ = true;
+      size_t got = 0;
+      if (!ReadChunk(buffer_.data() + old_size, kChunkBytes, &got)) {
+        *error = InputError(path_, 0, "read error");
+        return false;
       }
+      buffer_.resize(old_size + got);
+      if (got < kChunkBytes) end_of_file_ = true;
       if (bytes_read_ == 0 && buffer_.compare(0, 3, "\xEF\xBB\xBF") == 0)
         buffer_.erase(0, 3);  // a UTF-8 byte-order mark
       bytes_read_ += got;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
@@ -129,6 +130,15 @@ bool ReadJsonFile(const std::string& path, nlohmann::json* json,
   std::string content;
   if (!ReadFileToString(path, &content, error, limits::kMaxJsonBytes))
     return false;
+  return ParseJsonText(std::move(content), path, json, error);
+}
+
+bool ParseJsonText(std::string content, const std::string& path,
+                   nlohmann::json* json, std::string* error) {
+  if (content.size() > limits::kMaxJsonBytes) {
+    *error = TooLargeError(path, limits::kMaxJsonBytes);
+    return false;
+  }
   if (content.compare(0, 3, "\xEF\xBB\xBF") == 0) content.erase(0, 3);
   if (content.find_first_not_of(" \t\r\n") == std::string::npos) {
     *error = InputError(path, 0, "empty file");

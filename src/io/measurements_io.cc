@@ -127,15 +127,13 @@ void SortByTime(std::vector<Measurement>* rows) {
   }
 }
 
-}  // namespace
-
-bool ReadMeasurements(const std::string& path, const Network& network,
-                      std::vector<Measurement>* measurements,
-                      std::string* error, int min_radars) {
-  CsvReader reader;
-  if (!reader.Open(path, error)) return false;
+// The rows of an opened reader, validated and sorted (ReadMeasurements).
+bool ReadMeasurementRows(const std::string& path, CsvReader* reader,
+                         const Network& network,
+                         std::vector<Measurement>* measurements,
+                         std::string* error, int min_radars) {
   Columns columns;
-  if (!FindColumns(path, reader, &columns, error)) return false;
+  if (!FindColumns(path, *reader, &columns, error)) return false;
   measurements->clear();
   std::vector<int> rows_per_radar(network.radars.size(), 0);
   std::vector<std::string_view> fields;
@@ -143,7 +141,7 @@ bool ReadMeasurements(const std::string& path, const Network& network,
   // The earliest and latest stamps with their lines, for the span limit.
   double first_s = 0.0, last_s = 0.0;
   int first_line = 0, last_line = 0;
-  while (reader.Next(&fields, &line, error)) {
+  while (reader->Next(&fields, &line, error)) {
     Measurement m;
     if (!ParseRow(path, line, fields, columns, network, &m, error))
       return false;
@@ -190,6 +188,27 @@ bool ReadMeasurements(const std::string& path, const Network& network,
   measurements->shrink_to_fit();
   SortByTime(measurements);
   return true;
+}
+
+}  // namespace
+
+bool ReadMeasurements(const std::string& path, const Network& network,
+                      std::vector<Measurement>* measurements,
+                      std::string* error, int min_radars) {
+  CsvReader reader;
+  return reader.Open(path, error) &&
+         ReadMeasurementRows(path, &reader, network, measurements, error,
+                             min_radars);
+}
+
+bool ParseMeasurements(std::string_view text, const std::string& name,
+                       const Network& network,
+                       std::vector<Measurement>* measurements,
+                       std::string* error, int min_radars) {
+  CsvReader reader;
+  return reader.OpenText(text, name, error) &&
+         ReadMeasurementRows(name, &reader, network, measurements, error,
+                             min_radars);
 }
 
 bool ReadFlightLog(const std::string& network_path,

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <set>
+#include <utility>
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/geodesy.h"
@@ -147,10 +148,10 @@ void ReadGeodeticFields(JsonFields* f, GeodeticPoint* point) {
               &point->height_m);
 }
 
-bool ReadNetwork(const std::string& path, Network* network,
-                 std::string* error) {
-  nlohmann::json json;
-  if (!ReadJsonFile(path, &json, error)) return false;
+namespace {
+
+bool NetworkFromJson(const std::string& path, const nlohmann::json& json,
+                     Network* network, std::string* error) {
   *network = Network();
   JsonFields f(path, "", json);
   f.OnlyKeys({"origin", "radars", "comment"});
@@ -201,6 +202,22 @@ bool ReadNetwork(const std::string& path, Network* network,
     network->radars.push_back(std::move(radar));
   }
   return true;
+}
+
+}  // namespace
+
+bool ReadNetwork(const std::string& path, Network* network,
+                 std::string* error) {
+  nlohmann::json json;
+  return ReadJsonFile(path, &json, error) &&
+         NetworkFromJson(path, json, network, error);
+}
+
+bool ParseNetwork(std::string text, const std::string& name, Network* network,
+                  std::string* error) {
+  nlohmann::json json;
+  return ParseJsonText(std::move(text), name, &json, error) &&
+         NetworkFromJson(name, json, network, error);
 }
 
 std::string NetworkToJson(const Network& network) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "radarcal/core/limits.h"
 #include "radarcal/io/json.h"
@@ -415,12 +416,8 @@ bool CheckScanCount(const std::string& path, const Problem& problem,
   return true;
 }
 
-}  // namespace
-
-bool ReadProblem(const std::string& path, Problem* problem,
-                 std::string* error) {
-  nlohmann::json json;
-  if (!ReadJsonFile(path, &json, error)) return false;
+bool ProblemFromJson(const std::string& path, const nlohmann::json& json,
+                     Problem* problem, std::string* error) {
   *problem = Problem();
   JsonFields f(path, "", json);
   f.OnlyKeys({"name", "description", "origin", "radars", "sensor", "route",
@@ -453,6 +450,22 @@ bool ReadProblem(const std::string& path, Problem* problem,
     problem->radars.push_back(radar);
   }
   return CheckScanCount(path, *problem, error);
+}
+
+}  // namespace
+
+bool ReadProblem(const std::string& path, Problem* problem,
+                 std::string* error) {
+  nlohmann::json json;
+  return ReadJsonFile(path, &json, error) &&
+         ProblemFromJson(path, json, problem, error);
+}
+
+bool ParseProblem(std::string text, const std::string& name, Problem* problem,
+                  std::string* error) {
+  nlohmann::json json;
+  return ParseJsonText(std::move(text), name, &json, error) &&
+         ProblemFromJson(name, json, problem, error);
 }
 
 }  // namespace radarcal

@@ -26,6 +26,10 @@ bool WriteCalibrations(const std::string& path,
 // corrections.
 bool ReadCalibrations(const std::string& path,
                       std::vector<Calibration>* results, std::string* error);
+// ReadCalibrations on the text of a calibration.json; `name` stands for the
+// path in messages.
+bool ParseCalibrations(std::string text, const std::string& name,
+                       std::vector<Calibration>* results, std::string* error);
 
 std::string TruthToJson(const SimulationTruth& truth);
 

@@ -31,6 +31,11 @@ class CsvReader {
   // header. Fails with "path:line: reason".
   bool Open(const std::string& path, std::string* error,
             std::size_t max_bytes = limits::kMaxCsvBytes);
+  // Open on a text in memory, which must outlive the reader; `name` stands
+  // for the path in messages.
+  bool OpenText(std::string_view text, const std::string& name,
+                std::string* error,
+                std::size_t max_bytes = limits::kMaxCsvBytes);
 
   const std::vector<std::string>& header() const { return header_; }
   int header_line() const { return header_line_; }
@@ -43,11 +48,17 @@ class CsvReader {
             std::string* error);
 
  private:
+  // Reads and checks the header line.
+  bool ReadHeader(std::string* error);
+  // Up to `size` more bytes of the input into `destination`; false on a read
+  // error.
+  bool ReadChunk(char* destination, std::size_t size, std::size_t* got);
   // The next line that is neither blank nor a comment, without its line end.
   bool NextLine(std::string_view* text, std::string* error);
 
   std::string path_;
   std::FILE* file_ = nullptr;
+  std::string_view text_;  // the input of OpenText, not yet read
   std::size_t max_bytes_ = 0;
   std::size_t bytes_read_ = 0;
   std::string buffer_;        // read but not yet consumed

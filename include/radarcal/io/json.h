@@ -17,6 +17,11 @@ namespace radarcal {
 bool ReadJsonFile(const std::string& path, nlohmann::json* json,
                   std::string* error);
 
+// ReadJsonFile's checks on a document already in memory; `path` names it in
+// messages.
+bool ParseJsonText(std::string content, const std::string& path,
+                   nlohmann::json* json, std::string* error);
+
 // A finite number as JSON, anything else (NaN: "not estimated", "not valid") as
 // null.
 nlohmann::ordered_json JsonNumberOrNull(double value);

@@ -20,6 +20,12 @@ namespace radarcal {
 bool ReadMeasurements(const std::string& path, const Network& network,
                       std::vector<Measurement>* measurements,
                       std::string* error, int min_radars = 2);
+// ReadMeasurements on a text in memory; `name` stands for the path in
+// messages.
+bool ParseMeasurements(std::string_view text, const std::string& name,
+                       const Network& network,
+                       std::vector<Measurement>* measurements,
+                       std::string* error, int min_radars = 2);
 
 // Reads network.json and measurements.csv into one flight log.
 bool ReadFlightLog(const std::string& network_path,

@@ -14,6 +14,10 @@ namespace radarcal {
 // Reads and validates network.json; geodetic radars are converted to ENU about
 // the origin. Errors name the file and the JSON pointer of the offending value.
 bool ReadNetwork(const std::string& path, Network* network, std::string* error);
+// ReadNetwork on the text of a network.json; `name` stands for the path in
+// messages.
+bool ParseNetwork(std::string text, const std::string& name, Network* network,
+                  std::string* error);
 
 // Reads lat_deg, lon_deg and height_m (all required, in [-90, 90],
 // [-180, 180] and +-limits::kMaxAbsHeightM) from the object of `f`.

@@ -93,6 +93,10 @@ struct Problem {
 
 // Reads and validates a problem file; errors read "path:/json/pointer: reason".
 bool ReadProblem(const std::string& path, Problem* problem, std::string* error);
+// ReadProblem on the text of a problem file; `name` stands for the path in
+// messages.
+bool ParseProblem(std::string text, const std::string& name, Problem* problem,
+                  std::string* error);
 
 }  // namespace radarcal
 

@@ -1,0 +1,55 @@
+// libFuzzer harness of the measurements.csv reader (ParseMeasurements) against
+// a fixed valid network of radars R1..R4: any bytes give finite measurements
+// of known radars in time order, or one error line naming the input.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fuzz_check.h"
+#include "radarcal/io/measurements_io.h"
+
+namespace {
+
+radarcal::Network FixedNetwork() {
+  radarcal::Network network;
+  const double corners[4][2] = {{-1000.0, -1000.0},
+                                {1000.0, -1000.0},
+                                {1000.0, 1000.0},
+                                {-1000.0, 1000.0}};
+  for (int i = 0; i < 4; ++i) {
+    radarcal::RadarSite radar;
+    radar.id = "R" + std::to_string(i + 1);
+    radar.position_enu_m = Eigen::Vector3d(corners[i][0], corners[i][1], 2.0);
+    network.radars.push_back(radar);
+  }
+  return network;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
+                                      std::size_t size) {
+  using namespace radarcal;
+  static const Network network = FixedNetwork();
+  const std::string name = "measurements.csv";
+  std::vector<Measurement> rows;
+  std::string error;
+  const bool ok = ParseMeasurements(
+      std::string_view(reinterpret_cast<const char*>(data), size), name,
+      network, &rows, &error);
+  CheckOutcome(ok, error, name);
+  if (!ok) return 0;
+  FuzzAssert(!rows.empty(), "accepted no rows");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Measurement& m = rows[i];
+    FuzzAssert(m.radar >= 0 && m.radar < 4, "radar index out of range");
+    FuzzAssert(std::isfinite(m.time_s) && std::isfinite(m.range_m) &&
+                   m.range_m > 0.0 && std::isfinite(m.azimuth_rad),
+               "non-finite or non-positive value");
+    FuzzAssert(i == 0 || rows[i - 1].time_s <= m.time_s, "rows not sorted");
+  }
+  return 0;
+}
