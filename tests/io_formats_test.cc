@@ -262,6 +262,48 @@ TEST(Sapient, WarnsWhenANodeMoves) {
   EXPECT_EQ(log3.network.radars[0].north_datum, "platform");
 }
 
+// A detection beyond what measurements.csv accepts (core/limits.h) is refused
+// at import, so import never writes a log that calibrate refuses: a range
+// over 1,000 km, one that overflows to infinity in km units, a location that
+// far from its node.
+TEST(Sapient, RangesBeyondTheLimitAreRefused) {
+  const std::string status = Status(LatLon(54.352, 18.6466, 2.0));
+  for (const std::string& detection :
+       {RangeBearing(2000.0, 45.0, 3, 1, 1.0),       // deg, km: 2,000 km
+        RangeBearing(1e307, 45.0, 3, 1, 1.0),        // deg, km: overflows
+        RangeBearing(1.0e6 + 1.0, 45.0, 1, 1, 1.0),  // deg, m
+        Message(7, BytesField(6, LatLon(54.352, 38.0, 2.0)), 1.0)}) {
+    ImportedLog log;
+    std::string error;
+    EXPECT_FALSE(Import(Prefix32({status, detection}), &log, &error));
+    EXPECT_NE(error.find("message 1: range beyond 1,000 km"), std::string::npos)
+        << error;
+  }
+  // 999 km is kept.
+  ImportedLog log;
+  std::string error;
+  EXPECT_TRUE(Import(Prefix32({status, RangeBearing(999.0, 45.0, 3, 1, 1.0)}),
+                     &log, &error))
+      << error;
+}
+
+// A log longer than measurements.csv's 366 days is refused at import too
+// (with the way out), not written for calibrate to refuse.
+TEST(Sapient, ALogSpanningMoreThan366DaysIsRefused) {
+  const std::string status = Status(LatLon(54.352, 18.6466, 2.0));
+  const double day_s = 86400.0;
+  ImportedLog log;
+  std::string error;
+  EXPECT_FALSE(Import(Prefix32({status, RangeBearing(900.0, 45.0, 1, 1, 1.0),
+                                RangeBearing(900.0, 45.0, 1, 1, 400 * day_s)}),
+                      &log, &error));
+  EXPECT_EQ(error.rfind("the detections span 400.0 days", 0), 0u) << error;
+  EXPECT_TRUE(Import(Prefix32({status, RangeBearing(900.0, 45.0, 1, 1, 1.0),
+                               RangeBearing(900.0, 45.0, 1, 1, 366 * day_s)}),
+                     &log, &error))
+      << error;
+}
+
 TEST(Sapient, HugeLengthPrefixIsAnErrorNotAnAllocation) {
   std::string error;
   ImportedLog log;

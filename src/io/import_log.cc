@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
@@ -165,6 +166,15 @@ bool ImportBuilder::Finish(ImportedLog* out, std::string* error) {
   if (!std::is_sorted(log_.detections.begin(), log_.detections.end(),
                       by_time)) {
     std::stable_sort(log_.detections.begin(), log_.detections.end(), by_time);
+  }
+  // measurements.csv's limit, so that calibrate reads what import writes.
+  const double span_s =
+      log_.detections.back().time_s - log_.detections.front().time_s;
+  if (span_s > limits::kMaxLogSpanS) {
+    *error = "the detections span " + FormatFixed(span_s / 86400.0, 1) +
+             " days, and one log may span at most 366 days (measurements.csv); "
+             "import a part of it with --time_window";
+    return false;
   }
   *out = std::move(log_);
   log_ = ImportedLog();

@@ -16,6 +16,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/geodesy.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/utc_time.h"
 #include "sapient.pb.h"
@@ -587,7 +588,16 @@ bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
     builder_->Skip("neither range_bearing nor location");
     return true;
   }
-  if (!keep || builder_->OutsideWindow(time_s)) return true;
+  if (!keep) return true;
+  // measurements.csv's limit, so that calibrate reads what import writes
+  // (a range in km can also overflow to infinity here).
+  if (!(d.range_m <= limits::kMaxRangeM)) {
+    return Fail(frame,
+                "range beyond 1,000 km, the limit of measurements.csv "
+                "(core/limits.h)",
+                error);
+  }
+  if (builder_->OutsideWindow(time_s)) return true;
   if (!node.current_used) {
     node.used.emplace_back(node.position_enu_m, 0);
     node.current_used = true;

@@ -1,6 +1,7 @@
 // libFuzzer harness of the ASTERIX CAT048 reader (raw data blocks, or a pcap
 // capture when the bytes start with a pcap magic) with a fixed --network of
-// SAC/SIC 25/1..25/4: any bytes give finite detections of known radars, or one
+// SAC/SIC 25/1..25/4: any bytes give detections that measurements.csv would
+// accept, of known radars, or one
 // error line (the read's names the input).
 #include <cmath>
 #include <cstddef>
@@ -50,11 +51,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
   const bool finished = FinishAsterix048(&builder, &log, &error);
   CheckOutcome(finished, error, name, /*named=*/false);
   if (!finished) return 0;
-  for (const ImportedDetection& d : log.detections) {
-    FuzzAssert(std::isfinite(d.time_s) && std::isfinite(d.range_m) &&
-                   std::isfinite(d.azimuth_rad),
-               "non-finite detection");
-    FuzzAssert(d.radar >= 0 && d.radar < 4, "radar index out of range");
-  }
+  CheckImportedLog(log);
   return 0;
 }

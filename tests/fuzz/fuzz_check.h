@@ -5,9 +5,13 @@
 #ifndef RADARCAL_TESTS_FUZZ_FUZZ_CHECK_H_
 #define RADARCAL_TESTS_FUZZ_FUZZ_CHECK_H_
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+
+#include "radarcal/core/limits.h"
+#include "radarcal/io/import_log.h"
 
 namespace radarcal {
 
@@ -31,6 +35,30 @@ inline void CheckOutcome(bool ok, const std::string& error,
   if (named)
     FuzzAssert(error.rfind(name + ":", 0) == 0,
                "message does not start with the input's name", error);
+}
+
+// An import's detections are what measurements.csv accepts (core/limits.h),
+// so that calibrate reads every log import writes.
+inline void CheckImportedLog(const ImportedLog& log) {
+  const int radars = static_cast<int>(log.network.radars.size());
+  for (const ImportedDetection& d : log.detections) {
+    FuzzAssert(std::abs(d.time_s) <= limits::kMaxAbsTimeS, "time out of range");
+    FuzzAssert(d.range_m > 0.0 && d.range_m <= limits::kMaxRangeM,
+               "range out of (0, 1,000 km]");
+    FuzzAssert(std::abs(d.azimuth_rad) <= 2.0 * M_PI + 1e-12,
+               "azimuth beyond +-360 degrees");
+    FuzzAssert(std::isnan(d.elevation_rad) ||
+                   std::abs(d.elevation_rad) <= 0.5 * M_PI + 1e-12,
+               "elevation beyond +-90 degrees");
+    FuzzAssert(d.radar >= 0 && d.radar < radars, "radar index out of range");
+  }
+  if (!log.detections.empty())
+    FuzzAssert(log.detections.back().time_s - log.detections.front().time_s <=
+                   limits::kMaxLogSpanS,
+               "log spans more than 366 days");
+  for (const RadarSite& radar : log.network.radars)
+    FuzzAssert(radar.position_enu_m.allFinite(), "non-finite radar position",
+               radar.id);
 }
 
 }  // namespace radarcal

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fuzz_check.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/measurements_io.h"
 
 namespace {
@@ -46,9 +47,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Measurement& m = rows[i];
     FuzzAssert(m.radar >= 0 && m.radar < 4, "radar index out of range");
-    FuzzAssert(std::isfinite(m.time_s) && std::isfinite(m.range_m) &&
-                   m.range_m > 0.0 && std::isfinite(m.azimuth_rad),
-               "non-finite or non-positive value");
+    FuzzAssert(std::abs(m.time_s) <= limits::kMaxAbsTimeS && m.range_m > 0.0 &&
+                   m.range_m <= limits::kMaxRangeM &&
+                   std::isfinite(m.azimuth_rad),
+               "value outside its limits (core/limits.h)");
     FuzzAssert(i == 0 || rows[i - 1].time_s <= m.time_s, "rows not sorted");
   }
   return 0;

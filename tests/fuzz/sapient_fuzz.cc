@@ -1,7 +1,8 @@
 // libFuzzer harness of the SAPIENT stream reader: the bytes are read with each
 // framing (auto, 4-byte little-endian prefix, varint) into a fresh import
 // without --network, and a stream that reads is finished. Each step gives a
-// log of finite detections or one error line (the read's names the input).
+// log that measurements.csv would accept or one error line (the read's names
+// the input).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,14 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
     const bool finished = FinishSapient(&builder, &log, &error);
     CheckOutcome(finished, error, name, /*named=*/false);
     if (!finished) continue;
-    for (const ImportedDetection& d : log.detections) {
-      FuzzAssert(std::isfinite(d.time_s) && std::isfinite(d.range_m) &&
-                     std::isfinite(d.azimuth_rad),
-                 "non-finite detection");
-      FuzzAssert(
-          d.radar >= 0 && d.radar < static_cast<int>(log.network.radars.size()),
-          "radar index out of range");
-    }
+    CheckImportedLog(log);
   }
   return 0;
 }
