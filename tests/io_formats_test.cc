@@ -265,7 +265,7 @@ TEST(Sapient, WarnsWhenANodeMoves) {
 // A detection beyond what measurements.csv accepts (core/limits.h) is refused
 // at import, so import never writes a log that calibrate refuses: a range
 // over 1,000 km, one that overflows to infinity in km units, a location that
-// far from its node.
+// far from its node, a range below 1 mm.
 TEST(Sapient, RangesBeyondTheLimitAreRefused) {
   const std::string status = Status(LatLon(54.352, 18.6466, 2.0));
   for (const std::string& detection :
@@ -279,9 +279,15 @@ TEST(Sapient, RangesBeyondTheLimitAreRefused) {
     EXPECT_NE(error.find("message 1: range beyond 1,000 km"), std::string::npos)
         << error;
   }
-  // 999 km is kept.
+  // Nor below 1 mm (measurements.csv would hold 0.000000).
   ImportedLog log;
   std::string error;
+  EXPECT_FALSE(Import(Prefix32({status, RangeBearing(1e-7, 45.0, 1, 1, 1.0)}),
+                      &log, &error));
+  EXPECT_NE(error.find("message 1: range_bearing.range must be at least 1 mm"),
+            std::string::npos)
+      << error;
+  // 999 km is kept.
   EXPECT_TRUE(Import(Prefix32({status, RangeBearing(999.0, 45.0, 3, 1, 1.0)}),
                      &log, &error))
       << error;

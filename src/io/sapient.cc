@@ -505,8 +505,10 @@ bool Reader::FromRangeBearing(const Frame& frame, const pb::RangeBearing& rb,
   }
   d->range_m = rb.range() * range_scale;
   d->azimuth_rad = rb.azimuth() * angle_scale;
-  if (d->range_m <= 0.0)
-    return Fail(frame, "range_bearing.range must be > 0", error);
+  // measurements.csv holds ranges to 1e-6 m: a smaller one would be written
+  // as 0, which calibrate refuses (a location that close is skipped).
+  if (!(d->range_m >= 1e-3))
+    return Fail(frame, "range_bearing.range must be at least 1 mm", error);
   if (std::abs(d->azimuth_rad) > 2.0 * kPi)
     return Fail(frame, "range_bearing.azimuth beyond +-360 degrees", error);
   if (rb.has_elevation()) {

@@ -189,7 +189,19 @@ def main():
         sap + " --sapient_framing=prefix32le",
         "0: message 0: node_location: UTM location without utm_zone")
     bad("sapient_negative_range.sapient", prefix32([GOOD_STATUS, detection(-5.0, 45.0)]),
-        sap, "%d: message 1: range_bearing.range must be > 0" % len(one))
+        sap, "%d: message 1: range_bearing.range must be at least 1 mm" % len(one))
+    # Found fuzzing (issue 19): each was imported into a measurements.csv that
+    # calibrate refuses (a range written as 0.000000, beyond 1,000 km, a span
+    # over 366 days).
+    bad("sapient_range_below_1mm.sapient", prefix32([GOOD_STATUS, detection(1e-7, 45.0)]),
+        sap, "%d: message 1: range_bearing.range must be at least 1 mm" % len(one))
+    bad("sapient_range_beyond_limit.sapient",
+        prefix32([GOOD_STATUS, detection(2000.0, 45.0, cs=3)]), sap,
+        "%d: message 1: range beyond 1,000 km" % len(one))
+    bad("sapient_span_400_days.sapient",
+        prefix32([GOOD_STATUS, detection(1000.0, 45.0),
+                  detection(1000.0, 45.0, seconds=1717243201 + 400 * 86400)]), sap,
+        "0: the detections span 400.0 days, and one log may span at most 366 days")
     two = prefix32([GOOD_STATUS, detection(1000.0, 45.0)])
     bad("sapient_datum_change.sapient",
         two + prefix32([detection(1000.0, 46.0, datum=2, seconds=1717243202)]), sap,

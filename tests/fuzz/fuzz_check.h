@@ -9,9 +9,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "radarcal/core/limits.h"
 #include "radarcal/io/import_log.h"
+#include "radarcal/io/measurements_io.h"
+#include "radarcal/io/network_io.h"
 
 namespace radarcal {
 
@@ -38,7 +41,8 @@ inline void CheckOutcome(bool ok, const std::string& error,
 }
 
 // An import's detections are what measurements.csv accepts (core/limits.h),
-// so that calibrate reads every log import writes.
+// and the network.json and measurements.csv it would write read back, so that
+// calibrate reads every log import writes.
 inline void CheckImportedLog(const ImportedLog& log) {
   const int radars = static_cast<int>(log.network.radars.size());
   for (const ImportedDetection& d : log.detections) {
@@ -56,6 +60,19 @@ inline void CheckImportedLog(const ImportedLog& log) {
     FuzzAssert(log.detections.back().time_s - log.detections.front().time_s <=
                    limits::kMaxLogSpanS,
                "log spans more than 366 days");
+  // What import would write reads back: network.json, measurements.csv.
+  Network network;
+  std::string error;
+  FuzzAssert(ParseNetwork(NetworkToJson(log.network), "network.json", &network,
+                          &error),
+             "the written network.json does not read back", error);
+  if (log.detections.empty()) return;
+  std::vector<Measurement> rows;
+  FuzzAssert(ParseMeasurements(ImportedMeasurementsToCsv(log),
+                               "measurements.csv", network, &rows, &error,
+                               /*min_radars=*/1),
+             "the written measurements.csv does not read back", error);
+  FuzzAssert(rows.size() == log.detections.size(), "rows lost on the way");
   for (const RadarSite& radar : log.network.radars)
     FuzzAssert(radar.position_enu_m.allFinite(), "non-finite radar position",
                radar.id);
