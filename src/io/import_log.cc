@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -166,6 +167,21 @@ bool ImportBuilder::Finish(ImportedLog* out, std::string* error) {
   if (!std::is_sorted(log_.detections.begin(), log_.detections.end(),
                       by_time)) {
     std::stable_sort(log_.detections.begin(), log_.detections.end(), by_time);
+  }
+  // network.json's limits, so that calibrate reads what import writes.
+  for (const RadarSite& radar : log_.network.radars) {
+    const Eigen::Vector3d& p = radar.position_enu_m;
+    if (!(std::abs(p.x()) <= limits::kMaxHorizontalM &&
+          std::abs(p.y()) <= limits::kMaxHorizontalM &&
+          std::abs(p.z()) <= limits::kMaxAbsHeightM)) {
+      *error =
+          "radar '" + Printable(radar.id) + "' lies " +
+          FormatFixed(p.head<2>().norm() / 1000.0, 0) + " km east/north and " +
+          FormatFixed(p.z() / 1000.0, 0) +
+          " km up from the origin, beyond the 1,000 km and 20 km network.json "
+          "holds; give --network with an origin near the radars";
+      return false;
+    }
   }
   // measurements.csv's limit, so that calibrate reads what import writes.
   const double span_s =
