@@ -5,11 +5,13 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
@@ -165,6 +167,30 @@ bool ImportBuilder::Finish(ImportedLog* out, std::string* error) {
   if (!std::is_sorted(log_.detections.begin(), log_.detections.end(),
                       by_time)) {
     std::stable_sort(log_.detections.begin(), log_.detections.end(), by_time);
+  }
+  // network.json's limits, so that calibrate reads what import writes.
+  for (const RadarSite& radar : log_.network.radars) {
+    const Eigen::Vector3d& p = radar.position_enu_m;
+    if (!(std::abs(p.x()) <= limits::kMaxHorizontalM &&
+          std::abs(p.y()) <= limits::kMaxHorizontalM &&
+          std::abs(p.z()) <= limits::kMaxAbsHeightM)) {
+      *error =
+          "radar '" + Printable(radar.id) + "' lies " +
+          FormatFixed(p.head<2>().norm() / 1000.0, 0) + " km east/north and " +
+          FormatFixed(p.z() / 1000.0, 0) +
+          " km up from the origin, beyond the 1,000 km and 20 km network.json "
+          "holds; give --network with an origin near the radars";
+      return false;
+    }
+  }
+  // measurements.csv's limit, so that calibrate reads what import writes.
+  const double span_s =
+      log_.detections.back().time_s - log_.detections.front().time_s;
+  if (span_s > limits::kMaxLogSpanS) {
+    *error = "the detections span " + FormatFixed(span_s / 86400.0, 1) +
+             " days, and one log may span at most 366 days (measurements.csv); "
+             "import a part of it with --time_window";
+    return false;
   }
   *out = std::move(log_);
   log_ = ImportedLog();

@@ -16,6 +16,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/geodesy.h"
+#include "radarcal/core/limits.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/utc_time.h"
 #include "sapient.pb.h"
@@ -504,8 +505,10 @@ bool Reader::FromRangeBearing(const Frame& frame, const pb::RangeBearing& rb,
   }
   d->range_m = rb.range() * range_scale;
   d->azimuth_rad = rb.azimuth() * angle_scale;
-  if (d->range_m <= 0.0)
-    return Fail(frame, "range_bearing.range must be > 0", error);
+  // measurements.csv holds ranges to 1e-6 m: a smaller one would be written
+  // as 0, which calibrate refuses (a location that close is skipped).
+  if (!(d->range_m >= 1e-3))
+    return Fail(frame, "range_bearing.range must be at least 1 mm", error);
   if (std::abs(d->azimuth_rad) > 2.0 * kPi)
     return Fail(frame, "range_bearing.azimuth beyond +-360 degrees", error);
   if (rb.has_elevation()) {
@@ -587,7 +590,16 @@ bool Reader::Detection(const Frame& frame, const pb::SapientMessage& message,
     builder_->Skip("neither range_bearing nor location");
     return true;
   }
-  if (!keep || builder_->OutsideWindow(time_s)) return true;
+  if (!keep) return true;
+  // measurements.csv's limit, so that calibrate reads what import writes
+  // (a range in km can also overflow to infinity here).
+  if (!(d.range_m <= limits::kMaxRangeM)) {
+    return Fail(frame,
+                "range beyond 1,000 km, the limit of measurements.csv "
+                "(core/limits.h)",
+                error);
+  }
+  if (builder_->OutsideWindow(time_s)) return true;
   if (!node.current_used) {
     node.used.emplace_back(node.position_enu_m, 0);
     node.current_used = true;
