@@ -65,6 +65,7 @@ add_library(radarcal
   src/sim/random.cc
   src/sim/route.cc
   src/sim/simulator.cc
+  src/sim/simulator_scene.cc
   src/estimators/crlb.cc
   src/estimators/epoch_average.cc
   src/estimators/batch.cc

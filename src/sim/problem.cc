@@ -311,6 +311,113 @@ void ReadRoute(JsonFields* f, Route* route) {
   }
 }
 
+// [low, high] at `key` (a two-number list) into `range`, both in [min, max].
+void ReadUniformRange(JsonFields* f, const char* key, double min_value,
+                      double max_value, UniformRange* range) {
+  if (!f->ok() || !f->Has(key)) return;
+  std::vector<double> values;
+  f->OptionalNumberList(key, &values);
+  if (!f->ok()) return;
+  if (values.size() != 2 || !(values[0] <= values[1]) ||
+      values[0] < min_value || values[1] > max_value) {
+    std::ostringstream why;
+    why << "must be [low, high] with " << min_value
+        << " <= low <= high <= " << max_value;
+    return f->Fail(key, why.str());
+  }
+  *range = {values[0], values[1]};
+}
+
+// One entry of "scene/targets": a route flown `count` times or random legs.
+void ReadSceneTarget(const std::string& path, JsonFields* t,
+                     SceneTarget* target) {
+  t->OnlyKeys({"label", "route", "start_s", "spacing_s", "count", "random",
+               "track_pieces", "comment"});
+  t->String("label", &target->label);
+  long long count = 1;
+  t->OptionalInteger("count", &count);
+  if (t->ok() && !(count >= 1 && count <= 200))
+    return t->Fail("count", "must lie in [1, 200]");
+  target->count = static_cast<int>(count);
+  t->OptionalNumberIn("start_s", 0.0, limits::kMaxFlightS, &target->start_s);
+  t->OptionalNumberIn("spacing_s", 0.0, limits::kMaxFlightS,
+                      &target->spacing_s);
+  ReadUniformRange(t, "track_pieces", 1.0, 50.0, &target->track_pieces);
+  if (t->ok() && t->Has("route") == t->Has("random"))
+    return t->Fail(nullptr, "give exactly one of \"route\" and \"random\"");
+  if (const nlohmann::json* route = t->Object("route", false)) {
+    JsonFields r(path, t->pointer() + "/route", *route);
+    ReadRouteFields(&r, &target->route);
+    return t->Absorb(r);
+  }
+  const nlohmann::json* random = t->Object("random", false);
+  if (random == nullptr) return;
+  target->random = true;
+  JsonFields r(path, t->pointer() + "/random", *random);
+  r.OnlyKeys({"area_enu_m", "speed_mps", "height_m", "duration_s"});
+  std::vector<double> area;
+  r.OptionalNumberList("area_enu_m", &area);
+  if (r.ok() &&
+      (area.size() != 4 || !(area[0] <= area[2]) || !(area[1] <= area[3]) ||
+       std::abs(area[0]) > limits::kMaxHorizontalM ||
+       std::abs(area[1]) > limits::kMaxHorizontalM ||
+       std::abs(area[2]) > limits::kMaxHorizontalM ||
+       std::abs(area[3]) > limits::kMaxHorizontalM)) {
+    r.Fail("area_enu_m", "must be [east_min, north_min, east_max, north_max]");
+  }
+  if (r.ok()) {
+    target->area_min = {area[0], area[1]};
+    target->area_max = {area[2], area[3]};
+  }
+  ReadUniformRange(&r, "speed_mps", 0.1, limits::kMaxSpeedMps,
+                   &target->speed_mps);
+  ReadUniformRange(&r, "height_m", -limits::kMaxAbsHeightM,
+                   limits::kMaxAbsHeightM, &target->height_m);
+  ReadUniformRange(&r, "duration_s", 1.0, limits::kMaxFlightS,
+                   &target->duration_s);
+  t->Absorb(r);
+}
+
+// The optional "scene" object (sim/scene.h).
+bool ReadScene(const std::string& path, const nlohmann::json& json,
+               Scene* scene, std::string* error) {
+  JsonFields f(path, "/scene", json);
+  f.OnlyKeys({"friend_track_pieces", "targets", "false_tracks", "comment"});
+  scene->enabled = true;
+  ReadUniformRange(&f, "friend_track_pieces", 1.0, 50.0,
+                   &scene->friend_track_pieces);
+  const nlohmann::json* targets = f.Array("targets", false);
+  for (size_t i = 0; f.ok() && targets != nullptr && i < targets->size(); ++i) {
+    JsonFields t(path, "/scene/targets/" + std::to_string(i), (*targets)[i]);
+    SceneTarget target;
+    if (!(*targets)[i].is_object()) {
+      t.Fail(nullptr, "must be an object");
+    } else {
+      ReadSceneTarget(path, &t, &target);
+    }
+    f.Absorb(t);
+    scene->targets.push_back(target);
+  }
+  if (const nlohmann::json* false_tracks = f.Object("false_tracks", false)) {
+    JsonFields g(path, "/scene/false_tracks", *false_tracks);
+    FalseTrackModel& m = scene->false_tracks;
+    g.OnlyKeys({"rate_per_min", "duration_s", "speed_mps", "range_m"});
+    g.NumberIn("rate_per_min", 0.0, 100.0, &m.rate_per_min);
+    ReadUniformRange(&g, "duration_s", 1.0, 3600.0, &m.duration_s);
+    ReadUniformRange(&g, "speed_mps", 0.0, limits::kMaxSpeedMps, &m.speed_mps);
+    ReadUniformRange(&g, "range_m", 1.0, limits::kMaxRangeM, &m.range_m);
+    f.Absorb(g);
+  }
+  if (!f.ok()) *error = f.error();
+  return f.ok();
+}
+
+}  // namespace
+
+void ReadRouteFields(JsonFields* f, Route* route) { ReadRoute(f, route); }
+
+namespace {
+
 // A "sensor" object at `pointer`: its keys over the model `s` holds.
 bool ReadSensorObject(const std::string& path, const std::string& pointer,
                       const nlohmann::json& json, SensorModel* s,
@@ -424,13 +531,16 @@ bool ReadProblem(const std::string& path, Problem* problem,
   *problem = Problem();
   JsonFields f(path, "", json);
   f.OnlyKeys({"name", "description", "origin", "radars", "sensor", "route",
-              "faults", "comment"});
+              "faults", "scene", "comment"});
   f.String("name", &problem->name);
   f.OptionalString("description", &problem->description);
   const nlohmann::json* radars = f.Array("radars", true);
   const nlohmann::json* sensor = f.Object("sensor", false);
   const nlohmann::json* route = f.Object("route", true);
   const nlohmann::json* faults = f.Object("faults", false);
+  if (const nlohmann::json* scene = f.Object("scene", false)) {
+    if (!ReadScene(path, *scene, &problem->scene, error)) return false;
+  }
   if (const nlohmann::json* origin = f.Object("origin", false)) {
     if (!ReadProblemOrigin(path, *origin, problem, error)) return false;
   }

@@ -211,6 +211,34 @@ void ScanRadar(const ProblemRadar& radar, int index, const RadarTruth& t,
 
 }  // namespace
 
+void ScanTarget(const ProblemRadar& radar, int index, const RadarTruth& truth,
+                const FlightPath& path, double start_s, double flight_end_s,
+                const FaultModel& faults, std::uint64_t stream_seed,
+                std::vector<Measurement>* rows) {
+  Rng rng(stream_seed);
+  const std::uint64_t extra_seed = DeriveSeed(stream_seed, 1);
+  const double end_s = std::min(start_s + path.duration_s(), flight_end_s);
+  const long first =
+      std::max(0L, static_cast<long>(std::ceil((start_s - truth.scan_phase_s) *
+                                               truth.scan_rate_hz)));
+  for (long scan = first;; ++scan) {
+    const double time =
+        truth.scan_phase_s + static_cast<double>(scan) / truth.scan_rate_hz;
+    if (time > end_s) break;
+    const ScanDraws d = DrawScan(&rng);
+    const ExtraScanDraws e = DrawExtraScan(extra_seed, scan);
+    const double own_time = std::max(time - start_s, 0.0);
+    const Eigen::Vector3d relative =
+        path.Position(own_time) - radar.position_enu_m;
+    if (!Detected(path, faults, own_time, relative, d)) continue;
+    bool clutter = false;
+    Measurement m =
+        MeasureScan(radar, truth, faults, time, relative, d, e, &clutter);
+    m.radar = index;
+    rows->push_back(m);
+  }
+}
+
 bool Simulate(const Problem& problem, std::uint64_t seed,
               const SimulateOptions& options, SimulatedFlight* flight,
               std::string* error) {
@@ -253,6 +281,7 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
     flight->log.measurements.push_back(m);
     flight->clutter.push_back(clutter);
   }
+  if (problem.scene.enabled) AddScene(problem, seed, flight);
   return true;
 }
 

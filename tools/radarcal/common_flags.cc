@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <map>
 
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/calibration_io.h"
 #include "radarcal/io/file_util.h"
+#include "radarcal/io/format.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
 #include "radarcal/io/tables_io.h"
@@ -149,8 +151,50 @@ std::string DefaultProblemPath() {
   return std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json";
 }
 
+namespace {
+
+// tracks_truth.csv of a scene: per (radar, track id) the object it follows.
+std::string TracksTruthCsv(const SimulatedFlight& flight) {
+  struct Track {
+    int object = 0;
+    double first_s = 0.0, last_s = 0.0;
+    int detections = 0;
+  };
+  std::map<std::pair<int, std::string>, Track> tracks;
+  const std::vector<Measurement>& rows = flight.log.measurements;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    auto [it, added] =
+        tracks.try_emplace({rows[i].radar, rows[i].track_id}, Track());
+    Track& t = it->second;
+    if (added) t.first_s = rows[i].time_s;
+    t.object = flight.object[i];
+    t.last_s = rows[i].time_s;
+    ++t.detections;
+  }
+  std::string csv = CsvHeader({"radar_id", "track_id", "object", "label",
+                               "first_time_s", "last_time_s", "detections"});
+  CsvLine line;
+  for (const auto& [key, t] : tracks) {
+    line.Text(flight.log.network.radars[key.first].id)
+        .Text(key.second)
+        .Text(std::to_string(t.object))
+        .Text(flight.object_labels[t.object])
+        .Fixed(t.first_s, 6)
+        .Fixed(t.last_s, 6)
+        .Text(std::to_string(t.detections));
+    line.AppendTo(&csv);
+  }
+  return csv;
+}
+
+}  // namespace
+
 bool WriteTruthFiles(const SimulatedFlight& flight, double trajectory_step_s,
                      OutputFolder* out, std::string* error) {
+  if (!flight.object.empty() &&
+      !out->Write("tracks_truth.csv", TracksTruthCsv(flight), error)) {
+    return false;
+  }
   return out->Write("truth.json", TruthToJson(flight.truth), error) &&
          out->Write(
              "trajectory_truth.csv",

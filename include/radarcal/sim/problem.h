@@ -12,6 +12,7 @@
 #include "radarcal/core/geodesy.h"
 #include "radarcal/sim/random.h"
 #include "radarcal/sim/route.h"
+#include "radarcal/sim/scene.h"
 
 namespace radarcal {
 
@@ -89,7 +90,14 @@ struct Problem {
   std::vector<ProblemRadar> radars;
   Route route;
   FaultModel faults;
+  Scene scene;  // other targets, false tracks, track breaks; off by default
 };
+
+class JsonFields;
+
+// Reads a route object (the keys of a problem's "route") through `f`; also
+// used for the routes of a scene's targets.
+void ReadRouteFields(JsonFields* f, Route* route);
 
 // Reads and validates a problem file; errors read "path:/json/pointer: reason".
 bool ReadProblem(const std::string& path, Problem* problem, std::string* error);

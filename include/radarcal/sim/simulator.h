@@ -49,6 +49,11 @@ struct SimulatedFlight {
   FlightPath path;
   // Per row of log.measurements: replaced by an outlier.
   std::vector<bool> clutter;
+  // Scenes (sim/scene.h): per row, the object it is a detection of (0: the
+  // friend drone, k >= 1: object k), and each object's label ("friend",
+  // the scene target's label, "false_track"). Empty without a scene.
+  std::vector<int> object;
+  std::vector<std::string> object_labels;
 };
 
 // Simulates one flight of `problem` from `seed`. Fails only when the route is
@@ -56,6 +61,20 @@ struct SimulatedFlight {
 bool Simulate(const Problem& problem, std::uint64_t seed,
               const SimulateOptions& options, SimulatedFlight* flight,
               std::string* error);
+
+// Appends radar `index`'s detections of a target that flies `path` starting
+// at flight time `start_s` (scans of the radar's schedule within the target's
+// life and the flight's [0, flight_end_s]), drawn from `stream_seed` alone.
+void ScanTarget(const ProblemRadar& radar, int index, const RadarTruth& truth,
+                const FlightPath& path, double start_s, double flight_end_s,
+                const FaultModel& faults, std::uint64_t stream_seed,
+                std::vector<Measurement>* rows);
+
+// Adds the problem's scene to a simulated flight (simulator_scene.cc): the
+// other targets' and false tracks' detections, and every row's track id.
+// Simulate calls it when the problem has a scene.
+void AddScene(const Problem& problem, std::uint64_t seed,
+              SimulatedFlight* flight);
 
 // Azimuth (clockwise from the antenna's north) and elevation of the line of
 // sight `line_of_sight_enu` as an antenna measures them whose up axis leans by
