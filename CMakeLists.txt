@@ -49,6 +49,7 @@ add_library(radarcal
   src/core/median.cc
   src/core/types.cc
   src/io/asterix048.cc
+  src/io/association_io.cc
   src/io/calibration_io.cc
   src/io/csv.cc
   src/io/file_util.cc
@@ -80,6 +81,7 @@ add_library(radarcal
   src/estimators/noise.cc
   src/estimators/option_table.cc
   src/estimators/initialization.cc
+  src/estimators/association.cc
   src/study/records.cc
   src/study/simulated_crlb.cc
   src/study/statistics.cc
@@ -101,6 +103,7 @@ add_executable(radarcal_cli
   tools/radarcal/apply_command.cc
   tools/radarcal/bench_command.cc
   tools/radarcal/calibrate_command.cc
+  tools/radarcal/friend_flags.cc
   tools/radarcal/crlb_command.cc
   tools/radarcal/demo_command.cc
   tools/radarcal/import_command.cc

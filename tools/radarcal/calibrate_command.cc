@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "common_flags.h"
+#include "friend_flags.h"
 #include "output_folder.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
@@ -51,6 +52,8 @@ int RunCalibrate() {
   }
   OutputFolder out(FLAGS_output_dir);
   if (!out.CheckUsable(&error)) return BadInput(error);
+  if (const int code = SelectFriend(batch_options, &log, &out); code != kExitOk)
+    return code;
 
   std::vector<Calibration> results;
   BatchResult batch;

@@ -14,6 +14,7 @@
 
 #include "commands.h"
 #include "common_flags.h"
+#include "friend_flags.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
 
@@ -62,9 +63,10 @@ const std::vector<Command>& Commands() {
        "estimate every radar's azimuth correction from a flight log",
        "--network=F --measurements=F --output_dir=D "
        "[--estimator=batch|epoch_average|"
-       "both] [--target_height_m=H] [--track_id=K]",
+       "both] [--target_height_m=H] [--track_id=K] [--friend=auto]",
        Concat({{"network", "measurements", "output_dir", "estimator",
                 "track_id", "epoch_deltas"},
+               kFriendFlags,
                kBatchFlags,
                kBaselineFlags}),
        RunCalibrate},
