@@ -61,12 +61,14 @@ add_library(radarcal
   src/io/pcap.cc
   src/io/sapient.cc
   src/io/tables_io.cc
+  src/io/telemetry.cc
   src/io/utc_time.cc
   src/sim/problem.cc
   src/sim/random.cc
   src/sim/route.cc
   src/sim/simulator.cc
   src/sim/simulator_scene.cc
+  src/sim/telemetry_sim.cc
   src/estimators/crlb.cc
   src/estimators/epoch_average.cc
   src/estimators/batch.cc
@@ -82,10 +84,12 @@ add_library(radarcal
   src/estimators/option_table.cc
   src/estimators/initialization.cc
   src/estimators/association.cc
+  src/estimators/telemetry.cc
   src/study/records.cc
   src/study/simulated_crlb.cc
   src/study/statistics.cc
   src/study/study.cc
+  src/study/association_study.cc
 )
 target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # GeographicLib is used by core/geodesy.cc alone: no public header includes it.
@@ -104,6 +108,8 @@ add_executable(radarcal_cli
   tools/radarcal/bench_command.cc
   tools/radarcal/calibrate_command.cc
   tools/radarcal/friend_flags.cc
+  tools/radarcal/telemetry_flags.cc
+  tools/radarcal/friend_study_command.cc
   tools/radarcal/crlb_command.cc
   tools/radarcal/demo_command.cc
   tools/radarcal/import_command.cc

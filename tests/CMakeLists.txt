@@ -33,6 +33,7 @@ radarcal_test(clutter_mixture_test)
 radarcal_test(diagnostics_test)
 radarcal_test(scene_test)
 radarcal_test(association_test)
+radarcal_test(telemetry_test)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke

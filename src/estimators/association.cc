@@ -215,6 +215,23 @@ double LinkStatistic(const Context& c, const Track& a, const Track& b,
   return used >= c.options->min_link_epochs ? sum / used : kNaN;
 }
 
+// True when B, on the same radar, starts where A stopped: within
+// max_break_gap_s after A's last detection and within reach of its position
+// (a bias turns both alike, so the radar's own azimuths do).
+bool Continues(const Context& c, const Track& a, const Track& b) {
+  const Measurement& end = c.log->measurements[a.rows.back()];
+  const Measurement& start = c.log->measurements[b.rows.front()];
+  const double gap = start.time_s - end.time_s;
+  if (!(gap > 0.0) || gap > c.options->max_break_gap_s) return false;
+  const double ra = Horizontal(c, end.radar, end.range_m);
+  const double rb = Horizontal(c, start.radar, start.range_m);
+  const Eigen::Vector2d pa = ra * Direction(end.azimuth_rad);
+  const Eigen::Vector2d pb = rb * Direction(start.azimuth_rad);
+  const double sigma = std::hypot(ra, rb) * c.azimuth_sigma_rad[end.radar];
+  return (pb - pa).norm() <=
+         c.options->max_break_speed_mps * gap + 4.0 * sigma + 10.0;
+}
+
 int Find(std::vector<int>* parent, int i) {
   while ((*parent)[i] != i) i = (*parent)[i] = (*parent)[(*parent)[i]];
   return i;
@@ -229,8 +246,13 @@ std::vector<int> LinkTracks(const Context& c, const std::vector<Track>& tracks,
     for (size_t j = i + 1; j < tracks.size(); ++j) {
       const Track& a = tracks[i];
       const Track& b = tracks[j];
-      if (!a.alive || !b.alive || a.radar == b.radar ||
-          std::isnan(bias[a.radar]) || std::isnan(bias[b.radar]) ||
+      if (!a.alive || !b.alive) continue;
+      if (a.radar == b.radar) {
+        if (Continues(c, a, b) || Continues(c, b, a))
+          parent[Find(&parent, i)] = Find(&parent, j);
+        continue;
+      }
+      if (std::isnan(bias[a.radar]) || std::isnan(bias[b.radar]) ||
           !Overlap(c, a, b)) {
         continue;
       }
@@ -473,47 +495,6 @@ void TestTrack(const Context& c, const Track& track, const Fit& fit,
                                                       : "azimuth misfit";
 }
 
-// Detections of `group`'s tracks that fit its own batch fit (0 when the fit
-// fails): a real second target fits itself, a group that false links made of
-// several does not.
-int SelfConsistentDetections(const Context& c, const std::vector<Track>& tracks,
-                             const Group& group) {
-  Fit fit;
-  std::string why;
-  if (!FitFriend(c, tracks, group.tracks, &fit, &why)) return 0;
-  int detections = 0;
-  for (int t : group.tracks) {
-    TrackAssessment a;
-    TestTrack(c, tracks[t], fit, &a);
-    if (a.chosen) detections += static_cast<int>(tracks[t].rows.size());
-  }
-  return detections;
-}
-
-// The largest group (not the friend's) that flies at the same time, whose
-// tracks mostly do not fit the friend and that fits a trajectory of its own
-// with >= warn_ratio of the friend's kept detections; -1 if none. Its
-// self-consistent detections in *detections.
-int Rival(const Context& c, const std::vector<Track>& tracks,
-          const std::vector<Group>& groups, const Association& out,
-          int friend_detections, int* detections) {
-  const double ratio = c.options->warn_ratio;
-  for (size_t g = 1; g < groups.size(); ++g) {
-    const Group& a = groups[0];
-    const Group& b = groups[g];
-    const double overlap =
-        std::min(a.last_s, b.last_s) - std::max(a.first_s, b.first_s);
-    if (b.detections < ratio * friend_detections) break;  // sorted by size
-    if (overlap <= 0.5 * (b.last_s - b.first_s)) continue;
-    int fitting = 0;
-    for (int t : b.tracks) fitting += out.tracks[t].chosen ? 1 : 0;
-    if (2 * fitting >= static_cast<int>(b.tracks.size())) continue;
-    *detections = SelfConsistentDetections(c, tracks, b);
-    if (*detections >= ratio * friend_detections) return static_cast<int>(g);
-  }
-  return -1;
-}
-
 }  // namespace
 
 bool AssociationOptions::Check(std::string* why) const {
@@ -595,6 +576,105 @@ void Summarize(const Context& c, const std::vector<Track>& tracks,
 
 }  // namespace
 
+namespace {
+
+// One linked group's own fit: every track assessed against it, and the
+// detections of the tracks it chose with their time span.
+struct Candidate {
+  int group = -1;
+  std::vector<TrackAssessment> tracks;
+  int consistent = 0;
+  double first_s = 1e300, last_s = -1e300;
+};
+
+bool Assess(const Context& c, const std::vector<Track>& tracks,
+            const std::vector<Group>& groups, int g, const Association& base,
+            Candidate* out, std::string* why) {
+  Association trial = base;
+  if (!FitAndTest(c, tracks, groups[g].tracks, &trial, why)) return false;
+  out->group = g;
+  out->tracks = trial.tracks;
+  const std::vector<Measurement>& rows = c.log->measurements;
+  for (size_t t = 0; t < tracks.size(); ++t) {
+    if (!out->tracks[t].chosen) continue;
+    out->consistent += static_cast<int>(tracks[t].rows.size());
+    out->first_s = std::min(out->first_s, rows[tracks[t].rows.front()].time_s);
+    out->last_s = std::max(out->last_s, rows[tracks[t].rows.back()].time_s);
+  }
+  return true;
+}
+
+// True when `other` is a second target beside `best`: its chosen tracks are
+// mostly not best's, and it flies mostly while best does.
+bool DistinctAndSimultaneous(const std::vector<Track>& tracks,
+                             const Candidate& best, const Candidate& other) {
+  int shared = 0;
+  for (size_t t = 0; t < tracks.size(); ++t) {
+    if (other.tracks[t].chosen && best.tracks[t].chosen)
+      shared += static_cast<int>(tracks[t].rows.size());
+  }
+  const double overlap = std::min(best.last_s, other.last_s) -
+                         std::max(best.first_s, other.first_s);
+  return 2 * shared < other.consistent &&
+         overlap > 0.5 * (other.last_s - other.first_s);
+}
+
+// The groups worth a fit (up to 4 with >= warn_ratio of the largest's
+// detections), each fitted; the one most detections fit is the friend, in
+// candidates[0]; a distinct simultaneous one after it, if any, its rival.
+std::vector<Candidate> RankCandidates(const Context& c,
+                                      const std::vector<Track>& tracks,
+                                      const std::vector<Group>& groups,
+                                      const Association& base,
+                                      std::string* why) {
+  std::vector<Candidate> candidates;
+  for (size_t g = 0; g < groups.size() && g < 4; ++g) {
+    if (groups[g].detections < c.options->warn_ratio * groups[0].detections)
+      break;
+    Candidate candidate;
+    if (Assess(c, tracks, groups, static_cast<int>(g), base, &candidate, why))
+      candidates.push_back(std::move(candidate));
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) {
+                     return a.consistent > b.consistent;
+                   });
+  for (size_t k = 1; k < candidates.size(); ++k) {
+    if (DistinctAndSimultaneous(tracks, candidates[0], candidates[k])) {
+      std::swap(candidates[1], candidates[k]);
+      candidates.resize(2);
+      return candidates;
+    }
+  }
+  candidates.resize(std::min<size_t>(candidates.size(), 1));
+  return candidates;
+}
+
+// Ambiguity (exit 3) or a warning when a rival fits a trajectory of its own.
+void JudgeRival(const Context& c, const Candidate& best, const Candidate& rival,
+                Association* out) {
+  const std::string text =
+      "another target fits a trajectory of its own at the same time (group " +
+      std::to_string(rival.group) + ", " + std::to_string(rival.consistent) +
+      " detections against the friend's " + std::to_string(best.consistent) +
+      ")";
+  if (rival.consistent >= c.options->ambiguity_ratio * best.consistent) {
+    out->status = AssociationStatus::kAmbiguous;
+    out->message = text +
+                   ": either could be the friend; give a hint "
+                   "(--friend_window, --friend_area, --friend_speed) or a "
+                   "drone log";
+    std::fill(out->kept.begin(), out->kept.end(), 0);
+    std::fill(out->row_chosen.begin(), out->row_chosen.end(), false);
+  } else if (rival.consistent >= c.options->warn_ratio * best.consistent) {
+    out->warnings.push_back(text +
+                            "; it was rejected as the smaller one: check "
+                            "association.json (or give a hint)");
+  }
+}
+
+}  // namespace
+
 Association AssociateFriend(const FlightLog& log,
                             const AssociationOptions& options) {
   Association out;
@@ -609,53 +689,27 @@ Association AssociateFriend(const FlightLog& log,
   std::vector<Track> tracks;
   BuildTracks(c, &tracks, &out.tracks);
   out.vote_bias_rad = VoteBiases(c, tracks);
-  const std::vector<int> root = LinkTracks(c, tracks, out.vote_bias_rad);
-  const std::vector<Group> groups = Groups(c, tracks, root);
+  const std::vector<Group> groups =
+      Groups(c, tracks, LinkTracks(c, tracks, out.vote_bias_rad));
   for (size_t g = 0; g < groups.size(); ++g) {
     out.component_detections.push_back(groups[g].detections);
     for (int t : groups[g].tracks)
       out.tracks[t].component = static_cast<int>(g);
   }
-  if (groups.empty()) {
-    out.message = "no target is seen consistently by 2 or more radars";
-    return out;
-  }
-  std::string why;
-  if (!FitAndTest(c, tracks, groups[0].tracks, &out, &why)) {
+  std::string why = "no target is seen consistently by 2 or more radars";
+  const std::vector<Candidate> candidates =
+      RankCandidates(c, tracks, groups, out, &why);
+  if (candidates.empty()) {
     out.message = why;
     return out;
   }
-  Summarize(c, tracks, &out);
-  const int friend_detections =
-      std::accumulate(out.kept.begin(), out.kept.end(), 0);
-  int rival_detections = 0;
-  const int rival =
-      Rival(c, tracks, groups, out, friend_detections, &rival_detections);
-  const std::string rival_text =
-      "another target fits a trajectory of its own at the same time (group " +
-      std::to_string(rival) + ", " + std::to_string(rival_detections) +
-      " detections against the friend's " + std::to_string(friend_detections) +
-      ")";
-  if (rival >= 0 &&
-      rival_detections >= options.ambiguity_ratio * friend_detections) {
-    out.status = AssociationStatus::kAmbiguous;
-    out.message = rival_text +
-                  ": either could be the friend; give a hint "
-                  "(--friend_window, --friend_area, --friend_speed) or a "
-                  "drone log";
-    std::fill(out.kept.begin(), out.kept.end(), 0);
-    std::fill(out.row_chosen.begin(), out.row_chosen.end(), false);
-    return out;
-  }
-  if (rival >= 0) {
-    out.warnings.push_back(rival_text +
-                           "; it was rejected as the shorter one: check "
-                           "association.json (or give a hint)");
-  }
+  out.tracks = candidates[0].tracks;
   for (TrackAssessment& a : out.tracks) {
     if (!a.chosen && a.reason.empty()) a.reason = "other target";
   }
+  Summarize(c, tracks, &out);
   out.status = AssociationStatus::kOk;
+  if (candidates.size() > 1) JudgeRival(c, candidates[0], candidates[1], &out);
   return out;
 }
 

@@ -21,6 +21,7 @@
 #include "radarcal/estimators/initialization.h"
 #include "radarcal/estimators/noise.h"
 #include "radarcal/estimators/radar_series.h"
+#include "radarcal/estimators/telemetry.h"
 
 namespace radarcal {
 namespace {
@@ -298,6 +299,7 @@ bool SelectRows(const FlightLog& log, const BatchModel& model, BatchFit* fit,
   fit->log = &log;
   if (fit->reordered) {
     fit->working.network = log.network;
+    fit->working.telemetry = log.telemetry;
     fit->working.measurements.reserve(fit->kept.size());
     for (int i : fit->kept)
       fit->working.measurements.push_back(log.measurements[i]);
@@ -684,6 +686,26 @@ void Diagnose(const BatchOptions& options, const BatchFit& fit,
     c->warnings.push_back(std::move(w));
 }
 
+// The drone log's clock and position offsets and the clock search's warnings
+// (estimators/telemetry.h).
+void ReportTelemetry(const BatchOptions& options, const BatchFit& fit,
+                     const ReducedInformation& information,
+                     bool have_uncertainty, Calibration* c) {
+  if (fit.log->telemetry.empty()) return;
+  const double* x = fit.parameters.telemetry();
+  for (std::string& w :
+       CheckTelemetry(*fit.log, options.model.telemetry).warnings) {
+    c->warnings.push_back(std::move(w));
+  }
+  c->telemetry_fixes = static_cast<int>(x[4]);
+  if (c->telemetry_fixes == 0) return;
+  c->telemetry_clock_offset_s = x[0];
+  if (have_uncertainty && options.model.telemetry.estimate_clock_offset)
+    c->telemetry_clock_offset_sigma_s = ReportedSigma(options, information, x);
+  if (options.model.telemetry.estimate_position_offset)
+    c->telemetry_offset_enu_m = Eigen::Vector3d(x[1], x[2], x[3]);
+}
+
 // Step 8: what concerns the whole flight: the height, the trajectory and its
 // segments, and the warnings about them.
 void ReportFlight(const BatchOptions& options, const BatchFit& fit,
@@ -713,6 +735,7 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
   }
   for (std::string& w : NorthDatumWarnings(fit.log->network))
     c.warnings.push_back(std::move(w));
+  ReportTelemetry(options, fit, information, have_uncertainty, &c);
   result->trajectory.reserve(grid.count);
   for (int k = 0; k < grid.count; ++k)
     result->trajectory.push_back({grid.Time(k), p.KnotPosition(k)});

@@ -40,6 +40,7 @@ bool BatchModel::Check(std::string* why) const {
   if (!(time_offset_prior_sigma_s > 0.0 && time_offset_prior_sigma_s <= 1e5)) {
     return fail("time_offset_prior_sigma_s must lie in (0, 1e5]");
   }
+  if (!telemetry.Check(why)) return false;
   return true;
 }
 
@@ -317,6 +318,7 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   AddRangeBiases(b);
   AddClockOffsets(b);
   AddMeasurements(b, losses);
+  AddTelemetry(log, model.telemetry, grid, parameters, problem, blocks);
 }
 
 }  // namespace radarcal

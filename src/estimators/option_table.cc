@@ -13,7 +13,7 @@ namespace {
 // Every field of these structs is a setting in a table below (or, for the
 // baseline's target height and start radar, derived by the caller). A new
 // field changes the size: add it to its table, then update the size here.
-static_assert(sizeof(BatchModel) == 96,
+static_assert(sizeof(BatchModel) == 96 + sizeof(TelemetryModel),
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
@@ -170,6 +170,33 @@ OptionTable<BatchOptions> MakeBatchTable() {
               "offset, seconds",
               [](O& o) -> double& {
                 return o.model.time_offset_prior_sigma_s; }),
+    Double<O>("telemetry_sigma_m", "batch with --drone_log: sigma of a fix's "
+              "east, north and up where the log gives none, metres",
+              [](O& o) -> double& { return o.model.telemetry.default_sigma_m; }),
+    Bool<O>("telemetry_estimate_clock_offset", "batch with --drone_log: "
+            "estimate the log's clock offset (else held at the search's)",
+            [](O& o) -> bool& {
+              return o.model.telemetry.estimate_clock_offset; }),
+    Double<O>("telemetry_max_clock_offset_s", "batch with --drone_log: the "
+              "clock search spans +- this, seconds",
+              [](O& o) -> double& {
+                return o.model.telemetry.max_clock_offset_s; }),
+    Double<O>("telemetry_clock_search_step_s", "batch with --drone_log: step "
+              "of the clock search, seconds",
+              [](O& o) -> double& {
+                return o.model.telemetry.clock_search_step_s; }),
+    Bool<O>("telemetry_estimate_position_offset", "batch with --drone_log: "
+            "estimate a constant offset of the log's positions (horizontal "
+            "with 2D radars)",
+            [](O& o) -> bool& {
+              return o.model.telemetry.estimate_position_offset; }),
+    Double<O>("telemetry_position_offset_prior_sigma_m", "batch with "
+              "--drone_log: prior sigma of that offset, metres",
+              [](O& o) -> double& {
+                return o.model.telemetry.position_offset_prior_sigma_m; }),
+    Double<O>("telemetry_gate_sigmas", "batch with --drone_log: a range is "
+              "explained by the log within this many fix sigmas (clock search)",
+              [](O& o) -> double& { return o.model.telemetry.gate_sigmas; }),
     Bool<O>("analytic_derivatives", "batch: hand-written Jacobians for 2D "
             "knots (false: Ceres autodiff; same model)",
             [](O& o) -> bool& { return o.model.analytic_derivatives; }),

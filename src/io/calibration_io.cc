@@ -143,6 +143,19 @@ OrderedJson CalibrationToJson(const Calibration& c) {
       j["target_height_sigma_m"] = JsonNumberOrNull(c.target_height_sigma_m);
     }
   }
+  if (c.telemetry_fixes > 0) {
+    OrderedJson t;
+    t["fixes"] = c.telemetry_fixes;
+    t["clock_offset_s"] = JsonNumberOrNull(c.telemetry_clock_offset_s);
+    t["clock_offset_sigma_s"] =
+        JsonNumberOrNull(c.telemetry_clock_offset_sigma_s);
+    if (std::isfinite(c.telemetry_offset_enu_m.x())) {
+      t["offset_enu_m"] = {c.telemetry_offset_enu_m.x(),
+                           c.telemetry_offset_enu_m.y(),
+                           c.telemetry_offset_enu_m.z()};
+    }
+    j["drone_log"] = t;
+  }
   j["warnings"] = c.warnings;
   return j;
 }

@@ -16,6 +16,7 @@
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/tables_io.h"
 #include "report.h"
+#include "telemetry_flags.h"
 
 DEFINE_bool(epoch_deltas, false,
             "calibrate: also write epoch_average's per-epoch deltas "
@@ -42,7 +43,10 @@ int RunCalibrate() {
   std::string error;
   if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
     return BadInput(error);
-  if (!FilterTrack(FLAGS_track_id, &log, &error)) return BadInput(error);
+  if (!FilterTrack(FLAGS_track_id, &log, &error) ||
+      !ReadDroneLogFromFlags(&log, &error)) {
+    return BadInput(error);
+  }
   BatchOptions batch_options;
   EpochAverageOptions baseline_options;
   if ((run_batch && !BatchOptionsFromFlags(&batch_options, &error)) ||

@@ -17,6 +17,7 @@
 #include "friend_flags.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
+#include "telemetry_flags.h"
 
 namespace radarcal::cli {
 namespace {
@@ -48,8 +49,9 @@ const std::vector<Command>& Commands() {
        "trajectory_truth.csv",
        "--problem=F --seed=N --output_dir=D [--format=csv|sapient|asterix048] "
        "[--start_time_utc=T] [--trajectory_step_s=S]",
-       {"problem", "seed", "output_dir", "write_sigmas", "format",
-        "start_time_utc", "trajectory_step_s"},
+       Concat({{"problem", "seed", "output_dir", "write_sigmas", "format",
+                "start_time_utc", "trajectory_step_s"},
+               kSimulateDroneLogFlags}),
        RunSimulate},
       {"import",
        "read a field log (SAPIENT BSI Flex 335 v2.0, ASTERIX CAT048 raw or "
@@ -63,10 +65,12 @@ const std::vector<Command>& Commands() {
        "estimate every radar's azimuth correction from a flight log",
        "--network=F --measurements=F --output_dir=D "
        "[--estimator=batch|epoch_average|"
-       "both] [--target_height_m=H] [--track_id=K] [--friend=auto]",
+       "both] [--target_height_m=H] [--track_id=K] [--friend=auto] "
+       "[--drone_log=F]",
        Concat({{"network", "measurements", "output_dir", "estimator",
                 "track_id", "epoch_deltas"},
                kFriendFlags,
+               kDroneLogFlags,
                kBatchFlags,
                kBaselineFlags}),
        RunCalibrate},
@@ -86,6 +90,15 @@ const std::vector<Command>& Commands() {
                kBatchFlags,
                kBaselineFlags}),
        RunStudy},
+      {"friend_study",
+       "association study of a scene problem: friend detections kept, "
+       "others taken, ambiguities, batch error against the clean flight",
+       "--problem=F --runs=N --seed=S --output_dir=D [--threads=T] "
+       "[--friend_speed=a,b] [--friend_window=t0,t1]",
+       Concat({{"problem", "runs", "seed", "threads", "output_dir",
+                "friend_window", "friend_speed", "friend_min_detections"},
+               kBatchFlags}),
+       RunFriendStudy},
       {"merge",
        "combine study shards into one study folder",
        "--inputs=D1,D2,... --output_dir=D",

@@ -9,6 +9,7 @@ int RunBench();
 int RunCalibrate();
 int RunCrlb();
 int RunDemo();
+int RunFriendStudy();
 int RunImport();
 int RunMerge();
 int RunSimulate();

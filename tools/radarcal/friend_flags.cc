@@ -21,7 +21,7 @@ DEFINE_string(friend_area, "",
               "calibrate --friend=auto hint: lat_deg,lon_deg,radius_m, the "
               "friend stays within radius_m of this point (needs the "
               "network's origin)");
-DEFINE_int32(friend_min_detections, 5,
+DEFINE_int32(friend_min_detections, 1,
              "calibrate --friend=auto: tracks with fewer detections are "
              "rejected");
 DEFINE_string(friend_speed, "",

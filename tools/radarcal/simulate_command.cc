@@ -20,6 +20,7 @@
 #include "radarcal/io/tables_io.h"
 #include "radarcal/io/utc_time.h"
 #include "radarcal/sim/simulator.h"
+#include "telemetry_flags.h"
 
 DEFINE_bool(write_sigmas, false,
             "simulate: put the drawn noise sigmas into network.json "
@@ -116,6 +117,10 @@ int RunSimulate() {
     return BadInput(InputError(
         path, 0, "fewer than 2 radars detect the drone in this flight"));
   }
+  // A drone log is geodetic: the network gets the default origin if it has
+  // none.
+  if (FLAGS_drone_log_sigma_m > 0.0 && !flight.log.network.origin)
+    flight.log.network.origin = kDefaultOrigin;
   const std::string& dir = FLAGS_output_dir;
   OutputFolder out(dir);
   const bool ok =
@@ -123,7 +128,8 @@ int RunSimulate() {
       : format == "asterix048"
           ? WriteAsterixFlight(flight, start_ns, &out, &error)
           : WriteSimulatedFlight(flight, FLAGS_trajectory_step_s, &out, &error);
-  if (!ok) return BadInput(error);
+  if (!ok || !WriteSimulatedDroneLog(flight, &out, &error))
+    return BadInput(error);
   out.Commit();
   const std::vector<int> counts = flight.log.CountPerRadar();
   std::printf("simulated %s, seed %llu: %.1f s flight, %zu measurements (",

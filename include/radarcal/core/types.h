@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "radarcal/core/geodetic_point.h"
+#include "radarcal/core/telemetry.h"
 
 namespace radarcal {
 
@@ -72,6 +73,7 @@ struct Measurement {
 struct FlightLog {
   Network network;
   std::vector<Measurement> measurements;
+  DroneTelemetry telemetry;  // the drone's own GNSS log, if given
 
   // Number of measurements of each radar, indexed like network.radars.
   std::vector<int> CountPerRadar() const;
@@ -201,6 +203,13 @@ struct Calibration {
 
   double target_height_m = kNaN;  // drone height used or estimated (ENU up)
   double target_height_sigma_m = kNaN;
+  // With a drone log (estimators/telemetry.h): fixes used, the log's clock
+  // offset (stamped = true + offset) and its constant position offset
+  // (log = true + offset, ENU); NaN when not estimated.
+  int telemetry_fixes = 0;
+  double telemetry_clock_offset_s = kNaN;
+  double telemetry_clock_offset_sigma_s = kNaN;
+  Eigen::Vector3d telemetry_offset_enu_m = Eigen::Vector3d::Constant(kNaN);
 
   bool IsUsable() const { return status == CalibrationStatus::kConverged; }
 };

@@ -14,7 +14,8 @@
 // 2. Links. With those biases every detection is a position; two tracks on
 //    different radars link when their positions agree over >= min_link_epochs
 //    common epochs: mean of |P_A - P_B|^2 / sigma^2 <= link_gate, sigma^2 the
-//    sum of both azimuth errors at their ranges plus (5 m)^2. Linked groups
+//    sum of both azimuth errors at their ranges plus (5 m)^2; a track that
+//    starts on the same radar where another stopped continues it. Groups
 //    (union-find) spanning >= 2 radars are targets; the friend is the one with
 //    the most detections.
 // 3. Test. The batch estimator fits the friend group; every track is tested
@@ -58,6 +59,11 @@ struct AssociationOptions {
   int min_pair_epochs = 10;
   int min_link_epochs = 5;
   double link_gate = 4.0;
+  // A track that starts on the same radar at most max_break_gap_s after
+  // another stopped, within max_break_speed_mps of travel (plus 4 sigmas),
+  // continues it (a tracker's break): linked too.
+  double max_break_gap_s = 10.0;
+  double max_break_speed_mps = 30.0;
   // A second self-consistent target flying at the same time with at least
   // ambiguity_ratio of the friend's detections makes the association
   // ambiguous (exit 3); with at least warn_ratio, a warning. A calibration

@@ -7,12 +7,14 @@
 
 #include <ceres/ceres.h>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "radarcal/core/types.h"
+#include "radarcal/estimators/telemetry_model.h"
 
 namespace radarcal {
 
@@ -42,6 +44,8 @@ struct BatchModel {
   // Use the hand-written Jacobian for 2D knots (same model as the autodiff
   // functor).
   bool analytic_derivatives = true;
+  // The drone log's terms, used when the log carries one.
+  TelemetryModel telemetry;
 
   bool Check(std::string* why) const;
 };
@@ -142,6 +146,12 @@ class BatchParameters {
     return azimuth_bias(r) + 2 * num_radars_;
   }
 
+  // The drone log's unknowns (estimators/telemetry.cc): [0] clock offset (s,
+  // NaN until the clock search set it), [1..3] position offset east, north,
+  // up (m), [4] the number of fixes in the problem.
+  double* telemetry() { return telemetry_; }
+  const double* telemetry() const { return telemetry_; }
+
   // True when `block` is one of the knots.
   bool IsKnot(const double* block) const {
     return num_knots_ > 0 && block >= knot(0) && block <= knot(num_knots_ - 1);
@@ -158,6 +168,8 @@ class BatchParameters {
   int knot_dim_ = 2;
   int num_radars_ = 0;
   std::vector<double> values_;
+  double telemetry_[5] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0,
+                          0.0, 0.0};
 };
 
 // Residual block ids of a built problem, for evaluation and bookkeeping.
@@ -181,6 +193,12 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<ceres::LossFunction*>& losses,
                        BatchParameters* parameters, ceres::Problem* problem,
                        BatchBlocks* blocks);
+
+// The drone log's fixes as measurements of the knots, its clock offset and
+// position offset (estimators/telemetry.cc); nothing without a log.
+void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
+                  const KnotGrid& grid, BatchParameters* parameters,
+                  ceres::Problem* problem, BatchBlocks* blocks);
 
 // Problem options for BuildBatchProblem: the problem owns the cost functions
 // but not the loss functions.

@@ -1,0 +1,114 @@
+// The drone's own GNSS log in the batch problem (calibrate --drone_log). Each
+// fix j, stamped tau_j by the log's clock, measures the trajectory at true
+// time t = tau_j - dt_log, linear between the knots around it:
+//   r_j = (X(tau_j - dt_log) + o - p_j) / sigma_j          (3 residuals)
+// with dt_log the log's clock offset and o an optional constant position
+// offset (the GNSS antenna's lever arm or datum). The residual blocks join
+// the batch problem's priors, so the solve, the sandwich uncertainty and the
+// Cramer-Rao bound all see them. Before the solve a search over
+// +- max_clock_offset_s finds dt_log from the radars' bias-free ranges alone
+// (the share of ranges that the log's positions explain), which also tells a
+// log of another flight (no offset explains them) or one that covers only
+// part of the flight.
+#ifndef RADARCAL_ESTIMATORS_TELEMETRY_H_
+#define RADARCAL_ESTIMATORS_TELEMETRY_H_
+
+#include <string>
+#include <vector>
+
+#include "radarcal/core/types.h"
+#include "radarcal/estimators/batch_problem.h"
+
+namespace radarcal {
+
+// What the clock search found.
+struct TelemetryCheck {
+  bool usable = false;        // the log explains the radars' ranges
+  double clock_offset_s = 0;  // its best clock offset (stamped - true)
+  double range_share = 0.0;   // share of tested ranges within the gate there
+  double coverage = 0.0;      // share of the radars' time span the log covers
+  std::vector<std::string> warnings;
+};
+
+TelemetryCheck CheckTelemetry(const FlightLog& log,
+                              const TelemetryModel& model);
+
+// Cost of one fix on 2D knots: knot a, knot b (east, north), the height, the
+// clock offset and the position offset east, north, up (1 each).
+struct TelemetryError2d {
+  TelemetryError2d(const TelemetryFix& fix, double knot_a_time_s,
+                   double interval_s, const Eigen::Vector3d& sigma_m)
+      : time_s_(fix.time_s),
+        knot_a_time_s_(knot_a_time_s),
+        interval_s_(interval_s),
+        position_m_(fix.position_enu_m),
+        sigma_m_(sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* const knot_a, const T* const knot_b,
+                  const T* const height, const T* const clock_offset,
+                  const T* const offset_east, const T* const offset_north,
+                  const T* const offset_up, T* residual) const {
+    const T w = (time_s_ - clock_offset[0] - knot_a_time_s_) / interval_s_;
+    const T model[3] = {
+        knot_a[0] + w * (knot_b[0] - knot_a[0]) + offset_east[0],
+        knot_a[1] + w * (knot_b[1] - knot_a[1]) + offset_north[0],
+        height[0] + offset_up[0]};
+    for (int i = 0; i < 3; ++i)
+      residual[i] = (model[i] - position_m_[i]) / sigma_m_[i];
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const TelemetryFix& fix,
+                                     double knot_a_time_s, double interval_s,
+                                     const Eigen::Vector3d& sigma_m) {
+    return new ceres::AutoDiffCostFunction<TelemetryError2d, 3, 2, 2, 1, 1, 1,
+                                           1, 1>(
+        new TelemetryError2d(fix, knot_a_time_s, interval_s, sigma_m));
+  }
+
+  const double time_s_, knot_a_time_s_, interval_s_;
+  const Eigen::Vector3d position_m_, sigma_m_;
+};
+
+// The same on 3D knots: knot a, knot b (east, north, up), clock offset,
+// position offset east, north, up.
+struct TelemetryError3d {
+  TelemetryError3d(const TelemetryFix& fix, double knot_a_time_s,
+                   double interval_s, const Eigen::Vector3d& sigma_m)
+      : time_s_(fix.time_s),
+        knot_a_time_s_(knot_a_time_s),
+        interval_s_(interval_s),
+        position_m_(fix.position_enu_m),
+        sigma_m_(sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* const knot_a, const T* const knot_b,
+                  const T* const clock_offset, const T* const offset_east,
+                  const T* const offset_north, const T* const offset_up,
+                  T* residual) const {
+    const T w = (time_s_ - clock_offset[0] - knot_a_time_s_) / interval_s_;
+    const T* offsets[3] = {offset_east, offset_north, offset_up};
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = (knot_a[i] + w * (knot_b[i] - knot_a[i]) + offsets[i][0] -
+                     position_m_[i]) /
+                    sigma_m_[i];
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const TelemetryFix& fix,
+                                     double knot_a_time_s, double interval_s,
+                                     const Eigen::Vector3d& sigma_m) {
+    return new ceres::AutoDiffCostFunction<TelemetryError3d, 3, 3, 3, 1, 1, 1,
+                                           1>(
+        new TelemetryError3d(fix, knot_a_time_s, interval_s, sigma_m));
+  }
+
+  const double time_s_, knot_a_time_s_, interval_s_;
+  const Eigen::Vector3d position_m_, sigma_m_;
+};
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_TELEMETRY_H_
