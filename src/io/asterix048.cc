@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 
@@ -541,7 +542,13 @@ std::vector<std::string> Asterix048BlocksFromFlight(
         std::llround(RadToDeg(WrapToTwoPi(m.azimuth_rad)) / kThetaLsbDeg) %
         65536);
     r.has_track = true;
+    // A row's numeric track id (a scene's, per radar) is its I048/161 track
+    // number; 1 for every other row.
     r.track_number = 1;
+    char* end = nullptr;
+    const long track = std::strtol(m.track_id.c_str(), &end, 10);
+    if (!m.track_id.empty() && *end == '\0' && track >= 0 && track < 4096)
+      r.track_number = static_cast<std::uint32_t>(track);
     if (m.HasElevation()) {
       r.has_height = true;
       const double height_m = options.origin_height_m +

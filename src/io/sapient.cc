@@ -1038,7 +1038,13 @@ class SapientWriter {
     pb::DetectionReport* report = message_.mutable_detection_report();
     report->set_report_id(
         SapientUlidFor(ns / 1000000, node_ids_[m.radar], ++reports_));
-    report->set_object_id(object_ids_[m.radar]);
+    // A row's own track (a scene's, numbered per radar) gets an object id of
+    // its own; rows without one share the radar's.
+    report->set_object_id(
+        m.track_id.empty()
+            ? object_ids_[m.radar]
+            : SapientUlidFor(options_.start_unix_ns / 1000000,
+                             "object " + site.id + " track " + m.track_id, 0));
     pb::RangeBearing* rb = report->mutable_range_bearing();
     rb->set_range(m.range_m);
     rb->set_azimuth(RadToDeg(m.azimuth_rad));
