@@ -41,6 +41,11 @@ TEST(Association, RejectsASecondDroneAndJoinsBrokenTracks) {
   EXPECT_GT(s.other_rows, 1000);
   EXPECT_EQ(s.other_taken, 0);
   EXPECT_EQ(s.friend_kept, s.friend_rows);
+  FlightLog with_log = flight.log;
+  with_log.telemetry.fixes.resize(2);
+  const FlightLog friend_log = FriendRows(with_log, a);
+  EXPECT_EQ(static_cast<int>(friend_log.measurements.size()), s.friend_rows);
+  EXPECT_EQ(friend_log.telemetry.fixes.size(), 2u);  // the drone log goes on
   // The friend's 3-10 pieces per radar are all chosen.
   int chosen = 0;
   for (const TrackAssessment& t : a.tracks) chosen += t.chosen ? 1 : 0;

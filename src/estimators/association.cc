@@ -716,6 +716,7 @@ Association AssociateFriend(const FlightLog& log,
 FlightLog FriendRows(const FlightLog& log, const Association& association) {
   FlightLog friend_log;
   friend_log.network = log.network;
+  friend_log.telemetry = log.telemetry;
   for (size_t i = 0; i < log.measurements.size(); ++i) {
     if (i < association.row_chosen.size() && association.row_chosen[i])
       friend_log.measurements.push_back(log.measurements[i]);

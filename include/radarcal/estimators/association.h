@@ -83,7 +83,7 @@ struct AssociationOptions {
 Association AssociateFriend(const FlightLog& log,
                             const AssociationOptions& options);
 
-// The log with only the chosen tracks' rows.
+// The log with only the chosen tracks' rows (and its drone log).
 FlightLog FriendRows(const FlightLog& log, const Association& association);
 
 }  // namespace radarcal
