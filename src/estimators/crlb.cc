@@ -72,6 +72,7 @@ CrlbResult CrlbAtEstimate(const FlightLog& log, const BatchModel& model,
                           const BatchResult& result) {
   FlightLog inliers;
   inliers.network = log.network;
+  inliers.telemetry = log.telemetry;  // the drone log's terms count too
   for (size_t i = 0; i < log.measurements.size(); ++i) {
     if (!result.residuals[i].outlier)
       inliers.measurements.push_back(log.measurements[i]);

@@ -111,6 +111,7 @@ const std::vector<Command>& Commands() {
        "[--target_height_m=H] [--output_dir=D]",
        Concat({{"problem", "seed", "output_dir", "network", "measurements",
                 "track_id"},
+               kDroneLogFlags,
                kBatchFlags}),
        RunCrlb},
       {"bench",

@@ -16,6 +16,7 @@
 #include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/study/simulated_crlb.h"
+#include "telemetry_flags.h"
 
 namespace radarcal::cli {
 namespace {
@@ -82,7 +83,10 @@ int RunCrlb() {
     FlightLog log;
     if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
       return BadInput(error);
-    if (!FilterTrack(FLAGS_track_id, &log, &error)) return BadInput(error);
+    if (!FilterTrack(FLAGS_track_id, &log, &error) ||
+        !ReadDroneLogFromFlags(&log, &error)) {
+      return BadInput(error);
+    }
     const BatchResult result = CalibrateBatch(log, options);
     if (!result.calibration.IsUsable()) {
       std::fprintf(
