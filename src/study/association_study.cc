@@ -1,6 +1,7 @@
 // The association study (study/association_study.h).
 #include "radarcal/study/association_study.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -77,8 +78,8 @@ void Wilson(double k, double n, double* low, double* high) {
   const double centre = (p + z * z / (2.0 * n)) / d;
   const double half =
       z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / d;
-  *low = centre - half;
-  *high = centre + half;
+  *low = std::max(0.0, centre - half);
+  *high = std::min(1.0, centre + half);
 }
 
 }  // namespace

@@ -56,8 +56,12 @@ int RunCalibrate() {
   }
   OutputFolder out(FLAGS_output_dir);
   if (!out.CheckUsable(&error)) return BadInput(error);
-  if (const int code = SelectFriend(batch_options, &log, &out); code != kExitOk)
+  std::vector<std::string> association_warnings;
+  if (const int code =
+          SelectFriend(batch_options, &log, &out, &association_warnings);
+      code != kExitOk) {
     return code;
+  }
 
   std::vector<Calibration> results;
   BatchResult batch;
@@ -69,6 +73,10 @@ int RunCalibrate() {
   if (run_baseline) {
     baseline = CalibrateEpochAverage(log, baseline_options);
     results.push_back(baseline.calibration);
+  }
+  for (Calibration& c : results) {
+    c.warnings.insert(c.warnings.end(), association_warnings.begin(),
+                      association_warnings.end());
   }
   bool ok = out.Write("calibration.json", CalibrationsToJson(results), &error);
   if (ok && run_batch && batch.calibration.IsUsable()) {

@@ -99,7 +99,8 @@ bool AssociationOptionsFromFlags(const Network& network,
   return true;
 }
 
-int SelectFriend(const BatchOptions& batch, FlightLog* log, OutputFolder* out) {
+int SelectFriend(const BatchOptions& batch, FlightLog* log, OutputFolder* out,
+                 std::vector<std::string>* warnings) {
   if (FLAGS_friend.empty()) return kExitOk;
   if (FLAGS_friend != "auto")
     return BadInput("calibrate: --friend must be auto or empty, got '" +
@@ -127,6 +128,8 @@ int SelectFriend(const BatchOptions& batch, FlightLog* log, OutputFolder* out) {
                  association.message.c_str());
     return kExitEstimationFailed;
   }
+  for (const std::string& w : association.warnings)
+    warnings->push_back("friend association: " + w);
   *log = FriendRows(*log, association);
   return kExitOk;
 }

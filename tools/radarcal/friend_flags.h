@@ -29,7 +29,9 @@ bool AssociationOptionsFromFlags(const Network& network,
 // the summary and replaces `log` by the friend's rows. Returns kExitOk to go
 // on, else the exit code (2: bad input, 3: ambiguous or failed; the folder is
 // then committed with association.json alone, for the reasons).
-int SelectFriend(const BatchOptions& batch, FlightLog* log, OutputFolder* out);
+// The association's warnings go to *warnings (for calibration.json).
+int SelectFriend(const BatchOptions& batch, FlightLog* log, OutputFolder* out,
+                 std::vector<std::string>* warnings);
 
 }  // namespace radarcal::cli
 
