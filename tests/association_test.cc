@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/sim/telemetry_sim.h"
 #include "test_util.h"
 
 namespace radarcal {
@@ -59,6 +60,21 @@ TEST(Association, RejectsASecondDroneAndJoinsBrokenTracks) {
                                 flight.truth.radars[r].azimuth_bias_rad)),
               DegToRad(0.5));
   }
+}
+
+TEST(Association, WithADroneLogIsAMatchingAgainstIt) {
+  const SimulatedFlight flight =
+      SimulateOrFail(LoadProblem("scene_second_drone"), 6);
+  FlightLog log = flight.log;
+  TelemetrySimOptions options;
+  options.clock_offset_s = 10.0;
+  log.telemetry = SimulateTelemetry(flight.path, 6, options);
+  const Association a = AssociateFriend(log, AssociationOptions());
+  ASSERT_TRUE(a.ok()) << a.message;
+  EXPECT_EQ(a.message, "matched against the drone log");
+  const Shares s = Count(flight, a);
+  EXPECT_EQ(s.other_taken, 0);
+  EXPECT_EQ(s.friend_kept, s.friend_rows);
 }
 
 TEST(Association, SpeedHintRejectsTheOthers) {

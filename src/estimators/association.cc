@@ -12,6 +12,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/core/median.h"
 #include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/telemetry.h"
 
 namespace radarcal {
 namespace {
@@ -407,6 +408,10 @@ namespace {
 // The fitted friend: trajectory, each radar's bias and whitening sigmas.
 struct Fit {
   BatchResult batch;
+  // With a drone log: its positions, at stamped = radar time + clock offset,
+  // stand in for the batch trajectory.
+  const DroneTelemetry* drone_log = nullptr;
+  double drone_log_clock_offset_s = 0.0;
   std::vector<double> bias_rad;
   std::vector<double> range_sigma_m;
   std::vector<double> azimuth_sigma_rad;
@@ -438,6 +443,10 @@ bool FitFriend(const Context& c, const std::vector<Track>& tracks,
 
 // The fitted position at t, false outside the trajectory's segments.
 bool FittedPosition(const Fit& fit, double t, Eigen::Vector3d* position) {
+  if (fit.drone_log != nullptr) {
+    return DroneLogPosition(*fit.drone_log, t + fit.drone_log_clock_offset_s,
+                            position);
+  }
   const KnotGrid& grid = fit.batch.grid;
   if (grid.count < 2) return false;
   const int a = grid.Bracket(t);
@@ -675,6 +684,70 @@ void JudgeRival(const Context& c, const Candidate& best, const Candidate& rival,
 
 }  // namespace
 
+namespace {
+
+// Each radar's bias from the azimuth residuals of its chosen tracks against
+// the fit (circular mean); NaN for a radar without any.
+std::vector<double> BiasesFromChosen(const Context& c,
+                                     const std::vector<Track>& tracks,
+                                     const Fit& fit,
+                                     const std::vector<TrackAssessment>& a) {
+  const size_t n = c.log->network.radars.size();
+  std::vector<double> sin_sum(n, 0.0), cos_sum(n, 0.0), bias(n, kNaN);
+  for (size_t t = 0; t < tracks.size(); ++t) {
+    if (!a[t].chosen) continue;
+    const int r = tracks[t].radar;
+    const Eigen::Vector3d site = c.log->network.radars[r].position_enu_m;
+    for (int row : tracks[t].rows) {
+      const Measurement& m = c.log->measurements[row];
+      Eigen::Vector3d x;
+      if (!FittedPosition(fit, m.time_s, &x)) continue;
+      const double d =
+          m.azimuth_rad - std::atan2(x.x() - site.x(), x.y() - site.y());
+      sin_sum[r] += std::sin(d);
+      cos_sum[r] += std::cos(d);
+    }
+  }
+  for (size_t r = 0; r < n; ++r) {
+    if (sin_sum[r] != 0.0 || cos_sum[r] != 0.0)
+      bias[r] = std::atan2(sin_sum[r], cos_sum[r]);
+  }
+  return bias;
+}
+
+// With a drone log the association is a matching against it: every track's
+// ranges against the log's positions (bias-free), then, with each radar's
+// bias from the tracks that matched, ranges and azimuths together.
+bool MatchDroneLog(const Context& c, const std::vector<Track>& tracks,
+                   Association* out, std::string* why) {
+  const TelemetryModel& model = c.options->batch.model.telemetry;
+  Fit fit;
+  fit.drone_log = &c.log->telemetry;
+  fit.drone_log_clock_offset_s = CheckTelemetry(*c.log, model).clock_offset_s;
+  const size_t n = c.log->network.radars.size();
+  fit.bias_rad.assign(n, kNaN);
+  fit.azimuth_sigma_rad = c.azimuth_sigma_rad;
+  for (size_t r = 0; r < n; ++r)
+    fit.range_sigma_m.push_back(
+        std::hypot(c.range_sigma_m[r], 2.0 * model.default_sigma_m));
+  for (int pass = 0; pass < 2; ++pass) {
+    int chosen = 0;
+    for (size_t t = 0; t < tracks.size(); ++t) {
+      if (!tracks[t].alive) continue;
+      TestTrack(c, tracks[t], fit, &out->tracks[t]);
+      chosen += out->tracks[t].chosen ? 1 : 0;
+    }
+    if (chosen == 0) {
+      *why = "no track matches the drone log";
+      return false;
+    }
+    fit.bias_rad = BiasesFromChosen(c, tracks, fit, out->tracks);
+  }
+  return true;
+}
+
+}  // namespace
+
 Association AssociateFriend(const FlightLog& log,
                             const AssociationOptions& options) {
   Association out;
@@ -695,6 +768,20 @@ Association AssociateFriend(const FlightLog& log,
     out.component_detections.push_back(groups[g].detections);
     for (int t : groups[g].tracks)
       out.tracks[t].component = static_cast<int>(g);
+  }
+  if (!log.telemetry.empty()) {
+    std::string why;
+    if (!MatchDroneLog(c, tracks, &out, &why)) {
+      out.message = why;
+      return out;
+    }
+    for (TrackAssessment& a : out.tracks) {
+      if (!a.chosen && a.reason.empty()) a.reason = "other target";
+    }
+    Summarize(c, tracks, &out);
+    out.status = AssociationStatus::kOk;
+    out.message = "matched against the drone log";
+    return out;
   }
   std::string why = "no target is seen consistently by 2 or more radars";
   const std::vector<Candidate> candidates =

@@ -9,12 +9,9 @@
 #include "radarcal/estimators/cost_functions.h"
 
 namespace radarcal {
-namespace {
 
-// The log's position at stamped time `stamp_s`, linear between fixes at most
-// 5 s apart; false outside.
-bool LogPosition(const DroneTelemetry& log, double stamp_s,
-                 Eigen::Vector3d* position) {
+bool DroneLogPosition(const DroneTelemetry& log, double stamp_s,
+                      Eigen::Vector3d* position) {
   const std::vector<TelemetryFix>& f = log.fixes;
   auto it = std::lower_bound(
       f.begin(), f.end(), stamp_s,
@@ -29,6 +26,8 @@ bool LogPosition(const DroneTelemetry& log, double stamp_s,
   return true;
 }
 
+namespace {
+
 double FixSigma(const TelemetryFix& fix, int axis, double default_sigma_m) {
   const double s = fix.sigma_enu_m[axis];
   return std::isfinite(s) && s > 0.0 ? s : default_sigma_m;
@@ -36,18 +35,23 @@ double FixSigma(const TelemetryFix& fix, int axis, double default_sigma_m) {
 
 // Ranges within the gate for clock offset `offset_s`, of the `tested` ones.
 int RangesExplained(const FlightLog& log, const std::vector<int>& rows,
-                    double offset_s, double gate_m, int* tested) {
+                    double offset_s, double gate_m, int* tested,
+                    double* clipped_sum_sq = nullptr) {
   int inside = 0;
   *tested = 0;
+  double sum = 0.0;
   for (int i : rows) {
     const Measurement& m = log.measurements[i];
     Eigen::Vector3d p;
-    if (!LogPosition(log.telemetry, m.time_s + offset_s, &p)) continue;
+    if (!DroneLogPosition(log.telemetry, m.time_s + offset_s, &p)) continue;
     ++*tested;
     const double predicted =
         (p - log.network.radars[m.radar].position_enu_m).norm();
-    if (std::abs(m.range_m - predicted) <= gate_m) ++inside;
+    const double residual = std::abs(m.range_m - predicted);
+    if (residual <= gate_m) ++inside;
+    sum += std::min(residual, gate_m) * std::min(residual, gate_m);
   }
+  if (clipped_sum_sq != nullptr) *clipped_sum_sq = sum;
   return inside;
 }
 
@@ -82,6 +86,19 @@ TelemetryCheck CheckTelemetry(const FlightLog& log,
         (inside == best && std::abs(offset) < std::abs(check.clock_offset_s))) {
       best = inside;
       best_tested = tested;
+      check.clock_offset_s = offset;
+    }
+  }
+  // Refined between the grid's neighbours by the clipped squared residuals.
+  const double coarse = check.clock_offset_s;
+  double best_sum = 1e300;
+  for (int k = -10; k <= 10; ++k) {
+    const double offset = coarse + 0.1 * k * model.clock_search_step_s;
+    int tested = 0;
+    double sum = 0.0;
+    RangesExplained(log, rows, offset, gate_m, &tested, &sum);
+    if (tested == best_tested && sum < best_sum) {
+      best_sum = sum;
       check.clock_offset_s = offset;
     }
   }

@@ -28,6 +28,11 @@
 //    the friend but fits a batch trajectory of its own is a second target:
 //    with >= ambiguity_ratio of the friend's detections the association is
 //    ambiguous (no guess), with >= warn_ratio it warns.
+// With a drone log (FlightLog::telemetry) the association is a matching
+// against it instead: every track's ranges against the log's positions at its
+// clock offset (estimators/telemetry.h), gated at 4 sigmas (range sigma and
+// twice the log's), then with each radar's bias from the tracks that matched,
+// ranges and azimuths together.
 #ifndef RADARCAL_ESTIMATORS_ASSOCIATION_H_
 #define RADARCAL_ESTIMATORS_ASSOCIATION_H_
 
@@ -47,7 +52,7 @@ struct AssociationOptions {
   bool use_area = false;  // the friend stays within area_radius_m of centre
   Eigen::Vector2d area_centre_enu_m = Eigen::Vector2d::Zero();
   double area_radius_m = 0.0;
-  int min_track_detections = 5;  // shorter tracks are rejected
+  int min_track_detections = 1;  // shorter tracks are rejected
   double min_speed_mps = 0.0;    // a track's median speed outside
   double max_speed_mps = kNaN;   // [min, max] is rejected (NaN: no max)
   // Tests.

@@ -33,6 +33,11 @@ struct TelemetryCheck {
 TelemetryCheck CheckTelemetry(const FlightLog& log,
                               const TelemetryModel& model);
 
+// The log's position at its own stamped time, linear between fixes at most
+// 5 s apart; false outside.
+bool DroneLogPosition(const DroneTelemetry& log, double stamp_s,
+                      Eigen::Vector3d* position);
+
 // Cost of one fix on 2D knots: knot a, knot b (east, north), the height, the
 // clock offset and the position offset east, north, up (1 each).
 struct TelemetryError2d {
