@@ -12,6 +12,7 @@
 #include "radarcal/io/association_io.h"
 #include "radarcal/io/format.h"
 #include "radarcal/sim/simulator.h"
+#include "radarcal/sim/telemetry_sim.h"
 
 namespace radarcal {
 namespace {
@@ -31,7 +32,8 @@ bool SquaredError(const Calibration& calibration, const SimulationTruth& truth,
 }
 
 AssociationRun OneRun(const Problem& problem, long run, std::uint64_t seed,
-                      const AssociationOptions& options) {
+                      const AssociationOptions& options,
+                      double drone_log_sigma_m) {
   AssociationRun out;
   out.run = run;
   out.seed = DeriveSeed(seed, static_cast<std::uint64_t>(run));
@@ -40,6 +42,13 @@ AssociationRun OneRun(const Problem& problem, long run, std::uint64_t seed,
   if (!Simulate(problem, out.seed, SimulateOptions(), &flight, &error)) {
     out.status = "failed";
     return out;
+  }
+  if (drone_log_sigma_m > 0.0) {
+    TelemetrySimOptions log_options;
+    log_options.sigma_h_m = log_options.sigma_v_m = drone_log_sigma_m;
+    log_options.clock_offset_s = 10.0;
+    flight.log.telemetry =
+        SimulateTelemetry(flight.path, out.seed, log_options);
   }
   const Association a = AssociateFriend(flight.log, options);
   out.status = AssociationStatusName(a.status);
@@ -56,6 +65,7 @@ AssociationRun OneRun(const Problem& problem, long run, std::uint64_t seed,
       clean.measurements.back().track_id.clear();
     }
   }
+  clean.telemetry = flight.log.telemetry;  // like for like
   out.radars = static_cast<int>(flight.truth.radars.size());
   out.clean_ok = SquaredError(CalibrateBatch(clean, options.batch).calibration,
                               flight.truth, &out.clean_sq_error);
@@ -86,7 +96,7 @@ void Wilson(double k, double n, double* low, double* high) {
 
 std::vector<AssociationRun> RunAssociationStudy(
     const Problem& problem, long runs, std::uint64_t seed, int threads,
-    const AssociationOptions& options) {
+    const AssociationOptions& options, double drone_log_sigma_m) {
   std::vector<AssociationRun> out(runs);
   std::atomic<long> next{0};
   const int n =
@@ -97,7 +107,7 @@ std::vector<AssociationRun> RunAssociationStudy(
   for (int t = 0; t < n; ++t) {
     pool.emplace_back([&] {
       for (long i = next++; i < runs; i = next++)
-        out[i] = OneRun(problem, i, seed, options);
+        out[i] = OneRun(problem, i, seed, options, drone_log_sigma_m);
     });
   }
   for (std::thread& t : pool) t.join();

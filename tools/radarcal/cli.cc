@@ -96,7 +96,8 @@ const std::vector<Command>& Commands() {
        "--problem=F --runs=N --seed=S --output_dir=D [--threads=T] "
        "[--friend_speed=a,b] [--friend_window=t0,t1]",
        Concat({{"problem", "runs", "seed", "threads", "output_dir",
-                "friend_window", "friend_speed", "friend_min_detections"},
+                "friend_window", "friend_speed", "friend_min_detections",
+                "drone_log_sigma_m"},
                kBatchFlags}),
        RunFriendStudy},
       {"merge",

@@ -8,6 +8,7 @@
 #include "friend_flags.h"
 #include "output_folder.h"
 #include "radarcal/study/association_study.h"
+#include "telemetry_flags.h"
 
 DECLARE_int64(runs);
 DECLARE_int32(threads);
@@ -34,8 +35,9 @@ int RunFriendStudy() {
   }
   OutputFolder out(FLAGS_output_dir);
   if (!out.CheckUsable(&error)) return BadInput(error);
-  const std::vector<AssociationRun> runs = RunAssociationStudy(
-      problem, FLAGS_runs, FLAGS_seed, FLAGS_threads, options);
+  const std::vector<AssociationRun> runs =
+      RunAssociationStudy(problem, FLAGS_runs, FLAGS_seed, FLAGS_threads,
+                          options, FLAGS_drone_log_sigma_m);
   const std::string summary = AssociationSummaryMarkdown(problem.name, runs);
   if (!out.Write("runs.csv", AssociationRunsCsv(runs), &error) ||
       !out.Write("summary.md", summary, &error)) {

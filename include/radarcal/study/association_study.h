@@ -30,10 +30,12 @@ struct AssociationRun {
   bool clean_ok = false, associated_ok = false;
 };
 
-// Runs [0, runs) on `threads` threads (0: one per core), in run order.
+// Runs [0, runs) on `threads` threads (0: one per core), in run order. With
+// drone_log_sigma_m > 0 every flight also has a drone log (5 Hz, that GNSS
+// sigma, a 10 s clock offset), so the association matches against it.
 std::vector<AssociationRun> RunAssociationStudy(
     const Problem& problem, long runs, std::uint64_t seed, int threads,
-    const AssociationOptions& options);
+    const AssociationOptions& options, double drone_log_sigma_m = 0.0);
 
 // runs.csv of the study (one line per run) and its summary in Markdown: kept
 // and taken shares with Wilson 95% intervals, statuses, silent wrong
