@@ -49,6 +49,7 @@ bool BatchModel::Check(std::string* why) const {
     return fail(
         "azimuth_range_slope_prior_sigma_deg_per_km must lie in (0, 60]");
   }
+  if (!telemetry.Check(why)) return false;
   return true;
 }
 
@@ -436,6 +437,7 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   AddClockOffsets(b);
   AddAzimuthTerms(b);
   AddMeasurements(b, losses);
+  AddTelemetry(log, model.telemetry, grid, parameters, problem, blocks);
 }
 
 }  // namespace radarcal

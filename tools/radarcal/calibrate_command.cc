@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "common_flags.h"
+#include "friend_flags.h"
 #include "output_folder.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/epoch_average.h"
@@ -15,6 +16,7 @@
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/tables_io.h"
 #include "report.h"
+#include "telemetry_flags.h"
 
 DEFINE_bool(epoch_deltas, false,
             "calibrate: also write epoch_average's per-epoch deltas "
@@ -41,7 +43,10 @@ int RunCalibrate() {
   std::string error;
   if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
     return BadInput(error);
-  if (!FilterTrack(FLAGS_track_id, &log, &error)) return BadInput(error);
+  if (!FilterTrack(FLAGS_track_id, &log, &error) ||
+      !ReadDroneLogFromFlags(&log, &error)) {
+    return BadInput(error);
+  }
   BatchOptions batch_options;
   EpochAverageOptions baseline_options;
   if ((run_batch && !BatchOptionsFromFlags(&batch_options, &error)) ||
@@ -51,6 +56,12 @@ int RunCalibrate() {
   }
   OutputFolder out(FLAGS_output_dir);
   if (!out.CheckUsable(&error)) return BadInput(error);
+  std::vector<std::string> association_warnings;
+  if (const int code =
+          SelectFriend(batch_options, &log, &out, &association_warnings);
+      code != kExitOk) {
+    return code;
+  }
 
   std::vector<Calibration> results;
   BatchResult batch;
@@ -62,6 +73,10 @@ int RunCalibrate() {
   if (run_baseline) {
     baseline = CalibrateEpochAverage(log, baseline_options);
     results.push_back(baseline.calibration);
+  }
+  for (Calibration& c : results) {
+    c.warnings.insert(c.warnings.end(), association_warnings.begin(),
+                      association_warnings.end());
   }
   bool ok = out.Write("calibration.json", CalibrationsToJson(results), &error);
   if (ok && run_batch && batch.calibration.IsUsable()) {

@@ -14,9 +14,11 @@
 
 #include "commands.h"
 #include "common_flags.h"
+#include "friend_flags.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
 #include "route_flags.h"
+#include "telemetry_flags.h"
 
 namespace radarcal::cli {
 namespace {
@@ -52,7 +54,8 @@ const std::vector<Command>& Commands() {
        Concat({{"problem", "seed", "output_dir", "write_sigmas", "format",
                 "start_time_utc", "trajectory_step_s", "network", "route"},
                kRouteShapeFlags,
-               kNominalRadarFlags}),
+               kNominalRadarFlags,
+               kSimulateDroneLogFlags}),
        RunSimulate},
       {"import",
        "read a field log (SAPIENT BSI Flex 335 v2.0, ASTERIX CAT048 raw or "
@@ -66,9 +69,12 @@ const std::vector<Command>& Commands() {
        "estimate every radar's azimuth correction from a flight log",
        "--network=F --measurements=F --output_dir=D "
        "[--estimator=batch|epoch_average|"
-       "both] [--target_height_m=H] [--track_id=K]",
+       "both] [--target_height_m=H] [--track_id=K] [--friend=auto] "
+       "[--drone_log=F]",
        Concat({{"network", "measurements", "output_dir", "estimator",
                 "track_id", "epoch_deltas"},
+               kFriendFlags,
+               kDroneLogFlags,
                kBatchFlags,
                kBaselineFlags}),
        RunCalibrate},
@@ -88,6 +94,16 @@ const std::vector<Command>& Commands() {
                kBatchFlags,
                kBaselineFlags}),
        RunStudy},
+      {"friend_study",
+       "association study of a scene problem: friend detections kept, "
+       "others taken, ambiguities, batch error against the clean flight",
+       "--problem=F --runs=N --seed=S --output_dir=D [--threads=T] "
+       "[--friend_speed=a,b] [--friend_window=t0,t1]",
+       Concat({{"problem", "runs", "seed", "threads", "output_dir",
+                "friend_window", "friend_speed", "friend_min_detections",
+                "drone_log_sigma_m"},
+               kBatchFlags}),
+       RunFriendStudy},
       {"merge",
        "combine study shards into one study folder",
        "--inputs=D1,D2,... --output_dir=D",
@@ -104,6 +120,7 @@ const std::vector<Command>& Commands() {
                 "track_id", "route", "expected"},
                kRouteShapeFlags,
                kNominalRadarFlags,
+               kDroneLogFlags,
                kBatchFlags}),
        RunCrlb},
       {"plan",

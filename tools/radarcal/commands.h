@@ -10,6 +10,7 @@ int RunCalibrate();
 int RunCrlb();
 int RunExpectedCrlb();  // crlb --route / --expected
 int RunDemo();
+int RunFriendStudy();
 int RunImport();
 int RunMerge();
 int RunPlan();

@@ -19,6 +19,7 @@
 #include "route_flags.h"
 
 DECLARE_bool(expected);
+#include "telemetry_flags.h"
 
 namespace radarcal::cli {
 namespace {
@@ -92,7 +93,10 @@ int RunCrlb() {
     FlightLog log;
     if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
       return BadInput(error);
-    if (!FilterTrack(FLAGS_track_id, &log, &error)) return BadInput(error);
+    if (!FilterTrack(FLAGS_track_id, &log, &error) ||
+        !ReadDroneLogFromFlags(&log, &error)) {
+      return BadInput(error);
+    }
     const BatchResult result = CalibrateBatch(log, options);
     if (!result.calibration.IsUsable()) {
       std::fprintf(

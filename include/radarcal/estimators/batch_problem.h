@@ -8,6 +8,7 @@
 #include <ceres/ceres.h>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "radarcal/core/azimuth_model.h"
 #include "radarcal/core/types.h"
+#include "radarcal/estimators/telemetry_model.h"
 
 namespace radarcal {
 
@@ -58,6 +60,8 @@ struct BatchModel {
   std::vector<std::array<bool, kNumAzimuthTerms>> radar_azimuth_terms;
   double azimuth_harmonic_prior_sigma_deg = 5.0;
   double azimuth_range_slope_prior_sigma_deg_per_km = 2.0;
+  // The drone log's terms, used when the log carries one.
+  TelemetryModel telemetry;
 
   bool Check(std::string* why) const;
   // The terms radar r estimates, in AzimuthTerm order.
@@ -183,6 +187,11 @@ class BatchParameters {
   const double* azimuth_term(int r, int term) const {
     return azimuth_bias(0) + 3 * num_radars_ + r * kNumAzimuthTerms + term;
   }
+  // The drone log's unknowns (estimators/telemetry.cc): [0] clock offset (s,
+  // NaN until the clock search set it), [1..3] position offset east, north,
+  // up (m), [4] the number of fixes in the problem.
+  double* telemetry() { return telemetry_; }
+  const double* telemetry() const { return telemetry_; }
 
   // True when `block` is one of the knots.
   bool IsKnot(const double* block) const {
@@ -200,6 +209,8 @@ class BatchParameters {
   int knot_dim_ = 2;
   int num_radars_ = 0;
   std::vector<double> values_;
+  double telemetry_[5] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0,
+                          0.0, 0.0};
 };
 
 // Residual block ids of a built problem, for evaluation and bookkeeping.
@@ -223,6 +234,12 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<ceres::LossFunction*>& losses,
                        BatchParameters* parameters, ceres::Problem* problem,
                        BatchBlocks* blocks);
+
+// The drone log's fixes as measurements of the knots, its clock offset and
+// position offset (estimators/telemetry.cc); nothing without a log.
+void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
+                  const KnotGrid& grid, BatchParameters* parameters,
+                  ceres::Problem* problem, BatchBlocks* blocks);
 
 // Problem options for BuildBatchProblem: the problem owns the cost functions
 // but not the loss functions.
