@@ -45,15 +45,18 @@ std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
     ++dof;
   }
   if (dof == 0) return "";
-  if (!(rc.azimuth_term_inflation <= kTermInflationLimit)) {
-    const double grow = std::isfinite(rc.azimuth_term_inflation)
-                            ? rc.azimuth_term_inflation
-                            : 0.0;
+  const double p = ChiSquareSurvival(statistic, dof);
+  const double inflation = rc.azimuth_term_inflation;
+  const bool separated =
+      inflation <= kAutoTermInflationLimit ||
+      (inflation <= kTermInflationLimit && p < p_threshold * p_threshold);
+  if (!separated) {
+    const double grow = std::isfinite(inflation) ? inflation : 0.0;
     return "not separated from the bias by the route (its bias sigma would "
            "grow " +
-           std::to_string(static_cast<int>(std::round(grow))) + "x)";
+           std::to_string(grow).substr(0, 4) + "x, Wald p = " +
+           std::to_string(p) + ")";
   }
-  const double p = ChiSquareSurvival(statistic, dof);
   if (!(p < p_threshold))
     return "not supported once fitted (Wald p = " + std::to_string(p) + ")";
   return "";

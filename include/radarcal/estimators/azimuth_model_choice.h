@@ -7,7 +7,10 @@
 //    per term at the diagnostics' p threshold (a Wald test, the terms taken
 //    as uncorrelated), and
 //  - the route separates them from its bias: its bias sigma is at most
-//    kTermInflationLimit times the sigma with the terms known;
+//    kAutoTermInflationLimit times the sigma with the terms known, or up to
+//    kTermInflationLimit times when the Wald test's p-value is below the
+//    threshold squared (a term that costs the bias that much must be
+//    overwhelmingly there);
 // otherwise it goes back to the constant model, with a warning that says why,
 // and the flight is fitted once more with the terms that stay. What was chosen
 // is in Calibration::azimuth_model.
@@ -24,8 +27,14 @@
 namespace radarcal {
 
 // A radar whose terms make its bias sigma grow by more than this over the
-// sigma with the terms known is not separated from them by the route.
+// sigma with the terms known is not separated from them by the route (a
+// warning with an explicit model).
 inline constexpr double kTermInflationLimit = 3.0;
+// The automatic choice keeps a term beyond this only when it is overwhelmingly
+// supported: a false alarm's term that is barely separated costs its radar
+// more than a missed one (one such flight in 200 clean paper flights, Wald
+// p = 3e-5, inflation 2.96: its bias 12 bounds off).
+inline constexpr double kAutoTermInflationLimit = 1.5;
 
 using AzimuthTermSet = std::array<bool, kNumAzimuthTerms>;
 
