@@ -54,8 +54,8 @@ std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
     const double grow = std::isfinite(inflation) ? inflation : 0.0;
     return "not separated from the bias by the route (its bias sigma would "
            "grow " +
-           std::to_string(grow).substr(0, 4) + "x, Wald p = " +
-           std::to_string(p) + ")";
+           std::to_string(grow).substr(0, 4) +
+           "x, Wald p = " + std::to_string(p) + ")";
   }
   if (!(p < p_threshold))
     return "not supported once fitted (Wald p = " + std::to_string(p) + ")";
