@@ -15,21 +15,8 @@
 namespace {
 
 radarcal::ImportOptions FixedOptions() {
-  radarcal::Network network;
-  const double corners[4][2] = {{-1000.0, -1000.0},
-                                {1000.0, -1000.0},
-                                {1000.0, 1000.0},
-                                {-1000.0, 1000.0}};
-  for (int i = 0; i < 4; ++i) {
-    radarcal::RadarSite radar;
-    radar.id = "R" + std::to_string(i + 1);
-    radar.position_enu_m = Eigen::Vector3d(corners[i][0], corners[i][1], 2.0);
-    radar.asterix_sac = 25;
-    radar.asterix_sic = i + 1;
-    network.radars.push_back(radar);
-  }
   radarcal::ImportOptions options;
-  options.network = network;
+  options.network = radarcal::FuzzSquareNetwork();
   return options;
 }
 

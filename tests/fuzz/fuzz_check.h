@@ -18,6 +18,25 @@
 
 namespace radarcal {
 
+// The fixed network the harnesses read against: R1..R4 on the corners of the
+// paper's 2 km square, antennas 2 m up, ASTERIX SAC/SIC 25/1..25/4.
+inline Network FuzzSquareNetwork() {
+  Network network;
+  const double corners[4][2] = {{-1000.0, -1000.0},
+                                {1000.0, -1000.0},
+                                {1000.0, 1000.0},
+                                {-1000.0, 1000.0}};
+  for (int i = 0; i < 4; ++i) {
+    RadarSite radar;
+    radar.id = "R" + std::to_string(i + 1);
+    radar.position_enu_m = Eigen::Vector3d(corners[i][0], corners[i][1], 2.0);
+    radar.asterix_sac = 25;
+    radar.asterix_sic = i + 1;
+    network.radars.push_back(radar);
+  }
+  return network;
+}
+
 // Aborts with `what` when `condition` is false.
 inline void FuzzAssert(bool condition, const char* what,
                        const std::string& detail = "") {

@@ -12,29 +12,10 @@
 #include "radarcal/core/limits.h"
 #include "radarcal/io/measurements_io.h"
 
-namespace {
-
-radarcal::Network FixedNetwork() {
-  radarcal::Network network;
-  const double corners[4][2] = {{-1000.0, -1000.0},
-                                {1000.0, -1000.0},
-                                {1000.0, 1000.0},
-                                {-1000.0, 1000.0}};
-  for (int i = 0; i < 4; ++i) {
-    radarcal::RadarSite radar;
-    radar.id = "R" + std::to_string(i + 1);
-    radar.position_enu_m = Eigen::Vector3d(corners[i][0], corners[i][1], 2.0);
-    network.radars.push_back(radar);
-  }
-  return network;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
                                       std::size_t size) {
   using namespace radarcal;
-  static const Network network = FixedNetwork();
+  static const Network network = radarcal::FuzzSquareNetwork();
   const std::string name = "measurements.csv";
   std::vector<Measurement> rows;
   std::string error;
