@@ -45,17 +45,11 @@ TEST(AzimuthModel, TrueBearingInvertsTheModel) {
 // The autodiff Jacobian of the residual with terms against central
 // differences, at a point where every term is non-zero (2D and 3D knots).
 TEST(AzimuthModel, ResidualJacobianMatchesNumericalDifferences) {
+  const NoiseSigmas sigmas{1.0, DegToRad(1.0), DegToRad(1.0), false};
   for (int dim : {2, 3}) {
-    MeasurementSample s{Eigen::Vector3d(100.0, -50.0, 3.0),
-                        10.3,
-                        10.0,
-                        1.0,
-                        900.0,
-                        0.7,
-                        dim == 3 ? 0.02 : std::nan(""),
-                        1.0,
-                        DegToRad(1.0),
-                        DegToRad(1.0)};
+    MeasurementSample s{
+        Eigen::Vector3d(100.0, -50.0, 3.0), 10.3,   10.0, 1.0, 900.0, 0.7,
+        dim == 3 ? 0.02 : std::nan(""),     &sigmas};
     const std::vector<int> terms = {kHarmonic1Cos, kHarmonic1Sin, kHarmonic2Cos,
                                     kHarmonic2Sin, kRangeSlope};
     std::unique_ptr<ceres::CostFunction> cost(

@@ -16,6 +16,12 @@
 namespace radarcal {
 namespace {
 
+// The sigmas every test sample is whitened with.
+const NoiseSigmas& TestSigmas() {
+  static const NoiseSigmas sigmas{0.8, DegToRad(1.2), DegToRad(0.5), false};
+  return sigmas;
+}
+
 MeasurementSample Sample(double azimuth_deg, double elevation_deg = kNaN) {
   MeasurementSample s;
   s.antenna_enu_m = Eigen::Vector3d(100.0, -50.0, 2.0);
@@ -25,9 +31,7 @@ MeasurementSample Sample(double azimuth_deg, double elevation_deg = kNaN) {
   s.range_m = 1000.0;
   s.azimuth_rad = DegToRad(azimuth_deg);
   s.elevation_rad = DegToRad(elevation_deg);
-  s.range_sigma_m = 0.8;
-  s.azimuth_sigma_rad = DegToRad(1.2);
-  s.elevation_sigma_rad = DegToRad(0.5);
+  s.sigma = &TestSigmas();
   return s;
 }
 
@@ -62,6 +66,30 @@ TEST(RangeAzimuthError, ExactResidualsAcrossTheNorthSeam) {
           << measured_deg << " " << bias_deg;
     }
   }
+}
+
+// The residuals read the radar's sigmas at every evaluation: a sigma changed
+// in place rewhitens them (the batch fit refines sigmas without a rebuild),
+// for the autodiff and the hand-written functor alike.
+TEST(RangeAzimuthError, SigmaChangedInPlaceRewhitens) {
+  NoiseSigmas sigmas{2.0, DegToRad(1.0), DegToRad(1.0), false};
+  MeasurementSample s = Sample(0.5);
+  s.sigma = &sigmas;
+  const double knot[2] = {100.0, 950.0};
+  const double height = 32.0, bias = 0.0, zero = 0.0;
+  const double* parameters[] = {knot, knot, &height, &bias, &zero, &zero};
+  RangeAzimuthError error(s);
+  RangeAzimuthAnalyticCost analytic(s);
+  double before[2], after[2], analytic_after[2];
+  ASSERT_TRUE(error(knot, knot, &height, &bias, &zero, &zero, before));
+  sigmas.range_m = 0.5;
+  sigmas.azimuth_rad = DegToRad(0.25);
+  ASSERT_TRUE(error(knot, knot, &height, &bias, &zero, &zero, after));
+  ASSERT_TRUE(analytic.Evaluate(parameters, analytic_after, nullptr));
+  EXPECT_NEAR(after[0], 4.0 * before[0], 1e-12 * std::abs(after[0]));
+  EXPECT_NEAR(after[1], 4.0 * before[1], 1e-12 * std::abs(after[1]));
+  EXPECT_NEAR(analytic_after[0], after[0], 1e-9);
+  EXPECT_NEAR(analytic_after[1], after[1], 1e-9);
 }
 
 // Due south: the model azimuth is +-180 deg; residuals must not jump by 360

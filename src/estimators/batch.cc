@@ -27,9 +27,9 @@
 namespace radarcal {
 namespace {
 
-// An estimated azimuth sigma is re-estimated from the fit; the residuals are
-// rebuilt with it when it moves by more than this fraction (clutter inflates
-// the fit-free estimate).
+// An estimated azimuth sigma is re-estimated from the fit; the problem is
+// solved again with it when it moves by more than this fraction (clutter
+// inflates the fit-free estimate).
 constexpr double kSigmaRefitThreshold = 0.05;
 // Clutter-mixture solves at most (each after an EM fit); another follows when
 // a share moved by more than this (or a sigma by kSigmaRefitThreshold).
@@ -39,9 +39,6 @@ constexpr double kShareRefitThreshold = 0.01;
 constexpr double kPoorStartSigmaRatio = 1.5;
 constexpr double kPoorStartShare = 0.01;
 constexpr int kMinResidualsForSigma = 20;
-// Below this the residuals are not rebuilt for a refined sigma: the outlier
-// test and the uncertainty would move by less than 1%.
-constexpr double kSigmaRebuildThreshold = 0.01;
 // Iteration steps below these count as converged: 1e-5 rad (6e-4 deg) is ~1.5%
 // of the paper network's bound and, with the ~5x per-iteration contraction of
 // the robust steps, leaves an error below 0.5% of it; noise-free data converge
@@ -286,6 +283,9 @@ struct BatchFit {
   std::unique_ptr<ceres::LossFunction> shared_loss;
   std::vector<MixtureLoss> mixture_losses;
   std::vector<ClutterMixture> mixtures;
+  // What the problem's measurement blocks hold: one per radar, pointing at
+  // its entry of `losses` (UseLosses).
+  std::vector<std::unique_ptr<ceres::LossFunctionWrapper>> problem_losses;
   bool mixture_fitted = false;
   int iterations = 0;  // solver iterations, all solves
   BuiltProblem built;
@@ -294,6 +294,16 @@ struct BatchFit {
 
   int num_radars() const {
     return static_cast<int>(log->network.radars.size());
+  }
+  // The problem is built once: its residuals read `sigmas` in place and apply
+  // each radar's loss through `problem_losses`, which these two update.
+  void SetSigmas(const std::vector<NoiseSigmas>& values) {
+    CHECK_EQ(values.size(), sigmas.size());
+    std::copy(values.begin(), values.end(), sigmas.begin());
+  }
+  void UseLosses() {
+    for (size_t r = 0; r < problem_losses.size(); ++r)
+      problem_losses[r]->Reset(losses[r], ceres::DO_NOT_TAKE_OWNERSHIP);
   }
 };
 
@@ -354,8 +364,15 @@ bool Initialize(const BatchModel& model, BatchFit* fit, std::string* why) {
 void BuildProblem(const BatchOptions& options, BatchFit* fit) {
   fit->shared_loss = MakeLoss(options.loss, options.loss_scale);
   fit->losses.assign(fit->num_radars(), fit->shared_loss.get());
+  std::vector<ceres::LossFunction*> problem_losses;
+  fit->problem_losses.clear();
+  for (ceres::LossFunction* loss : fit->losses) {
+    fit->problem_losses.push_back(std::make_unique<ceres::LossFunctionWrapper>(
+        loss, ceres::DO_NOT_TAKE_OWNERSHIP));
+    problem_losses.push_back(fit->problem_losses.back().get());
+  }
   fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                     fit->losses, &fit->parameters);
+                     problem_losses, &fit->parameters);
 }
 
 // Step 4: Levenberg-Marquardt, stopped once no reported unknown moves.
@@ -416,17 +433,14 @@ bool SolveUsably(const BatchOptions& options, BatchFit* fit,
 // residual and outlier flag. Estimated azimuth sigmas are refined from the
 // inlier residuals first: that changes the estimate only to second order in
 // their change, but the reported uncertainty and the outlier test to first
-// order, so the residuals are rebuilt with them (no second solve) before they
-// are classified.
+// order, so the residuals are classified with them (no second solve; the
+// problem reads the sigmas in place).
 bool SolveAndClassify(const BatchOptions& options, BatchFit* fit,
                       BatchResult* result, std::string* why) {
   if (!SolveUsably(options, fit, &result->summary, why)) return false;
   result->residuals = Classify(options, fit);
-  if (RefineAzimuthSigmas(result->residuals, &fit->sigmas)) {
-    fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                       fit->losses, &fit->parameters);
+  if (RefineAzimuthSigmas(result->residuals, &fit->sigmas))
     result->residuals = Classify(options, fit);
-  }
   return true;
 }
 
@@ -465,6 +479,7 @@ bool MixtureSolves(const BatchOptions& options, BatchFit* fit,
   fit->mixture_losses.assign(fit->num_radars(), MixtureLoss());
   for (int r = 0; r < fit->num_radars(); ++r)
     fit->losses[r] = &fit->mixture_losses[r];
+  fit->UseLosses();
   fit->mixture_fitted = true;
   MixtureChange change;
   for (int pass = 0; pass < kMaxMixtureSolves; ++pass) {
@@ -482,10 +497,6 @@ bool MixtureSolves(const BatchOptions& options, BatchFit* fit,
     }
     const bool settled = pass > 0 && change.sigma <= kSigmaRefitThreshold &&
                          change.share <= kShareRefitThreshold;
-    if (!settled || change.sigma > kSigmaRebuildThreshold) {
-      fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                         fit->losses, &fit->parameters);
-    }
     if (settled) {
       // The losses moved in place: classify with them.
       result->residuals = Classify(options, fit);
@@ -517,7 +528,7 @@ bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
     if (!SolveUsably(options, fit, &result->summary, why)) return false;
     FitMixturesFromScratch(options, fit, &result->residuals, &fitted);
   }
-  fit->sigmas = fitted;
+  fit->SetSigmas(fitted);
   if (MixtureSolves(options, fit, result, why)) return true;
   result->calibration.warnings.push_back(
       "the clutter mixture did not settle (" + *why +
@@ -526,9 +537,8 @@ bool FitMixturesAndSolve(const BatchOptions& options, BatchFit* fit,
   fit->mixture_fitted = false;
   fit->mixtures.clear();
   fit->losses.assign(fit->num_radars(), fit->shared_loss.get());
-  fit->sigmas = fit_free;
-  fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                     fit->losses, &fit->parameters);
+  fit->UseLosses();
+  fit->SetSigmas(fit_free);
   return SolveAndClassify(options, fit, result, why);
 }
 
@@ -859,6 +869,12 @@ BatchOptions::BatchOptions() {
   solver.function_tolerance = 1e-8;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-12;
+  // Ceres runs a projected line search after each trust-region step of a
+  // problem with bounds (the 2D drone height's lower bound). The LM step
+  // alone converges here, and the search cost 3 of the 7 Jacobian
+  // evaluations of a paper flight.
+  solver.max_num_line_search_step_size_iterations = 0;
+  solver.jacobi_scaling = false;
   solver.num_threads = 1;
   solver.logging_type = ceres::SILENT;
 }

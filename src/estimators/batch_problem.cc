@@ -379,14 +379,12 @@ void AddMeasurements(BuildContext& b,
   b.blocks->measurements.reserve(b.log.measurements.size());
   for (const Measurement& m : b.log.measurements) {
     const RadarSite& radar = b.log.network.radars[m.radar];
-    const NoiseSigmas& sigma = b.sigmas[m.radar];
     ceres::LossFunction* loss = losses.empty() ? nullptr : losses[m.radar];
     const int a = b.grid.Bracket(m.time_s);
     const MeasurementSample sample{
-        radar.position_enu_m, m.time_s,      b.grid.Time(a),
-        b.grid.interval_s,    m.range_m,     m.azimuth_rad,
-        m.elevation_rad,      sigma.range_m, sigma.azimuth_rad,
-        sigma.elevation_rad};
+        radar.position_enu_m, m.time_s,          b.grid.Time(a),
+        b.grid.interval_s,    m.range_m,         m.azimuth_rad,
+        m.elevation_rad,      &b.sigmas[m.radar]};
     ceres::ResidualBlockId id;
     const std::vector<int>& terms = radar_terms[m.radar];
     if (!terms.empty()) {

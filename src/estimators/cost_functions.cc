@@ -23,8 +23,8 @@ bool RangeAzimuthAnalyticCost::Evaluate(double const* const* parameters,
   const double up = height - s_.antenna_enu_m.z();
   const double horizontal2 = east * east + north * north;
   const double slant = std::sqrt(horizontal2 + up * up);
-  const double inv_range_sigma = 1.0 / s_.range_sigma_m;
-  const double inv_azimuth_sigma = 1.0 / s_.azimuth_sigma_rad;
+  const double inv_range_sigma = 1.0 / s_.sigma->range_m;
+  const double inv_azimuth_sigma = 1.0 / s_.sigma->azimuth_rad;
 
   residuals[0] = (slant + range_bias - s_.range_m) * inv_range_sigma;
   residuals[1] =

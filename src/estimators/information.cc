@@ -255,32 +255,46 @@ void Invert(const Eigen::MatrixXd& s, MarginalInformation* result) {
           : Eigen::MatrixXd(s.ldlt().solve(Eigen::MatrixXd::Identity(n, n)));
 }
 
-// B = sum_c u_c u_c^T (see the header), with `influence` = H_nn^-1 H_ni, and
-// the small-sample factor G / (G - 1) of G clusters.
-bool SandwichMeat(ceres::Problem* problem,
-                  const std::vector<ceres::ResidualBlockId>& residual_blocks,
-                  const MarginalOptions& options, const Layout& layout,
-                  const Eigen::MatrixXd& influence, Eigen::MatrixXd* meat,
-                  int* num_clusters) {
-  const std::vector<long>& clusters = options.clusters;
-  const int p = layout.num_interest, nn = layout.num_nuisance;
-  std::unordered_map<long, int> index;
-  std::vector<Eigen::VectorXd> sums;
-  BlockEvaluator e(problem, layout, options);
-  Eigen::VectorXd u(p);
-  for (size_t k = 0; k < residual_blocks.size(); ++k) {
-    if (!e.Evaluate(residual_blocks[k])) return false;
-    u.setZero();
+// Every residual block's score rho' J^T r on its variable columns, kept from
+// the information pass for the sandwich's meat (no second evaluation).
+struct BlockScores {
+  void Add(const BlockEvaluator& e) {
     for (size_t a = 0; a < e.columns.size(); ++a) {
       const Column* c = e.columns[a];
       if (c == nullptr) continue;
       for (int i = 0; i < c->size; ++i) {
-        const double g = e.Score(a, i);
-        if (c->offset < nn) {
-          u -= g * influence.row(c->offset + i).transpose();
-        } else {
-          u(c->offset - nn + i) += g;
-        }
+        column.push_back(c->offset + i);
+        value.push_back(e.Score(a, i));
+      }
+    }
+    end.push_back(static_cast<int>(column.size()));
+  }
+
+  std::vector<int> end;  // one past each block's last entry
+  std::vector<int> column;
+  std::vector<double> value;
+};
+
+// B = sum_c u_c u_c^T (see the header), with `influence` = H_nn^-1 H_ni, and
+// the small-sample factor G / (G - 1) of G clusters.
+void SandwichMeat(const BlockScores& scores, const MarginalOptions& options,
+                  const Layout& layout, const Eigen::MatrixXd& influence,
+                  Eigen::MatrixXd* meat, int* num_clusters) {
+  const std::vector<long>& clusters = options.clusters;
+  const int p = layout.num_interest, nn = layout.num_nuisance;
+  std::unordered_map<long, int> index;
+  std::vector<Eigen::VectorXd> sums;
+  Eigen::VectorXd u(p);
+  int entry = 0;
+  for (size_t k = 0; k < scores.end.size(); ++k) {
+    u.setZero();
+    for (; entry < scores.end[k]; ++entry) {
+      const int column = scores.column[entry];
+      const double g = scores.value[entry];
+      if (column < nn) {
+        u -= g * influence.row(column).transpose();
+      } else {
+        u(column - nn) += g;
       }
     }
     const long key = clusters.empty() ? static_cast<long>(k) : clusters[k];
@@ -293,7 +307,6 @@ bool SandwichMeat(ceres::Problem* problem,
   for (const Eigen::VectorXd& s : sums) *meat += s * s.transpose();
   *num_clusters = static_cast<int>(sums.size());
   if (*num_clusters > 1) *meat *= *num_clusters / (*num_clusters - 1.0);
-  return true;
 }
 
 }  // namespace
@@ -309,9 +322,11 @@ bool MarginalizeOnto(ceres::Problem* problem,
   const int p = layout.num_interest;
   InformationParts parts(layout, Bandwidth(problem, residual_blocks, layout));
   BlockEvaluator evaluator(problem, layout, options);
+  BlockScores scores;
   for (ceres::ResidualBlockId id : residual_blocks) {
     if (!evaluator.Evaluate(id)) return false;
     parts.Add(evaluator);
+    if (options.sandwich) scores.Add(evaluator);
   }
   Eigen::MatrixXd s = parts.h_ii;
   Eigen::MatrixXd influence(layout.num_nuisance, p);  // H_nn^-1 H_ni
@@ -336,10 +351,7 @@ bool MarginalizeOnto(ceres::Problem* problem,
     return true;
   }
   Eigen::MatrixXd meat;
-  if (!SandwichMeat(problem, residual_blocks, options, layout, influence, &meat,
-                    &result->clusters)) {
-    return false;
-  }
+  SandwichMeat(scores, options, layout, influence, &meat, &result->clusters);
   result->sandwich_covariance = result->covariance * meat * result->covariance;
   return true;
 }

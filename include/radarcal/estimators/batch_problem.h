@@ -16,6 +16,7 @@
 
 #include "radarcal/core/azimuth_model.h"
 #include "radarcal/core/types.h"
+#include "radarcal/estimators/noise_sigmas.h"
 #include "radarcal/estimators/telemetry_model.h"
 
 namespace radarcal {
@@ -86,15 +87,6 @@ std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms);
 // The mean clock offset is held at zero this tightly (only differences are
 // observable; see MeanClockOffsetError).
 inline constexpr double kMeanClockOffsetSigmaS = 1e-4;
-
-// The noise sigmas each radar's residuals are whitened with.
-struct NoiseSigmas {
-  double range_m = 1.0;
-  double azimuth_rad = 0.0174533;
-  double elevation_rad = 0.0174533;
-  // True when taken from the data, not the network file.
-  bool estimated = false;
-};
 
 // The trajectory's knot times. Knots are uniform within a segment,
 // t = segment start + j dt; a gap longer than BatchModel::segment_gap_s in
@@ -226,8 +218,10 @@ struct BatchBlocks {
 // `problem`, over the blocks of `parameters`. `losses[r]` (may be null) is
 // applied to radar r's measurement blocks (an empty `losses`: none); the
 // problem must not own them. Radars without
-// measurements keep their blocks out of the problem. `grid` and `parameters`
-// must outlive `problem`.
+// measurements keep their blocks out of the problem. `sigmas`, `grid` and
+// `parameters` must outlive `problem`. The measurement residuals read
+// `sigmas` at every evaluation: an entry changed in place (the vector not
+// resized) rewhitens them without a rebuild.
 void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
                        const KnotGrid& grid,

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "radarcal/core/azimuth_model.h"
+#include "radarcal/estimators/noise_sigmas.h"
 
 namespace radarcal {
 
@@ -42,9 +43,9 @@ struct MeasurementSample {
   double range_m;
   double azimuth_rad;
   double elevation_rad;  // NaN: not measured
-  double range_sigma_m;
-  double azimuth_sigma_rad;
-  double elevation_sigma_rad;
+  // The radar's sigmas, read at every evaluation: a fit that refines them
+  // changes them in place, and its problem follows without a rebuild.
+  const NoiseSigmas* sigma;
 };
 
 // 2D knots (east, north) with the drone height as one shared block.
@@ -68,10 +69,10 @@ class RangeAzimuthError {
     const T up = height[0] - T(s_.antenna_enu_m.z());
     const T range =
         ceres::sqrt(east * east + north * north + up * up) + range_bias[0];
-    residual[0] = (range - T(s_.range_m)) / T(s_.range_sigma_m);
+    residual[0] = (range - T(s_.range_m)) / T(s_.sigma->range_m);
     residual[1] = NormalizeAngle(ceres::atan2(east, north) + azimuth_bias[0] -
                                  T(s_.azimuth_rad)) /
-                  T(s_.azimuth_sigma_rad);
+                  T(s_.sigma->azimuth_rad);
     return true;
   }
 
@@ -122,16 +123,16 @@ class RangeAzimuthElevationError {
     const T horizontal = ceres::sqrt(d[0] * d[0] + d[1] * d[1]);
     const T range =
         ceres::sqrt(horizontal * horizontal + d[2] * d[2]) + range_bias[0];
-    residual[0] = (range - T(s_.range_m)) / T(s_.range_sigma_m);
+    residual[0] = (range - T(s_.range_m)) / T(s_.sigma->range_m);
     residual[1] = NormalizeAngle(ceres::atan2(d[0], d[1]) + azimuth_bias[0] -
                                  T(s_.azimuth_rad)) /
-                  T(s_.azimuth_sigma_rad);
+                  T(s_.sigma->azimuth_rad);
     if (std::isnan(s_.elevation_rad)) {
       residual[2] = T(0.0);
     } else {
       residual[2] =
           NormalizeAngle(ceres::atan2(d[2], horizontal) - T(s_.elevation_rad)) /
-          T(s_.elevation_sigma_rad);
+          T(s_.sigma->elevation_rad);
     }
     return true;
   }
@@ -177,7 +178,7 @@ class AzimuthModelError {
     const T horizontal = ceres::sqrt(d[0] * d[0] + d[1] * d[1]);
     const T slant = ceres::sqrt(horizontal * horizontal + d[2] * d[2]);
     residual[0] =
-        (slant + p[scalars + 1][0] - T(s_.range_m)) / T(s_.range_sigma_m);
+        (slant + p[scalars + 1][0] - T(s_.range_m)) / T(s_.sigma->range_m);
     const T bearing = ceres::atan2(d[0], d[1]);
     T azimuth = bearing + azimuth_bias[0];
     for (size_t t = 0; t < terms_.size(); ++t) {
@@ -185,13 +186,13 @@ class AzimuthModelError {
           p[scalars + 3 + t][0] * AzimuthTermBasis(terms_[t], bearing, slant);
     }
     residual[1] =
-        NormalizeAngle(azimuth - T(s_.azimuth_rad)) / T(s_.azimuth_sigma_rad);
+        NormalizeAngle(azimuth - T(s_.azimuth_rad)) / T(s_.sigma->azimuth_rad);
     if (dim == 3) {
       residual[2] = std::isnan(s_.elevation_rad)
                         ? T(0.0)
                         : NormalizeAngle(ceres::atan2(d[2], horizontal) -
                                          T(s_.elevation_rad)) /
-                              T(s_.elevation_sigma_rad);
+                              T(s_.sigma->elevation_rad);
     }
     return true;
   }
