@@ -100,9 +100,12 @@ int BenchPaper(const BatchOptions& base) {
       "paper: %zu flights of problems/paper_4radar.json, %.0f measurements "
       "each on average, 1 thread\n",
       flights.size(), static_cast<double>(measurements) / flights.size());
-  // The configuration before the clutter mixture and the sandwich (issue 12),
-  // timed on each flight right after the current one: their ratio per flight
-  // is what the noisy machine can compare.
+  // The configuration of before the clutter mixture, the sandwich and the
+  // diagnostics (issue 12) on this build, timed on each flight right after the
+  // current one: their ratio per flight is what the noisy machine can compare.
+  // It is the price of those three options; against the code of before issue
+  // 12 itself (which also lacks this build's solver changes) see
+  // tools/bench_reference.
   BatchOptions before = base;
   before.loss = LossKind::kQuadLog;
   before.covariance = CovarianceKind::kModel;
@@ -135,8 +138,8 @@ int BenchPaper(const BatchOptions& base) {
       Median(uncertainty), Median(diagnostics), Median(baseline));
   std::printf(
       "  same flights with --loss=quad_log --covariance=model "
-      "--diagnostics=false (before issue 12): median %.2f ms; per-flight "
-      "ratio, median %.3f\n",
+      "--diagnostics=false (issue 12's options off, this build): median %.2f "
+      "ms; per-flight ratio, median %.3f\n",
       Median(before_total), Median(ratio));
   return kExitOk;
 }
