@@ -28,12 +28,19 @@ endif()
 find_package(Ceres 2.1 REQUIRED)  # brings Eigen, SuiteSparse, glog, gflags
 find_package(gflags REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
-find_package(GeographicLib REQUIRED)
 find_package(Protobuf REQUIRED)   # protobuf-compiler, libprotobuf-dev
 
+# GeographicLib (a find module only) as the imported target radarcal::GeographicLib;
+# radarcalConfig.cmake defines the same for the installed library.
+include(tools/cmake/radarcal_geographiclib.cmake)
+
+# The library is position-independent so that the Python module (a shared
+# object) can link it; the same holds for everything linked into it.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 # Our subset of the SAPIENT (BSI Flex 335 v2.0) messages, compiled by Debian's
-# protoc into the build tree; only src/io/sapient.cc includes it.
+# protoc into the build tree; only src/io/sapient.cc includes it. Its objects go
+# into the radarcal library itself.
 add_library(radarcal_sapient_proto OBJECT src/io/proto/sapient.proto)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
 protobuf_generate(TARGET radarcal_sapient_proto LANGUAGE cpp APPEND_PATH
@@ -53,6 +60,7 @@ add_library(radarcal
   src/io/association_io.cc
   src/io/calibration_io.cc
   src/io/csv.cc
+  src/io/data_dir.cc
   src/io/file_util.cc
   src/io/format.cc
   src/io/import_log.cc
@@ -95,13 +103,20 @@ add_library(radarcal
   src/study/statistics.cc
   src/study/study.cc
   src/study/association_study.cc
+  $<TARGET_OBJECTS:radarcal_sapient_proto>
 )
-target_include_directories(radarcal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_dependencies(radarcal radarcal_sapient_proto)
+# include/ holds the headers, build/include the generated version.h and the
+# umbrella radarcal/radarcal.h (tools/cmake/install.cmake).
+target_include_directories(radarcal PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_include_directories(radarcal PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # GeographicLib is used by core/geodesy.cc alone: no public header includes it.
-target_include_directories(radarcal SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(radarcal
   PUBLIC Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE radarcal_sapient_proto ${GeographicLib_LIBRARIES})
+  PRIVATE protobuf::libprotobuf radarcal::GeographicLib)
 target_compile_options(radarcal PRIVATE -Wall -Wextra)
 
 add_executable(radarcal_cli
@@ -128,10 +143,13 @@ add_executable(radarcal_cli
 )
 set_target_properties(radarcal_cli PROPERTIES
   OUTPUT_NAME radarcal RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_definitions(radarcal_cli PRIVATE
-  RADARCAL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The CLI finds problems/ and data/ at run time (io/data_dir.h, --data_dir):
+# no source path is compiled in.
 target_link_libraries(radarcal_cli PRIVATE radarcal gflags)
 target_compile_options(radarcal_cli PRIVATE -Wall -Wextra)
+
+# cmake --install: library, headers, radarcalConfig.cmake, CLI, share/radarcal.
+include(tools/cmake/install.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -56,3 +56,10 @@ radarcal_test(azimuth_model_test)
 # tools/bench_reference: its argument checks (the comparison is run by hand).
 add_test(NAME bench_reference_args
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_reference_args.sh ${PROJECT_SOURCE_DIR})
+
+# The install tree: cmake --install, moved, used by the README's C++ example
+# (find_package(radarcal)) and by its own CLI and Python module.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} "${CMAKE_CXX_COMPILER_LAUNCHER}"
+          "${RADARCAL_PYTHON_MODULE}")

@@ -11,6 +11,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/batch_problem.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/sim/simulator.h"
 #include "radarcal/study/simulated_crlb.h"

@@ -7,6 +7,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/batch_problem.h"
 #include "radarcal/estimators/information.h"
 
 namespace radarcal {

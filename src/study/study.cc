@@ -486,13 +486,17 @@ bool MergeStudies(const std::vector<std::string>& inputs,
                       paper_reference, error);
 }
 
-nlohmann::json PaperReferenceFor(const std::string& path,
-                                 const std::string& problem_name,
-                                 std::string* error) {
+bool PaperReferenceFor(const std::string& path, const std::string& problem_name,
+                       nlohmann::json* reference, std::string* error) {
   nlohmann::json json;
-  if (!ReadJsonFile(path, &json, error)) return nullptr;
-  if (!json.contains(problem_name)) return nullptr;
-  return json.at(problem_name);
+  *reference = nullptr;
+  if (!ReadJsonFile(path, &json, error)) return false;
+  if (!json.is_object()) {
+    *error = path + ": the paper's reference numbers must be an object";
+    return false;
+  }
+  if (json.contains(problem_name)) *reference = json.at(problem_name);
+  return true;
 }
 
 }  // namespace radarcal

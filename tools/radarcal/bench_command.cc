@@ -47,7 +47,11 @@ namespace {
 std::vector<SimulatedFlight> PaperFlights(int count, std::string* error) {
   Problem problem;
   std::vector<SimulatedFlight> flights;
-  if (!ReadProblem(DefaultProblemPath(), &problem, error)) return flights;
+  std::string path;
+  if (!BundledDataPath("problems/paper_4radar.json", &path, error) ||
+      !ReadProblem(path, &problem, error)) {
+    return flights;
+  }
   for (int i = 0; i < count; ++i) {
     SimulatedFlight flight;
     if (!Simulate(problem, FLAGS_seed + i, SimulateOptions(), &flight, error))

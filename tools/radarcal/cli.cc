@@ -23,10 +23,11 @@
 namespace radarcal::cli {
 namespace {
 
-// glog's flags apply to every command.
+// glog's flags and --data_dir (where the bundled problems and data are) apply
+// to every command.
 const std::vector<std::string> kLoggingFlags = {
-    "v",           "logtostderr", "alsologtostderr", "stderrthreshold",
-    "minloglevel", "log_dir",     "vmodule"};
+    "data_dir",        "v",           "logtostderr", "alsologtostderr",
+    "stderrthreshold", "minloglevel", "log_dir",     "vmodule"};
 
 std::vector<std::string> Concat(
     std::initializer_list<std::vector<std::string>> lists) {

@@ -10,6 +10,7 @@
 
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/calibration_io.h"
+#include "radarcal/io/data_dir.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/measurements_io.h"
@@ -19,6 +20,10 @@
 DEFINE_string(problem, "",
               "problem file (problems/*.json); default: the bundled "
               "problems/paper_4radar.json");
+DEFINE_string(data_dir, "",
+              "folder of the bundled problems/ and data/; default: "
+              "$RADARCAL_DATA_DIR, else share/radarcal of the binary's "
+              "install prefix");
 DEFINE_uint64(seed, 1,
               "random seed of the simulated flight (same seed, same bytes)");
 DEFINE_string(output_dir, "", "folder for the outputs (created if missing)");
@@ -147,8 +152,23 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
   return true;
 }
 
-std::string DefaultProblemPath() {
-  return std::string(RADARCAL_SOURCE_DIR) + "/problems/paper_4radar.json";
+bool BundledDataPath(const std::string& relative, std::string* path,
+                     std::string* why) {
+  std::string dir;
+  if (!FindDataDir(FLAGS_data_dir, RunningExecutablePath(), kDataBesideCli,
+                   &dir, why)) {
+    return false;
+  }
+  *path = dir + "/" + relative;
+  return true;
+}
+
+bool ProblemPathFromFlags(std::string* path, std::string* why) {
+  if (!FLAGS_problem.empty()) {
+    *path = FLAGS_problem;
+    return true;
+  }
+  return BundledDataPath("problems/paper_4radar.json", path, why);
 }
 
 namespace {

@@ -15,6 +15,7 @@
 #include "radarcal/sim/simulator.h"
 
 DECLARE_string(problem);
+DECLARE_string(data_dir);
 DECLARE_uint64(seed);
 DECLARE_string(output_dir);
 DECLARE_string(network);
@@ -38,8 +39,14 @@ bool EpochAverageOptionsFromFlags(const Network& network, double known_height_m,
                                   EpochAverageOptions* options,
                                   std::string* why);
 
-// The default problem: the bundled paper 4-radar network.
-std::string DefaultProblemPath();
+// `relative` (e.g. "data/paper_reference.json") in the bundled data folder
+// (io/data_dir.h: --data_dir, $RADARCAL_DATA_DIR, or share/radarcal of the
+// binary's prefix); false with a reason when the folder is not found.
+bool BundledDataPath(const std::string& relative, std::string* path,
+                     std::string* why);
+
+// --problem, or the default: the bundled paper 4-radar network.
+bool ProblemPathFromFlags(std::string* path, std::string* why);
 
 // Writes a simulated flight's truth.json and trajectory_truth.csv (the true
 // path every `trajectory_step_s` seconds).

@@ -113,11 +113,13 @@ int RunCrlb() {
                   log.CountPerRadar(), sigma,
                   CrlbAtEstimate(log, options.model, result));
   }
-  const std::string path =
-      FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
+  std::string path;
   Problem problem;
   SimulatedFlight flight;
-  if (!ReadProblem(path, &problem, &error)) return BadInput(error);
+  if (!ProblemPathFromFlags(&path, &error) ||
+      !ReadProblem(path, &problem, &error)) {
+    return BadInput(error);
+  }
   if (!Simulate(problem, FLAGS_seed, SimulateOptions(), &flight, &error)) {
     return BadInput(InputError(path, 0, error));
   }

@@ -19,11 +19,10 @@
 namespace radarcal::cli {
 
 int RunDemo() {
-  const std::string path =
-      FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
+  std::string path, error;
+  if (!ProblemPathFromFlags(&path, &error)) return BadInput("demo: " + error);
   Problem problem;
   SimulatedFlight flight;
-  std::string error;
   if (!ReadProblem(path, &problem, &error)) return BadInput(error);
   if (!Simulate(problem, FLAGS_seed, SimulateOptions(), &flight, &error)) {
     return BadInput(path + ": " + error);

@@ -27,9 +27,13 @@ int RunMerge() {
   if (inputs.empty()) return BadInput("merge: --inputs lists no folder");
   if (!ReadJsonFile(inputs[0] + "/study.json", &config, &error))
     return BadInput(error);
-  const nlohmann::json paper = PaperReferenceFor(
-      std::string(RADARCAL_SOURCE_DIR) + "/data/paper_reference.json",
-      config.value("problem", std::string()), &error);
+  std::string paper_path;
+  nlohmann::json paper;
+  if (!BundledDataPath("data/paper_reference.json", &paper_path, &error) ||
+      !PaperReferenceFor(paper_path, config.value("problem", std::string()),
+                         &paper, &error)) {
+    return BadInput("merge: " + error);
+  }
   if (!MergeStudies(inputs, paper, FLAGS_output_dir, &error))
     return BadInput(error);
   std::printf("merged %zu shards -> %s\n", inputs.size(),

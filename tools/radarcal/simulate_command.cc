@@ -103,13 +103,12 @@ int RunSimulate() {
   }
   if (!(FLAGS_trajectory_step_s >= 0.01 && FLAGS_trajectory_step_s <= 3600.0))
     return BadInput("simulate: --trajectory_step_s must be in [0.01, 3600] s");
-  const std::string path =
-      FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
+  std::string path, error;
   Problem problem;
-  std::string error;
   if (!FLAGS_route.empty()) {
     if (!ProblemForRoute(&problem, &error)) return BadInput(error);
-  } else if (!ReadProblem(path, &problem, &error)) {
+  } else if (!ProblemPathFromFlags(&path, &error) ||
+             !ReadProblem(path, &problem, &error)) {
     return BadInput(error);
   }
   SimulatedFlight flight;

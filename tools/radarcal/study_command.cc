@@ -99,11 +99,10 @@ int RunStudy() {
       FLAGS_progress != "lines" && FLAGS_progress != "none") {
     return BadInput("study: --progress must be auto, bar, lines or none");
   }
-  const std::string path =
-      FLAGS_problem.empty() ? DefaultProblemPath() : FLAGS_problem;
-  std::string problem_text, error;
+  std::string path, problem_text, error;
   Problem problem;
-  if (!ReadFileToString(path, &problem_text, &error) ||
+  if (!ProblemPathFromFlags(&path, &error) ||
+      !ReadFileToString(path, &problem_text, &error) ||
       !ReadProblem(path, &problem, &error)) {
     return BadInput(error);
   }
@@ -128,9 +127,12 @@ int RunStudy() {
     return BadInput("study: " + error);
   }
   if (!options.Check(&error)) return BadInput("study: " + error);
-  const nlohmann::json paper = PaperReferenceFor(
-      std::string(RADARCAL_SOURCE_DIR) + "/data/paper_reference.json",
-      problem.name, &error);
+  std::string paper_path;
+  nlohmann::json paper;
+  if (!BundledDataPath("data/paper_reference.json", &paper_path, &error) ||
+      !PaperReferenceFor(paper_path, problem.name, &paper, &error)) {
+    return BadInput("study: " + error);
+  }
   ProgressReporter reporter(FLAGS_progress);
   if (!RunStudy(
           problem, problem_text, options, paper, FLAGS_output_dir, FLAGS_resume,

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "radarcal/core/types.h"
-#include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/batch_model.h"
 #include "radarcal/estimators/robust_loss.h"
 
 namespace radarcal {

@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "radarcal/core/types.h"
-#include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/batch_model.h"
 
 namespace radarcal {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "radarcal/core/types.h"
-#include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/batch_model.h"
 #include "radarcal/sim/problem.h"
 #include "radarcal/sim/route.h"
 

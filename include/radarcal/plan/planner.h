@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/batch_model.h"
 #include "radarcal/plan/expected_bound.h"
 #include "radarcal/sim/route.h"
 

@@ -78,11 +78,11 @@ bool MergeStudies(const std::vector<std::string>& inputs,
                   const nlohmann::json& paper_reference,
                   const std::string& output_dir, std::string* error);
 
-// The paper's numbers for a problem, from data/paper_reference.json (null if
-// none).
-nlohmann::json PaperReferenceFor(const std::string& path,
-                                 const std::string& problem_name,
-                                 std::string* error);
+// The paper's numbers for a problem, from data/paper_reference.json: null
+// when the paper has none for `problem_name`; false (with the reason) when the
+// file cannot be read, so a missing file never passes for "no numbers".
+bool PaperReferenceFor(const std::string& path, const std::string& problem_name,
+                       nlohmann::json* reference, std::string* error);
 
 }  // namespace radarcal
 

@@ -1,0 +1,135 @@
+// What the batch estimator estimates and holds fixed (BatchModel), the noise
+// sigmas it whitens with and its trajectory knot grid: the public side of the
+// batch problem (batch_problem.h builds the Ceres problem from them; not
+// installed).
+#ifndef RADARCAL_ESTIMATORS_BATCH_MODEL_H_
+#define RADARCAL_ESTIMATORS_BATCH_MODEL_H_
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "radarcal/core/azimuth_model.h"
+#include "radarcal/core/types.h"
+#include "radarcal/estimators/noise_sigmas.h"
+#include "radarcal/estimators/telemetry_model.h"
+
+namespace radarcal {
+
+// What is estimated and what is held fixed (kept apart from how it is solved).
+struct BatchModel {
+  double knot_interval_s = 1.0;  // spacing of the trajectory knots
+  // A gap longer than this with no measurement from any radar splits the
+  // trajectory into independent segments (the biases stay shared).
+  double segment_gap_s = 30.0;
+  // Motion prior: sigma of the knot-mean acceleration.
+  double accel_sigma_mps2 = 2.0;
+  // Drone height (ENU up) for 2D radars: known and fixed when set, else one
+  // estimated constant. Ignored when radars measure elevation (knots are then
+  // 3D).
+  std::optional<double> target_height_m;
+  // An estimated height gets a weak Gaussian prior: mean this far above the
+  // mean antenna height, sigma height_prior_sigma_m. Two 2D radars (or
+  // unmodelled range biases) leave the height nearly unobservable; without the
+  // prior the solver wanders along that valley or sinks to the antenna height,
+  // where d(range)/dh = 0.
+  double height_above_antennas_m = 20.0;
+  double height_prior_sigma_m = 30.0;
+  bool estimate_range_bias = false;
+  double range_bias_prior_sigma_m = 10.0;
+  bool estimate_time_offset = false;
+  double time_offset_prior_sigma_s = 1.0;
+  // Use the hand-written Jacobian for 2D knots (same model as the autodiff
+  // functor).
+  bool analytic_derivatives = true;
+  // Azimuth error terms estimated beyond each radar's constant bias
+  // (core/azimuth_model.h), each with a zero-mean Gaussian prior: the
+  // harmonic coefficients with sigma azimuth_harmonic_prior_sigma_deg, the
+  // range slope with azimuth_range_slope_prior_sigma_deg_per_km. None: the
+  // constant model, built exactly as before these terms existed.
+  std::array<bool, kNumAzimuthTerms> azimuth_terms{};
+  // --azimuth_model=auto: start from the constant model and add, radar by
+  // radar, the terms its residual diagnostics call for (batch.h).
+  bool auto_azimuth_model = false;
+  // Per radar, the terms that radar gets (set by the automatic choice; empty:
+  // azimuth_terms for every radar).
+  std::vector<std::array<bool, kNumAzimuthTerms>> radar_azimuth_terms;
+  double azimuth_harmonic_prior_sigma_deg = 5.0;
+  double azimuth_range_slope_prior_sigma_deg_per_km = 2.0;
+  // The drone log's terms, used when the log carries one.
+  TelemetryModel telemetry;
+
+  bool Check(std::string* why) const;
+  // The terms radar r estimates, in AzimuthTerm order.
+  std::vector<int> AzimuthTermList(int r) const;
+  const std::array<bool, kNumAzimuthTerms>& AzimuthTermsOf(int r) const;
+  // True when some radar estimates a term.
+  bool HasAzimuthTerms() const;
+};
+
+// Parses a list of azimuth terms: "constant", or a comma-separated list of
+// "harmonic" (first bearing harmonic), "harmonic2" (first and second) and
+// "range" (a slope in range); false with a reason otherwise.
+bool ParseAzimuthModel(const std::string& text,
+                       std::array<bool, kNumAzimuthTerms>* terms,
+                       std::string* why);
+// --azimuth_model: "auto" or such a list, into `model`.
+bool ParseAzimuthModelOption(const std::string& text, BatchModel* model,
+                             std::string* why);
+// The inverse: "constant" or the list.
+std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms);
+
+// The mean clock offset is held at zero this tightly (only differences are
+// observable; see MeanClockOffsetError).
+inline constexpr double kMeanClockOffsetSigmaS = 1e-4;
+
+// The trajectory's knot times. Knots are uniform within a segment,
+// t = segment start + j dt; a gap longer than BatchModel::segment_gap_s in
+// which no radar sees the drone ends a segment, so knots exist only where
+// there is data and the motion prior never bridges such a gap. Knot indices
+// run over all segments in time order.
+struct KnotGrid {
+  struct Segment {
+    double start_s = 0.0;
+    int first_knot = 0;
+    int count = 0;  // >= 2
+    int measurements = 0;
+  };
+  double interval_s = 1.0;
+  int count = 0;  // knots in all segments
+  std::vector<Segment> segments;
+
+  // The grid for `times_s` (sorted): one segment per stretch without a gap
+  // longer than gap_s, each with at least 2 knots covering its stamps. Fails
+  // (with a reason) when the times are empty or the grid would exceed
+  // limits::kMaxKnots.
+  static bool ForTimes(const std::vector<double>& times_s, double interval_s,
+                       double gap_s, KnotGrid* grid, std::string* why);
+
+  double Time(int k) const;
+  // Index a of the knot pair (a, a + 1) of one segment bracketing t: the
+  // segment that starts last at or before t (the first if none), a clamped
+  // into it.
+  int Bracket(double time_s) const;
+  // Index of the segment holding knot k.
+  int SegmentOf(int k) const;
+  // True when knot k is the last of its segment.
+  bool EndsSegment(int k) const;
+};
+
+// The knot grid of the batch estimator for `log` and `model` (the same rule
+// for the estimate and for the bound).
+bool BatchGrid(const FlightLog& log, const BatchModel& model, KnotGrid* grid,
+               std::string* why);
+
+// Mean and largest of the network's antenna heights (ENU up).
+double MeanAntennaHeight(const Network& network);
+double MaxAntennaHeight(const Network& network);
+
+// The prior mean (and initial value) of an unknown drone height for `network`.
+double HeightPriorMean(const Network& network, const BatchModel& model);
+
+}  // namespace radarcal
+
+#endif  // RADARCAL_ESTIMATORS_BATCH_MODEL_H_
