@@ -55,6 +55,7 @@ add_library(radarcal
   src/core/distributions.cc
   src/core/geodesy.cc
   src/core/median.cc
+  src/core/number_text.cc
   src/core/types.cc
   src/io/asterix048.cc
   src/io/association_io.cc

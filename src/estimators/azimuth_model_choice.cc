@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "radarcal/core/distributions.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/batch_problem.h"
 #include "radarcal/estimators/diagnostics.h"
 
@@ -54,11 +55,11 @@ std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
     const double grow = std::isfinite(inflation) ? inflation : 0.0;
     return "not separated from the bias by the route (its bias sigma would "
            "grow " +
-           std::to_string(grow).substr(0, 4) +
-           "x, Wald p = " + std::to_string(p) + ")";
+           FixedText(grow, 6).substr(0, 4) + "x, Wald p = " + FixedText(p, 6) +
+           ")";
   }
   if (!(p < p_threshold))
-    return "not supported once fitted (Wald p = " + std::to_string(p) + ")";
+    return "not supported once fitted (Wald p = " + FixedText(p, 6) + ")";
   return "";
 }
 

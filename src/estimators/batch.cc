@@ -15,6 +15,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/median.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/azimuth_model_choice.h"
 #include "radarcal/estimators/clutter_mixture.h"
 #include "radarcal/estimators/diagnostics.h"
@@ -58,7 +59,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 std::string FormatDeg(double angle_rad) {
-  std::ostringstream out;
+  ClassicOStringStream out;
   out.precision(3);
   out << RadToDeg(angle_rad) << " deg";
   return out.str();
@@ -66,7 +67,7 @@ std::string FormatDeg(double angle_rad) {
 
 // `value` with `decimals` fixed decimals.
 std::string Fixed(double value, int decimals) {
-  std::ostringstream out;
+  ClassicOStringStream out;
   out.setf(std::ios::fixed);
   out.precision(decimals);
   out << value;
@@ -236,7 +237,7 @@ std::vector<ResidualRecord> InLogOrder(const FlightLog& log,
 }
 
 std::string FormatSeconds(double seconds) {
-  std::ostringstream out;
+  ClassicOStringStream out;
   out << seconds << " s";
   return out.str();
 }
@@ -252,7 +253,7 @@ void ReportExcludedRows(const FlightLog& log, Calibration* c,
     if (first == nullptr) first = &log.measurements[i];
   }
   if (first == nullptr) return;
-  std::ostringstream warning;
+  ClassicOStringStream warning;
   warning.precision(12);
   warning << c->excluded
           << " measurement(s) left out: isolated in stretches of fewer than "
@@ -805,7 +806,7 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
     c.warnings.push_back(
         "the information about the radar unknowns is near-singular (scaled "
         "eigenvalue " +
-        std::to_string(information.marginal().min_scaled_eigenvalue) +
+        FixedText(information.marginal().min_scaled_eigenvalue, 6) +
         "): some combination is not determined by this flight");
   }
   if (fit.knot_dim == 2) {
@@ -946,7 +947,7 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   Diagnose(options, fit, result.residuals, &c);
   timings.diagnostics_s = SecondsSince(start) - before_diagnostics_s;
   ReportFlight(options, fit, information, have_uncertainty, &result);
-  std::ostringstream summary;
+  ClassicOStringStream summary;
   summary << fit.grid.count << " knots, " << fit.log->measurements.size()
           << " measurements, " << c.iterations << " iterations";
   c.message = summary.str();

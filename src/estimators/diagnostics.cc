@@ -11,6 +11,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/distributions.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/band_matrix.h"
 
 namespace radarcal {
@@ -1258,7 +1259,7 @@ DiagnosticTest SigmaTest(const char* name, int n, double s2, double t,
   const double upper = ChiSquareSurvival(result.statistic, result.dof1);
   result.p_value = std::min(1.0, 2.0 * std::min(upper, 1.0 - upper));
   result.note =
-      "residuals within +-" + std::to_string(t).substr(0, 3) + " stated sigmas";
+      "residuals within +-" + FixedText(t, 6).substr(0, 3) + " stated sigmas";
   double low = std::log(1e-4), high = std::log(1e4);
   for (int i = 0; i < 100; ++i) {  // E_v[x^2] grows with v
     const double mid = 0.5 * (low + high);
@@ -1431,7 +1432,7 @@ namespace {
 
 // "0.21 +- 0.03 deg"
 std::string Size(const DiagnosticTest& test, int decimals, bool sign = true) {
-  std::ostringstream out;
+  ClassicOStringStream out;
   out.setf(std::ios::fixed);
   out.precision(decimals);
   if (sign && test.effect > 0.0) out << '+';
@@ -1442,7 +1443,7 @@ std::string Size(const DiagnosticTest& test, int decimals, bool sign = true) {
 
 // "p = 2e-06"
 std::string PValue(const DiagnosticTest& test) {
-  std::ostringstream out;
+  ClassicOStringStream out;
   out.precision(2);
   out << "p = " << test.p_value;
   return out.str();
@@ -1501,7 +1502,7 @@ std::string EffectWarning(const DiagnosticTest& t) {
 // unmodelled, they pull the poorly determined height too, so they go first.
 std::string HeightWarning(const DiagnosticTest& t, const BatchModel& model,
                           bool height_free, const std::string& range_flags) {
-  std::ostringstream out;
+  ClassicOStringStream out;
   out.precision(4);
   if (height_free && !range_flags.empty()) {
     out << "the drone's height seems to change during the flight (by up to "

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/radar_series.h"
 
 namespace radarcal {
@@ -249,7 +250,7 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
     if (rc.azimuth_correction_sigma_rad > DegToRad(options.warn_sigma_deg)) {
       c.warnings.push_back(
           "radar " + rc.id + ": correction poorly determined (standard error " +
-          std::to_string(RadToDeg(rc.azimuth_correction_sigma_rad)) + " deg)");
+          FixedText(RadToDeg(rc.azimuth_correction_sigma_rad), 6) + " deg)");
     }
   }
   if (options.height_model == BaselineHeightModel::kKnownHeight) {

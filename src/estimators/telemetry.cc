@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/cost_functions.h"
 
 namespace radarcal {
@@ -56,10 +57,7 @@ int RangesExplained(const FlightLog& log, const std::vector<int>& rows,
 }
 
 std::string Format(double value, int precision) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << std::fixed << value;
-  return out.str();
+  return FixedText(value, precision);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/json.h"
 
 namespace radarcal {
@@ -91,12 +92,12 @@ std::string AssociationSummary(const Network& network,
     }
     const int kept = r < association.kept.size() ? association.kept[r] : 0;
     const int total = r < association.total.size() ? association.total[r] : 0;
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "  %-8s kept %d of %d detections (%.1f%%), %d tracks chosen",
-                  network.radars[r].id.c_str(), kept, total,
-                  total > 0 ? 100.0 * kept / total : 0.0, chosen);
-    text += line;
+    std::string id = network.radars[r].id;
+    if (id.size() < 8) id.resize(8, ' ');
+    text += "  " + id + " kept " + std::to_string(kept) + " of " +
+            std::to_string(total) + " detections (" +
+            FixedText(total > 0 ? 100.0 * kept / total : 0.0, 1) + "%), " +
+            std::to_string(chosen) + " tracks chosen";
     for (const auto& [reason, count] : rejected)
       text += ", " + std::to_string(count) + " rejected: " + reason;
     text += "\n";

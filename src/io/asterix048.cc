@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/pcap.h"
 #include "radarcal/io/utc_time.h"
@@ -488,14 +489,14 @@ bool FinishAsterix048(ImportBuilder* builder, ImportedLog* out,
     if (!std::isnan(site.azimuth_sigma_rad))
       site.azimuth_sigma_rad = std::hypot(site.azimuth_sigma_rad, theta_q_rad);
   }
-  char note[320];
-  std::snprintf(
-      note, sizeof(note),
-      "quantisation: RHO LSB 1/256 NM = %.6f m (uniform, %.4f m RMS), "
-      "THETA LSB 360/65536 = %.10f deg (%.6f deg RMS), time LSB "
-      "1/128 s, I048/110 LSB 25 ft; a --network range_sigma_m s "
-      "becomes sqrt(s^2 + LSB^2/12), likewise azimuth_sigma_deg",
-      kRhoLsbM, rho_q_m, kThetaLsbDeg, RadToDeg(theta_q_rad));
+  const std::string note =
+      "quantisation: RHO LSB 1/256 NM = " + FixedText(kRhoLsbM, 6) +
+      " m (uniform, " + FixedText(rho_q_m, 4) +
+      " m RMS), THETA LSB 360/65536 = " + FixedText(kThetaLsbDeg, 10) +
+      " deg (" + FixedText(RadToDeg(theta_q_rad), 6) +
+      " deg RMS), time LSB 1/128 s, I048/110 LSB 25 ft; a --network "
+      "range_sigma_m s becomes sqrt(s^2 + LSB^2/12), likewise "
+      "azimuth_sigma_deg";
   log.notes = {
       note,
       "SAC/SIC (I048/010) -> radar by --network's asterix_sac_sic; positions "

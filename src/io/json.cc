@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "radarcal/core/limits.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/file_util.h"
 
 namespace radarcal {
@@ -265,7 +266,7 @@ void JsonFields::OptionalNumberIn(const char* key, double low, double high,
   OptionalNumber(key, &v);
   if (!ok() || std::isnan(v)) return;
   if (v < low || v > high) {
-    std::ostringstream reason;
+    ClassicOStringStream reason;
     reason << "must lie in [" << low << ", " << high << "], got " << v;
     return Fail(key, reason.str());
   }

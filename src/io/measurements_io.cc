@@ -9,6 +9,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/limits.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/network_io.h"
@@ -64,7 +65,7 @@ bool ParseRow(const std::string& path, int line,
                   " is not a finite number");
     }
     if (*value < low || *value > high) {
-      std::ostringstream range;
+      ClassicOStringStream range;
       range << name << " must lie in [" << low << ", " << high << "], got "
             << Printable(std::string(fields[column]), 32);
       return fail(range.str());
@@ -155,7 +156,7 @@ bool ReadMeasurementRows(const std::string& path, CsvReader* reader,
     }
     if (last_s - first_s > limits::kMaxLogSpanS) {
       const bool later = line == last_line;
-      std::ostringstream reason;
+      ClassicOStringStream reason;
       reason.precision(12);
       reason << "time_s " << m.time_s << " is " << (last_s - first_s)
              << " s from time_s " << (later ? first_s : last_s) << " (line "

@@ -17,6 +17,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/core/geodesy.h"
 #include "radarcal/core/limits.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/utc_time.h"
 #include "sapient.pb.h"
@@ -616,11 +617,7 @@ SapientState& StateOf(ImportBuilder* builder) {
   return *static_cast<SapientState*>(builder->format_state.get());
 }
 
-std::string Metres(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.1f m", value);
-  return buffer;
-}
+std::string Metres(double value) { return FixedText(value, 1) + " m"; }
 
 bool ParseImpl(std::string_view bytes, const std::string& name,
                SapientFraming framing, ImportBuilder* builder,

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 
 namespace radarcal {
 namespace {
@@ -454,7 +455,7 @@ void Explain(const Planner& planner, Plan* plan) {
                           " clusters: no point is seen by all radars, so the "
                           "route visits groups that share coverage");
   for (const PlanCluster& c : plan->clusters) {
-    std::ostringstream s;
+    ClassicOStringStream s;
     s << c.shape << " over the common coverage of " << Names(network, c.radars)
       << " for " << static_cast<int>(std::lround(c.time_s)) << " s ("
       << std::lround(c.time_s / std::max(c.loop_s, 1.0) * 100.0) / 100.0
@@ -623,7 +624,7 @@ Plan PlanCalibrationFlight(const Network& network,
   if (!FitDurations(planner, loops, floor_s, &plan) ||
       plan.flight_s > options.max_flight_s) {
     plan.status = PlanStatus::kUnreachable;
-    std::ostringstream s;
+    ClassicOStringStream s;
     s << "the target needs a flight longer than --max_flight_s="
       << options.max_flight_s
       << " s (floor alone: " << std::lround(plan.floor_s) << " s)";
@@ -639,7 +640,7 @@ Plan PlanCalibrationFlight(const Network& network,
     return plan;
   }
   Explain(planner, &plan);
-  std::ostringstream s;
+  ClassicOStringStream s;
   s << "planned " << std::lround(plan.flight_s)
     << " s of flight for tau = " << RadToDeg(options.target_sigma_rad)
     << " deg (floor " << std::lround(plan.floor_s) << " s, transit "

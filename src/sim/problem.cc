@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "radarcal/core/limits.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/network_io.h"
 #include "radarcal/sim/route.h"
@@ -44,7 +45,7 @@ double Distribution::Max() const {
 }
 
 std::string Distribution::Describe() const {
-  std::ostringstream out;
+  ClassicOStringStream out;
   auto list = [&](const char* open, const char* close) {
     out << open;
     for (size_t i = 0; i < values.size(); ++i)
@@ -119,7 +120,7 @@ void ReadDistribution(const std::string& path, JsonFields* f,
         key, "must be a number or {\"choice\"|\"uniform\"|\"normal\": [...]}");
   }
   if (d->Min() < min_value || d->Max() > max_value) {
-    std::ostringstream range;
+    ClassicOStringStream range;
     range << "values must lie in [" << min_value << ", " << max_value
           << "], got " << d->Describe();
     f->Fail(key, range.str());
@@ -304,7 +305,7 @@ void ReadRoute(JsonFields* f, Route* route) {
   }
   if (f->ok() && path.duration_s() > limits::kMaxFlightS) {
     f->Fail(nullptr, "the flight would last " +
-                         std::to_string(path.duration_s()) +
+                         FixedText(path.duration_s(), 6) +
                          " s; a simulated flight lasts at most 7 days");
   }
   if (f->ok() && !route->heights_m.empty()) {
@@ -321,7 +322,7 @@ void ReadUniformRange(JsonFields* f, const char* key, double min_value,
   if (!f->ok()) return;
   if (values.size() != 2 || !(values[0] <= values[1]) ||
       values[0] < min_value || values[1] > max_value) {
-    std::ostringstream why;
+    ClassicOStringStream why;
     why << "must be [low, high] with " << min_value
         << " <= low <= high <= " << max_value;
     return f->Fail(key, why.str());

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/io/association_io.h"
 #include "radarcal/io/format.h"
@@ -164,25 +165,27 @@ std::string AssociationSummaryMarkdown(
   double kl, kh, tl, th;
   Wilson(fk, fr, &kl, &kh);
   Wilson(ot, orows, &tl, &th);
-  char text[2048];
-  std::snprintf(
-      text, sizeof text,
-      "## %s: %zu scenes\n\n"
-      "| measure | value |\n|---|---|\n"
-      "| status ok / ambiguous / failed | %d / %d / %d |\n"
-      "| friend detections kept | %.0f of %.0f = %.4f%% [%.4f, %.4f] |\n"
-      "| other detections taken | %.0f of %.0f = %.4f%% [%.4f, %.4f] |\n"
-      "| wrong associations without a warning | %d |\n"
-      "| batch RMS error, clean flight | %.5f deg (%d runs) |\n"
-      "| batch RMS error, associated | %.5f deg |\n"
-      "| ratio associated / clean | %.4f |\n",
-      problem.c_str(), runs.size(), ok, ambiguous, failed, fk, fr,
-      100.0 * fk / fr, 100.0 * kl, 100.0 * kh, ot, orows,
-      orows > 0 ? 100.0 * ot / orows : 0.0, 100.0 * tl, 100.0 * th, silent,
-      RadToDeg(std::sqrt(clean / std::max(radars, 1))), paired,
-      RadToDeg(std::sqrt(assoc / std::max(radars, 1))),
-      std::sqrt(assoc / std::max(clean, 1e-300)));
-  return text;
+  // Locale-independent numbers (core/number_text.h), as every output.
+  const auto share = [](double part, double whole, double low, double high) {
+    return FixedText(part, 0) + " of " + FixedText(whole, 0) + " = " +
+           FixedText(whole > 0 ? 100.0 * part / whole : 0.0, 4) + "% [" +
+           FixedText(100.0 * low, 4) + ", " + FixedText(100.0 * high, 4) + "]";
+  };
+  return "## " + problem + ": " + std::to_string(runs.size()) +
+         " scenes\n\n| measure | value |\n|---|---|\n"
+         "| status ok / ambiguous / failed | " +
+         std::to_string(ok) + " / " + std::to_string(ambiguous) + " / " +
+         std::to_string(failed) + " |\n| friend detections kept | " +
+         share(fk, fr, kl, kh) + " |\n| other detections taken | " +
+         share(ot, orows, tl, th) +
+         " |\n| wrong associations without a warning | " +
+         std::to_string(silent) + " |\n| batch RMS error, clean flight | " +
+         FixedText(RadToDeg(std::sqrt(clean / std::max(radars, 1))), 5) +
+         " deg (" + std::to_string(paired) +
+         " runs) |\n| batch RMS error, associated | " +
+         FixedText(RadToDeg(std::sqrt(assoc / std::max(radars, 1))), 5) +
+         " deg |\n| ratio associated / clean | " +
+         FixedText(std::sqrt(assoc / std::max(clean, 1e-300)), 4) + " |\n";
 }
 
 }  // namespace radarcal

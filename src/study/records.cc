@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
 
@@ -31,7 +32,7 @@ std::string Significant(double value) {
 nlohmann::ordered_json Rounded(double value) {
   const std::string text = Significant(value);
   return text.empty() ? nlohmann::ordered_json(nullptr)
-                      : nlohmann::ordered_json(std::stod(text));
+                      : nlohmann::ordered_json(NumberOf(text));
 }
 
 // Per radar a list of [test, p, conditional p, failed, effect, sigma].

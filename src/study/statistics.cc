@@ -7,6 +7,7 @@
 #include <map>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
 
@@ -88,11 +89,10 @@ nlohmann::ordered_json RadarToJson(const RadarSummary& s) {
           {"nees", JsonNumberOrNull(s.nees)}};
 }
 
+// `format` is "%.Nf": N decimals, whatever the process locale.
 std::string Format(const char* format, double v) {
   if (!std::isfinite(v)) return "–";
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, v);
-  return buffer;
+  return FixedText(v, std::atoi(format + 2));
 }
 
 // A row of the markdown table: label, then one cell per radar and the pool.

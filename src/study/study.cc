@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
@@ -48,10 +49,10 @@ nlohmann::ordered_json OptionsJson(const OptionTable<Options>& table,
     const std::string text = field.get(options);
     switch (field.type) {
       case OptionType::kDouble:
-        j[field.name] = std::stod(text);
+        j[field.name] = NumberOf(text);
         break;
       case OptionType::kInt:
-        j[field.name] = std::stoi(text);
+        j[field.name] = static_cast<int>(NumberOf(text));
         break;
       case OptionType::kBool:
         j[field.name] = text == "true";
@@ -61,7 +62,7 @@ nlohmann::ordered_json OptionsJson(const OptionTable<Options>& table,
         break;
       case OptionType::kOptionalDouble:
         j[field.name] = text.empty() ? nlohmann::ordered_json(nullptr)
-                                     : nlohmann::ordered_json(std::stod(text));
+                                     : nlohmann::ordered_json(NumberOf(text));
         break;
     }
   }
