@@ -152,6 +152,9 @@ target_compile_options(radarcal_cli PRIVATE -Wall -Wextra)
 # cmake --install: library, headers, radarcalConfig.cmake, CLI, share/radarcal.
 include(tools/cmake/install.cmake)
 
+# The Python module, when pybind11 is found (tools/python/).
+add_subdirectory(tools/python)
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
