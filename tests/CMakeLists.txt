@@ -92,3 +92,16 @@ target_compile_definitions(locale_test PRIVATE
 add_dependencies(locale_test radarcal_test_locale)
 gtest_discover_tests(locale_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "LOCPATH=${RADARCAL_LOCALE_DIR}")
+
+# The example notebook, executed headless on a small study (Debian's
+# jupyter-nbconvert and python3-ipykernel); the executed copy lands in
+# build/notebooks, never in the sources.
+find_program(RADARCAL_NBCONVERT jupyter-nbconvert)
+if(RADARCAL_PYTHON_MODULE AND RADARCAL_NBCONVERT)
+  add_test(NAME notebook
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/notebook_test.sh
+            ${PROJECT_SOURCE_DIR}/tools/notebooks/radarcal_example.ipynb
+            ${PROJECT_BINARY_DIR}/notebooks)
+  set_tests_properties(notebook PROPERTIES TIMEOUT 120 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RADARCAL_NOTEBOOK_RUNS=6")
+endif()
