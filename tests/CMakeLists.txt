@@ -58,11 +58,14 @@ add_test(NAME bench_reference_args
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_reference_args.sh ${PROJECT_SOURCE_DIR})
 
 # The install tree: cmake --install, moved, used by the README's C++ example
-# (find_package(radarcal)) and by its own CLI and Python module.
-add_test(NAME install_consumer
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} "${CMAKE_CXX_COMPILER_LAUNCHER}"
-          "${RADARCAL_PYTHON_MODULE}")
+# (find_package(radarcal)) and by its own CLI and Python module. Not in the
+# sanitizer build, whose library only links with -fsanitize.
+if(NOT RADARCAL_SANITIZE)
+  add_test(NAME install_consumer
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} "${CMAKE_CXX_COMPILER_LAUNCHER}"
+            "${RADARCAL_PYTHON_MODULE}")
+endif()
 
 # The Python module against the CLI (Debian's python3-pytest), from build/python.
 if(RADARCAL_PYTHON_MODULE)

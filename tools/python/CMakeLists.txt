@@ -5,6 +5,13 @@
 # another one, without Debian's numpy and pandas.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
     "The Python the module is built for (Debian's, with numpy and pandas)")
+# Not in the sanitizer build: an ASan extension module needs the ASan runtime
+# preloaded into python3.
+if(RADARCAL_SANITIZE)
+  message(STATUS "radarcal: no Python module in the sanitizer build")
+  set(RADARCAL_PYTHON_MODULE OFF PARENT_SCOPE)
+  return()
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG QUIET)
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
