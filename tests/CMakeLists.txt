@@ -35,6 +35,7 @@ radarcal_test(plan_test)
 radarcal_test(scene_test)
 radarcal_test(association_test)
 radarcal_test(telemetry_test)
+radarcal_test(data_dir_test)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke

@@ -169,7 +169,10 @@ void PrintUsage(FILE* out) {
       "\nexit codes: 0 ok, 2 bad input or usage, 3 estimation failed (batch "
       "whenever it ran, else epoch_average; a failed baseline beside batch is "
       "reported and exits 0)\n"
-      "logging: --v=1 verbose (solver reports), --logtostderr (default on)\n");
+      "logging: --v=1 verbose (solver reports), --logtostderr (default on)\n"
+      "data: every command takes --data_dir=DIR, the folder of the bundled "
+      "problems/ and data/ (default: $RADARCAL_DATA_DIR, else share/radarcal "
+      "of the install prefix)\n");
 }
 
 // The type a flag is documented with: the option table's (a number flag that
