@@ -125,6 +125,7 @@ add_executable(radarcal_cli
   tools/radarcal/route_flags.cc
   tools/radarcal/simulate_command.cc
   tools/radarcal/study_command.cc
+  tools/radarcal/text_util.cc
 )
 set_target_properties(radarcal_cli PROPERTIES
   OUTPUT_NAME radarcal RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

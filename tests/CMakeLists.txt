@@ -35,6 +35,10 @@ radarcal_test(plan_test)
 radarcal_test(scene_test)
 radarcal_test(association_test)
 radarcal_test(telemetry_test)
+# The command line's text helpers (flag suggestions, wrapping, progress bar).
+radarcal_test(cli_text_test ${PROJECT_SOURCE_DIR}/tools/radarcal/text_util.cc)
+target_include_directories(cli_text_test PRIVATE
+  ${PROJECT_SOURCE_DIR}/tools/radarcal)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke

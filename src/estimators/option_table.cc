@@ -147,9 +147,9 @@ OptionTable<BatchOptions> MakeBatchTable() {
               "acceleration averaged over one knot interval, m/s^2",
               [](O& o) -> double& { return o.model.accel_sigma_mps2; }),
     OptionalDouble<O>("target_height_m", "drone height, ENU up in metres "
-              "above the network origin; when given, batch holds it fixed "
-              "and the baseline's known_height model uses it; empty (the "
-              "default): batch estimates it",
+              "above the network origin; leave it unset (the default) and "
+              "batch estimates the height; when given, batch holds it "
+              "fixed and the baseline's known_height model uses it",
               [](O& o) -> std::optional<double>& {
                 return o.model.target_height_m; }),
     Double<O>("height_above_antennas_m", "batch: prior mean of an unknown "

@@ -17,10 +17,10 @@ DEFINE_string(output, "", "apply: the corrected measurements CSV to write");
 namespace radarcal::cli {
 
 int RunApply() {
-  if (FLAGS_calibration.empty() || FLAGS_measurements.empty() ||
-      FLAGS_output.empty()) {
-    return BadInput(
-        "apply: --calibration, --measurements and --output are required");
+  if (const int code =
+          RequireFlags("apply", {"calibration", "measurements", "output"});
+      code != kExitOk) {
+    return code;
   }
   std::vector<Calibration> results;
   std::string error;

@@ -25,10 +25,10 @@ DEFINE_bool(epoch_deltas, false,
 namespace radarcal::cli {
 
 int RunCalibrate() {
-  if (FLAGS_network.empty() || FLAGS_measurements.empty() ||
-      FLAGS_output_dir.empty()) {
-    return BadInput(
-        "calibrate: --network, --measurements and --output_dir are required");
+  if (const int code =
+          RequireFlags("calibrate", {"network", "measurements", "output_dir"});
+      code != kExitOk) {
+    return code;
   }
   const bool run_batch =
       FLAGS_estimator == "batch" || FLAGS_estimator == "both";

@@ -19,6 +19,7 @@
 #include "radarcal/io/file_util.h"
 #include "route_flags.h"
 #include "telemetry_flags.h"
+#include "text_util.h"
 
 namespace radarcal::cli {
 namespace {
@@ -161,14 +162,27 @@ void PrintUsage(FILE* out) {
       "usage: radarcal <command> [--flags]\n"
       "       radarcal help <command>   flags of a command, defaults, units\n\n"
       "commands:\n");
+  size_t name_width = 0;
   for (const Command& c : Commands())
-    std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+    name_width = std::max(name_width, std::string(c.name).size());
+  const std::string indent(name_width + 3, ' ');
+  for (const Command& c : Commands()) {
+    // The summary wrapped beside the name, continued under itself.
+    const std::string text = WrapText(c.summary, kHelpColumns, indent);
+    std::fprintf(out, "  %-*s %s\n", static_cast<int>(name_width), c.name,
+                 text.substr(indent.size()).c_str());
+  }
   std::fprintf(
-      out,
-      "\nexit codes: 0 ok, 2 bad input or usage, 3 estimation failed (batch "
-      "whenever it ran, else epoch_average; a failed baseline beside batch is "
-      "reported and exits 0)\n"
-      "logging: --v=1 verbose (solver reports), --logtostderr (default on)\n");
+      out, "\n%s\n%s\n",
+      WrapText("exit codes: 0 ok, 2 bad input or usage, 3 estimation failed "
+               "(batch whenever it ran, else epoch_average; a failed baseline "
+               "beside batch is reported and exits 0)",
+               kHelpColumns, "")
+          .c_str(),
+      WrapText("logging: --v=1 verbose (solver reports), --logtostderr "
+               "(default on)",
+               kHelpColumns, "")
+          .c_str());
 }
 
 // The type a flag is documented with: the option table's (a number flag that
@@ -197,17 +211,33 @@ bool OptionValueParses(const std::string& name, const std::string& value,
   return true;
 }
 
+// "usage: radarcal <command> <flags>", wrapped, continued under the flags.
+std::string UsageLine(const Command& command) {
+  const std::string head = "usage: radarcal " + std::string(command.name) + " ";
+  const std::string indent(head.size(), ' ');
+  return head +
+         WrapText(command.usage, kHelpColumns, indent).substr(indent.size());
+}
+
+// Every line within kHelpColumns: the flag's name, type and default on one
+// line (the default on the next when it does not fit), its help below.
 void PrintCommandHelp(const Command& command) {
-  std::printf("usage: radarcal %s %s\n\n%s\n\nflags:\n", command.name,
-              command.usage, command.summary);
+  std::printf("%s\n\n%s\n\nflags:\n", UsageLine(command).c_str(),
+              WrapText(command.summary, kHelpColumns, "").c_str());
   for (const std::string& name : command.flags) {
     gflags::CommandLineFlagInfo info;
     CHECK(gflags::GetCommandLineFlagInfo(name.c_str(), &info)) << name;
-    std::printf(
-        "  --%s (%s, default: %s)\n      %s\n", info.name.c_str(),
-        OptionTypeNameOf(name, info.type).c_str(),
-        info.default_value.empty() ? "\"\"" : info.default_value.c_str(),
-        info.description.c_str());
+    const std::string type = OptionTypeNameOf(name, info.type);
+    const std::string value =
+        info.default_value.empty() ? "\"\"" : info.default_value;
+    std::string head =
+        "  --" + info.name + " (" + type + ", default: " + value + ")";
+    if (head.size() > kHelpColumns) {
+      head = "  --" + info.name + " (" + type + ")\n" +
+             WrapText("default: " + value, kHelpColumns, "      ");
+    }
+    std::printf("%s\n%s\n", head.c_str(),
+                WrapText(info.description, kHelpColumns, "      ").c_str());
   }
   std::printf("\n  also: --v=N (verbose logging), --logtostderr\n");
 }
@@ -215,8 +245,8 @@ void PrintCommandHelp(const Command& command) {
 int UsageError(const std::string& message, const Command* command) {
   std::fprintf(stderr, "radarcal: %s\n", message.c_str());
   if (command != nullptr) {
-    std::fprintf(stderr, "usage: radarcal %s %s\n(see: radarcal help %s)\n",
-                 command->name, command->usage, command->name);
+    std::fprintf(stderr, "%s\n(see: radarcal help %s)\n",
+                 UsageLine(*command).c_str(), command->name);
   } else {
     std::fprintf(stderr, "(see: radarcal --help)\n");
   }
@@ -257,9 +287,13 @@ int SetFlags(const Command& command, int argc, char** argv) {
     }
     if (std::find(accepted.begin(), accepted.end(), name) == accepted.end()) {
       const bool exists = gflags::GetCommandLineFlagInfo(name.c_str(), &info);
-      return UsageError(exists ? "flag --" + name + " does not apply to '" +
-                                     command.name + "'"
-                               : "unknown flag --" + name,
+      const std::string closest = ClosestName(name, accepted);
+      const std::string hint =
+          closest.empty() ? "" : " (did you mean --" + closest + "?)";
+      return UsageError((exists ? "flag --" + name + " does not apply to '" +
+                                      command.name + "'"
+                                : "unknown flag --" + name) +
+                            hint,
                         &command);
     }
     if (!has_value) {
@@ -284,6 +318,29 @@ int SetFlags(const Command& command, int argc, char** argv) {
 }
 
 }  // namespace
+
+int RequireFlags(const std::string& command,
+                 const std::vector<std::string>& names) {
+  std::vector<std::string> missing;
+  for (const std::string& name : names) {
+    std::string value;
+    CHECK(gflags::GetCommandLineOption(name.c_str(), &value)) << name;
+    if (value.empty()) missing.push_back(name);
+  }
+  if (missing.empty()) return kExitOk;
+  std::string message = command + ": missing required flag";
+  if (missing.size() > 1) message += "s";
+  for (size_t i = 0; i < missing.size(); ++i)
+    message += (i == 0 ? " --" : ", --") + missing[i];
+  if (missing.size() == 1) {
+    gflags::CommandLineFlagInfo info;
+    gflags::GetCommandLineFlagInfo(missing[0].c_str(), &info);
+    message += " (" + info.description + ")";
+  }
+  const std::string hint = "see: radarcal help " + command;
+  std::fprintf(stderr, "radarcal: %s\n(%s)\n", message.c_str(), hint.c_str());
+  return kExitBadInput;
+}
 
 int BadInput(const std::string& message) {
   std::fprintf(stderr, "%s\n", message.c_str());

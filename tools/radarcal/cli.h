@@ -13,6 +13,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;  // bad input file or usage
 inline constexpr int kExitEstimationFailed = 3;
 
+// Help text wraps at this width.
+inline constexpr size_t kHelpColumns = 80;
+
 struct Command {
   const char* name;
   const char* summary;             // one line for `radarcal --help`
@@ -23,6 +26,12 @@ struct Command {
 
 // Parses argv, runs the command and returns the process exit code.
 int Main(int argc, char** argv);
+
+// kExitOk when every flag of `names` is set; else one stderr line naming the
+// missing ones ("calibrate: missing required flag --measurements (<help>)")
+// and kExitBadInput.
+int RequireFlags(const std::string& command,
+                 const std::vector<std::string>& names);
 
 // Prints "path: reason" style errors uniformly on stderr and returns
 // kExitBadInput.

@@ -16,8 +16,10 @@ DECLARE_int32(threads);
 namespace radarcal::cli {
 
 int RunFriendStudy() {
-  if (FLAGS_problem.empty() || FLAGS_output_dir.empty())
-    return BadInput("friend_study: --problem and --output_dir are required");
+  if (const int code = RequireFlags("friend_study", {"problem", "output_dir"});
+      code != kExitOk) {
+    return code;
+  }
   if (FLAGS_runs < 1 || FLAGS_runs > 1000000)
     return BadInput("friend_study: --runs must be in [1, 1000000]");
   Problem problem;

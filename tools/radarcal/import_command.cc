@@ -68,13 +68,17 @@ bool ParseWindow(const std::string& text, ImportOptions* options,
 }  // namespace
 
 int RunImport() {
+  if (const int code =
+          RequireFlags("import", {"format", "input", "output_dir"});
+      code != kExitOk) {
+    return code;
+  }
   if (FLAGS_format != "sapient" && FLAGS_format != "asterix048") {
     return BadInput("import: --format must be sapient or asterix048, got '" +
                     FLAGS_format + "'");
   }
   const std::vector<std::string> inputs = SplitList(FLAGS_input);
-  if (inputs.empty() || FLAGS_output_dir.empty())
-    return BadInput("import: --input and --output_dir are required");
+  if (inputs.empty()) return BadInput("import: --input lists no file");
   SapientFraming framing;
   if (!ParseSapientFraming(FLAGS_sapient_framing, &framing)) {
     return BadInput(
@@ -128,7 +132,7 @@ int RunImport() {
       FLAGS_format == "sapient" ? "messages" : "records",
       static_cast<long long>(log.skipped()), FLAGS_output_dir.c_str());
   for (const std::string& warning : log.warnings)
-    std::printf("warning: %s\n", warning.c_str());
+    std::fprintf(stderr, "radarcal: warning: %s\n", warning.c_str());
   return kExitOk;
 }
 

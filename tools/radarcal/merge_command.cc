@@ -14,8 +14,9 @@ DEFINE_string(inputs, "", "merge: comma-separated study folders (the shards)");
 namespace radarcal::cli {
 
 int RunMerge() {
-  if (FLAGS_inputs.empty() || FLAGS_output_dir.empty()) {
-    return BadInput("merge: --inputs and --output_dir are required");
+  if (const int code = RequireFlags("merge", {"inputs", "output_dir"});
+      code != kExitOk) {
+    return code;
   }
   std::vector<std::string> inputs;
   std::stringstream list(FLAGS_inputs);

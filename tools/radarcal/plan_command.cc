@@ -193,8 +193,8 @@ nlohmann::ordered_json PlanJson(const PlanInputs& in, const PlanOptions& o,
 }  // namespace
 
 int RunPlan() {
-  if (FLAGS_output_dir.empty())
-    return BadInput("plan: --output_dir is required");
+  if (const int code = RequireFlags("plan", {"output_dir"}); code != kExitOk)
+    return code;
   if (!(FLAGS_target_sigma_deg > 0.0 && FLAGS_target_sigma_deg <= 45.0))
     return BadInput("plan: --target_sigma_deg must be in (0, 45]");
   PlanInputs in;

@@ -85,8 +85,10 @@ bool WriteAsterixFlight(SimulatedFlight flight, std::int64_t start_ns,
 }  // namespace
 
 int RunSimulate() {
-  if (FLAGS_output_dir.empty())
-    return BadInput("simulate: --output_dir is required");
+  if (const int code = RequireFlags("simulate", {"output_dir"});
+      code != kExitOk) {
+    return code;
+  }
   const std::string format = FLAGS_format.empty() ? "csv" : FLAGS_format;
   if (format != "csv" && format != "sapient" && format != "asterix048") {
     return BadInput(

@@ -11,6 +11,7 @@
 #include "common_flags.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/study/study.h"
+#include "text_util.h"
 
 DEFINE_int64(runs, radarcal::StudyOptions().runs,
              "study: simulated flights (the paper: 95000 per network)");
@@ -46,7 +47,8 @@ bool ParseShard(const std::string& text, int* index, int* count) {
   return n >= 1 && k >= 0 && k < n;
 }
 
-// Progress on stderr: a redrawn bar on a terminal, else a line every 10 s.
+// Progress on stderr: a bar redrawn at most every 0.1 s on a terminal (as wide
+// as the terminal, read at each frame), else a line every 10 s.
 class ProgressReporter {
  public:
   explicit ProgressReporter(const std::string& mode)
@@ -62,22 +64,26 @@ class ProgressReporter {
     if (first_done_ < 0)
       first_done_ = done;  // runs already there when resuming
     const bool finished = done == total;
-    if (!bar_ && !finished && elapsed - last_print_ < 10.0) return;
+    const double interval = bar_ ? 0.1 : 10.0;
+    if (!finished && elapsed - last_print_ < interval) return;
     last_print_ = elapsed;
-    const double rate = elapsed > 0.0 ? (done - first_done_) / elapsed : 0.0;
-    const double eta = rate > 0.0 ? (total - done) / rate : 0.0;
-    const int width = 30;
-    const int filled =
-        total > 0 ? static_cast<int>(width * done / total) : width;
     if (bar_) {
-      std::fprintf(
-          stderr, "\r[%-*s] %ld/%ld runs  %.1f runs/s  ETA %02d:%02d:%02d%s",
-          width, std::string(filled, '#').c_str(), done, total, rate,
-          static_cast<int>(eta / 3600), static_cast<int>(eta / 60) % 60,
-          static_cast<int>(eta) % 60, finished ? "\n" : "");
+      std::string line =
+          ProgressBar(done, total, first_done_, elapsed, TerminalColumns(2));
+      const size_t length = line.size();
+      // Blank what a longer previous frame left on the line.
+      if (length < last_length_) line.append(last_length_ - length, ' ');
+      last_length_ = length;
+      std::fprintf(stderr, "\r%s%s", line.c_str(), finished ? "\n" : "");
     } else {
-      std::fprintf(stderr, "study: %ld/%ld runs, %.1f runs/s, ETA %.0f s\n",
-                   done, total, rate, eta);
+      const long finished_here = done - first_done_;
+      const double rate = elapsed > 0.0 ? finished_here / elapsed : 0.0;
+      if (rate > 0.0) {
+        std::fprintf(stderr, "study: %ld/%ld runs, %.1f runs/s, ETA %.0f s\n",
+                     done, total, rate, (total - done) / rate);
+      } else {
+        std::fprintf(stderr, "study: %ld/%ld runs\n", done, total);
+      }
     }
     std::fflush(stderr);
   }
@@ -88,13 +94,14 @@ class ProgressReporter {
   const std::chrono::steady_clock::time_point start_;
   long first_done_ = -1;
   double last_print_ = -1e9;
+  size_t last_length_ = 0;
 };
 
 }  // namespace
 
 int RunStudy() {
-  if (FLAGS_output_dir.empty())
-    return BadInput("study: --output_dir is required");
+  if (const int code = RequireFlags("study", {"output_dir"}); code != kExitOk)
+    return code;
   if (FLAGS_progress != "auto" && FLAGS_progress != "bar" &&
       FLAGS_progress != "lines" && FLAGS_progress != "none") {
     return BadInput("study: --progress must be auto, bar, lines or none");
