@@ -35,6 +35,7 @@ radarcal_test(plan_test)
 radarcal_test(scene_test)
 radarcal_test(association_test)
 radarcal_test(telemetry_test)
+radarcal_test(information_test)
 # The command line's text helpers (flag suggestions, wrapping, progress bar).
 radarcal_test(cli_text_test ${PROJECT_SOURCE_DIR}/tools/radarcal/text_util.cc)
 target_include_directories(cli_text_test PRIVATE

@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -32,6 +34,132 @@ class CliTest : public testing::TempDirTest {
   }
 };
 
+// The CSV's rows as maps from column name to cell.
+std::vector<std::map<std::string, std::string>> ReadCsv(
+    const std::string& path) {
+  std::istringstream in(Slurp(path));
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size(); ++i)
+      row[header[i]] = i < cells.size() ? cells[i] : "";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// residuals.csv: the documented columns, batch's rows then the baseline's;
+// each row names its measurements.csv row and line, repeats its reading, and
+// measured - predicted = residual.
+void CheckResiduals(const std::string& measurements_path,
+                    const std::string& residuals_path) {
+  const std::string text = Slurp(residuals_path);
+  EXPECT_EQ(text.rfind("estimator,input_row,input_line,time_s,radar_id,"
+                       "track_id,range_m,range_predicted_m,range_residual_m,"
+                       "range_residual_whitened,azimuth_deg,",
+                       0),
+            0u)
+      << text.substr(0, 300);
+  const auto input = ReadCsv(measurements_path);
+  const auto rows = ReadCsv(residuals_path);
+  ASSERT_EQ(rows.size(), 2 * input.size());
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(Slurp(measurements_path));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  std::map<std::string, double> whitened2, azimuth2, range2;
+  std::map<std::string, int> fitted;
+  for (size_t i = 0; i < rows.size(); i += 37) {
+    const auto& r = rows[i];
+    const std::string estimator = r.at("estimator");
+    EXPECT_EQ(estimator, i < input.size() ? "batch" : "epoch_average");
+    const auto& m = input.at(std::stoul(r.at("input_row")));
+    EXPECT_EQ(m.at("radar_id"), r.at("radar_id"));
+    EXPECT_DOUBLE_EQ(std::stod(m.at("time_s")), std::stod(r.at("time_s")));
+    EXPECT_EQ(m.at("range_m"), r.at("range_m"));
+    EXPECT_EQ(m.at("azimuth_deg"), r.at("azimuth_deg"));
+    // input_line is the 1-based line of the same row.
+    const std::string& source = lines.at(std::stoul(r.at("input_line")) - 1);
+    EXPECT_EQ(source.substr(0, source.find(',', source.find(',') + 1)),
+              m.at("time_s") + "," + m.at("radar_id"));
+    EXPECT_TRUE(r.at("elevation_deg").empty());  // a 2D flight
+    if (r.at("excluded") == "1" || r.at("outlier") == "1") continue;
+    const double range = std::stod(r.at("range_residual_m"));
+    const double azimuth = std::stod(r.at("azimuth_residual_deg"));
+    EXPECT_NEAR(
+        std::stod(r.at("range_m")) - std::stod(r.at("range_predicted_m")),
+        range, 2e-6);
+    EXPECT_NEAR(
+        std::remainder(std::stod(r.at("azimuth_deg")) -
+                           std::stod(r.at("azimuth_predicted_deg")) - azimuth,
+                       360.0),
+        0.0, 2e-6);
+    ++fitted[estimator];
+    azimuth2[estimator] += azimuth * azimuth;
+    range2[estimator] += range * range;
+    // The network states no sigmas: only batch, which estimates them, has
+    // whitened residuals.
+    EXPECT_EQ(r.at("azimuth_residual_whitened").empty(),
+              estimator == "epoch_average")
+        << estimator;
+    if (estimator == "batch")
+      whitened2[estimator] +=
+          std::pow(std::stod(r.at("azimuth_residual_whitened")), 2);
+  }
+  for (const char* estimator : {"batch", "epoch_average"}) {
+    ASSERT_GT(fitted[estimator], 40) << estimator;
+    // Azimuth noise of 0.8 to 1.4 deg; the baseline's slant ranges carry its
+    // assumed elevation's error (metres), batch's only the noise (~1 m).
+    const double azimuth_rms =
+        std::sqrt(azimuth2[estimator] / fitted[estimator]);
+    EXPECT_GT(azimuth_rms, 0.6) << estimator;
+    EXPECT_LT(azimuth_rms, 1.8) << estimator;
+    EXPECT_LT(std::sqrt(range2[estimator] / fitted[estimator]),
+              std::string(estimator) == "batch" ? 1.6 : 15.0)
+        << estimator;
+  }
+  // Whitened inlier residuals have unit variance.
+  EXPECT_NEAR(whitened2["batch"] / fitted["batch"], 1.0, 0.4);
+}
+
+// trajectory.csv: one row per knot on the stated grid, with positive sigmas
+// that grow toward the ends of the flight, where fewer readings fix a knot.
+void CheckTrajectory(const nlohmann::json& result, const std::string& path) {
+  const auto rows = ReadCsv(path);
+  ASSERT_EQ(static_cast<int>(rows.size()), result["knots"].get<int>());
+  const double interval = result["knot_interval_s"].get<double>();
+  const double start = result["segments"][0]["start_s"].get<double>();
+  EXPECT_TRUE(result["trajectory_time_s"].is_string());
+  for (size_t k = 0; k < rows.size(); k += 50)
+    EXPECT_NEAR(std::stod(rows[k].at("time_s")), start + k * interval, 1e-6);
+  const auto sigma = [&](size_t k, const char* c) {
+    return std::stod(rows[k].at(c));
+  };
+  for (const char* c : {"sigma_east_m", "sigma_north_m", "sigma_up_m"}) {
+    for (size_t k = 0; k < rows.size(); k += 25) {
+      EXPECT_GT(sigma(k, c), 0.0) << c << " knot " << k;
+      EXPECT_LT(sigma(k, c), 50.0) << c << " knot " << k;
+    }
+  }
+  const size_t middle = rows.size() / 2;
+  EXPECT_GT(sigma(0, "sigma_east_m"), sigma(middle, "sigma_east_m"));
+  // A few metres at most in the middle of a 2 km square of 1 m radars.
+  EXPECT_LT(sigma(middle, "sigma_east_m"), 3.0);
+  EXPECT_LT(sigma(middle, "sigma_north_m"), 3.0);
+}
+
 TEST_F(CliTest, HelpListsCommandsAndFlagsWithDefaults) {
   const testing::CliResult help = Run({"--help"});
   EXPECT_EQ(help.code, 0);
@@ -49,6 +177,135 @@ TEST_F(CliTest, HelpListsCommandsAndFlagsWithDefaults) {
   EXPECT_NE(calibrate.out.find("seconds"), std::string::npos);
   EXPECT_EQ(Run({"frobnicate"}).code, 2);
   EXPECT_EQ(Run({}).code, 2);
+  // --target_height_m says what leaving it unset does (help text wrapped:
+  // compare with the line breaks and indents taken out).
+  std::string joined;
+  std::istringstream words(calibrate.out);
+  for (std::string word; words >> word;) joined += word + " ";
+  EXPECT_NE(joined.find("--target_height_m (double or empty, default: \"\") "
+                        "drone height, ENU up in metres above the network "
+                        "origin; leave it unset (the default) and batch "
+                        "estimates the height"),
+            std::string::npos)
+      << joined;
+}
+
+// Every help line fits 80 columns (counted in characters, not bytes).
+TEST_F(CliTest, HelpLinesWrapAtEightyColumns) {
+  std::vector<std::vector<std::string>> calls = {{"--help"}};
+  for (const char* command :
+       {"demo", "simulate", "import", "calibrate", "apply", "study",
+        "friend_study", "merge", "crlb", "plan", "bench"}) {
+    calls.push_back({"help", command});
+  }
+  for (const auto& call : calls) {
+    const testing::CliResult help = Run(call);
+    ASSERT_EQ(help.code, 0) << call.back();
+    std::istringstream lines(help.out);
+    int count = 0;
+    for (std::string line; std::getline(lines, line); ++count) {
+      size_t characters = 0;
+      for (unsigned char c : line) characters += (c & 0xC0) != 0x80;
+      EXPECT_LE(characters, 80u) << call.back() << ": " << line;
+    }
+    EXPECT_GT(count, 5) << call.back();
+  }
+}
+
+// The study's progress bar: redrawn at most ~10 times a second, every frame
+// within the terminal's width (COLUMNS here: stderr is a file), and no ETA
+// before the first run has finished.
+TEST_F(CliTest, ProgressBarIsThrottledFitsTheWidthAndStartsWithoutEta) {
+  setenv("COLUMNS", "52", 1);
+  const auto start = std::chrono::steady_clock::now();
+  const testing::CliResult study =
+      Run({"study",
+           "--problem=" + std::string(RADARCAL_SOURCE_DIR) +
+               "/problems/stress_short_90s.json",
+           "--runs=60", "--threads=2", "--with_crlb=false", "--progress=bar",
+           "--output_dir=" + Dir("study")});
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  unsetenv("COLUMNS");
+  ASSERT_EQ(study.code, 0) << study.err;
+  std::vector<std::string> frames;
+  std::stringstream bar(study.err);
+  for (std::string frame; std::getline(bar, frame, '\r');) {
+    while (!frame.empty() && (frame.back() == ' ' || frame.back() == '\n'))
+      frame.pop_back();
+    if (!frame.empty()) frames.push_back(frame);
+  }
+  ASSERT_GE(frames.size(), 2u) << study.err;
+  EXPECT_NE(frames.front().find("0/60 runs"), std::string::npos)
+      << frames.front();
+  EXPECT_NE(frames.front().find("ETA --:--:--"), std::string::npos)
+      << frames.front();
+  EXPECT_NE(frames.back().find("60/60 runs"), std::string::npos)
+      << frames.back();
+  for (const std::string& frame : frames) EXPECT_LT(frame.size(), 52u) << frame;
+  // 60 runs finish one by one in about a second; the bar shows at most 10 a
+  // second (plus the first and the last frame), far fewer than the 61 frames
+  // an unthrottled bar draws.
+  EXPECT_LE(frames.size(), 2 + static_cast<size_t>(10.0 * wall_s) + 1)
+      << frames.size() << " frames in " << wall_s << " s";
+}
+
+// Warnings go to stderr, the table to stdout, and ids of any length keep the
+// table's columns aligned.
+TEST_F(CliTest, WarningsOnStderrAndLongIdsKeepTheTableAligned) {
+  ASSERT_EQ(Run({"simulate", "--seed=4", "--output_dir=" + Dir("sim")}).code,
+            0);
+  // Rename the radars (ids of 2 to 27 characters) and give one a magnetic
+  // north, which calibrate warns about.
+  const std::vector<std::string> ids = {"A", "radar-north-east-mast-2026", "R3",
+                                        "a_much_longer_radar_id_0004"};
+  FlightLog log;
+  std::string error;
+  ASSERT_TRUE(ReadFlightLog(Dir("sim") + "/network.json",
+                            Dir("sim") + "/measurements.csv", &log, &error))
+      << error;
+  for (size_t r = 0; r < ids.size(); ++r) log.network.radars[r].id = ids[r];
+  log.network.radars[2].north_datum = "magnetic";
+  ASSERT_TRUE(WriteNetwork(Dir("network.json"), log.network, &error));
+  ASSERT_TRUE(WriteMeasurements(Dir("measurements.csv"), log, &error));
+  const testing::CliResult result =
+      Run({"calibrate", "--network=" + Dir("network.json"),
+           "--measurements=" + Dir("measurements.csv"),
+           "--output_dir=" + Dir("out"), "--estimator=both"});
+  ASSERT_EQ(result.code, 0) << result.err;
+  EXPECT_EQ(result.out.find("warning"), std::string::npos) << result.out;
+  EXPECT_NE(result.err.find("radarcal: warning: batch: radar R3: north datum "
+                            "is magnetic"),
+            std::string::npos)
+      << result.err;
+  // The header and the four radar rows: the same length, and every "|"
+  // column separator at the same place.
+  std::istringstream lines(result.out);
+  std::vector<std::string> table(5);
+  for (std::string& line : table) std::getline(lines, line);
+  std::vector<size_t> bars;
+  for (size_t i = 0; i < table[0].size(); ++i) {
+    if (table[0][i] == '|') bars.push_back(i);
+  }
+  ASSERT_EQ(bars.size(), 2u) << table[0];
+  for (size_t r = 1; r < table.size(); ++r) {
+    EXPECT_EQ(table[r].size(), table[0].size()) << table[r];
+    for (size_t bar : bars) EXPECT_EQ(table[r][bar], '|') << table[r];
+    EXPECT_NE(table[r].find(ids[r - 1] + " "), std::string::npos) << table[r];
+  }
+  // crlb's table too: the header and every radar row end at the same column.
+  const testing::CliResult crlb =
+      Run({"crlb", "--network=" + Dir("network.json"),
+           "--measurements=" + Dir("measurements.csv")});
+  ASSERT_EQ(crlb.code, 0) << crlb.err;
+  std::istringstream crlb_lines(crlb.out);
+  std::vector<std::string> rows(6);
+  for (std::string& line : rows) std::getline(crlb_lines, line);
+  for (size_t r = 2; r < rows.size(); ++r) {
+    EXPECT_EQ(rows[r].size(), rows[1].size()) << rows[r];
+    EXPECT_NE(rows[r].find(ids[r - 2] + " "), std::string::npos) << rows[r];
+  }
 }
 
 TEST_F(CliTest, SimulateIsByteIdenticalForASeedAndDiffersAcrossSeeds) {
@@ -99,10 +356,14 @@ TEST_F(CliTest, CalibrateBothThenApplyCorrectsTheAzimuths) {
   EXPECT_EQ(Slurp(Dir("out") + "/trajectory.csv")
                 .rfind("time_s,east_m,north_m,up_m", 0),
             0u);
-  EXPECT_EQ(
-      Slurp(Dir("out") + "/residuals.csv")
-          .rfind("time_s,radar_id,range_residual_m,azimuth_residual_deg", 0),
-      0u);
+  CheckResiduals(Dir("sim") + "/measurements.csv",
+                 Dir("out") + "/residuals.csv");
+  CheckTrajectory(calibration["results"][0], Dir("out") + "/trajectory.csv");
+  EXPECT_EQ(calibration["schema_version"], 2);
+  EXPECT_EQ(calibration["network"]["radars"][3]["radar_id"], "R4");
+  EXPECT_TRUE(calibration["results"][0]["solver"].contains("lm_iterations"));
+  EXPECT_TRUE(
+      calibration["results"][1]["solver"].contains("gauss_newton_iterations"));
   EXPECT_EQ(Slurp(Dir("out") + "/epoch_deltas.csv")
                 .rfind("time_s,radar_id,delta_deg", 0),
             0u);
@@ -123,7 +384,7 @@ TEST_F(CliTest, CalibrateBothThenApplyCorrectsTheAzimuths) {
   EXPECT_EQ(a, b);
   std::map<std::string, double> correction;
   for (const nlohmann::json& r : calibration["results"][0]["radars"]) {
-    correction[r["id"]] = r["azimuth_correction_deg"];
+    correction[r["radar_id"]] = r["azimuth_correction_deg"];
   }
   int rows = 0;
   while (std::getline(before, a) && std::getline(after, b)) {

@@ -301,7 +301,8 @@ TEST(Diagnostics, FindsATiltedAntennaOf3dRadars) {
 
 TEST(Diagnostics, CalibrationJsonHoldsEveryTest) {
   const Calibration c = Calibrate(LoadProblem("stress_range_bias"), 5);
-  const nlohmann::json j = nlohmann::json::parse(CalibrationsToJson({c}));
+  const nlohmann::json j =
+      nlohmann::json::parse(CalibrationsToJson(Network(), {c}));
   const nlohmann::json& d = j["results"][0]["radars"][0]["diagnostics"];
   EXPECT_EQ(d["tests"].size(), 13u);
   const nlohmann::json& offset = d["tests"]["range_offset"];

@@ -614,7 +614,7 @@ class FormatRoundTrip : public testing::TempDirTest {
         nlohmann::json::parse(Slurp(dir + "/cal/calibration.json"));
     for (const auto& result : json["results"]) {
       for (const auto& radar : result["radars"]) {
-        out[result["estimator"]][radar["id"]] =
+        out[result["estimator"]][radar["radar_id"]] =
             radar["azimuth_correction_deg"].get<double>();
       }
     }

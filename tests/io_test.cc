@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
+#include "radarcal/io/schema.h"
 #include "test_util.h"
 
 namespace radarcal {
@@ -185,7 +187,7 @@ TEST_F(IoTest, CalibrationRoundTripAndFailedResultsCarryNoNumbers) {
   r.id = "R1";
   r.azimuth_correction_rad = DegToRad(-5.12);
   r.azimuth_correction_sigma_rad = DegToRad(0.04);
-  r.measurements_used = 1280;
+  r.detections_used = 1280;
   r.outliers = 3;
   ok.radars = {r};
   Calibration failed = ok;
@@ -193,24 +195,59 @@ TEST_F(IoTest, CalibrationRoundTripAndFailedResultsCarryNoNumbers) {
   failed.status = CalibrationStatus::kFailed;
   failed.message = "no common epochs";
 
-  const std::string json = CalibrationsToJson({ok, failed});
+  Network network;
+  network.origin = GeodeticPoint{54.3520, 18.6466, 0.0};
+  RadarSite site;
+  site.id = "R1";
+  site.position_enu_m = {1000.0, 2000.0, 5.0};
+  network.radars = {site};
+  ok.radars[0].detections = 1290;
+  failed.radars[0].detections = 1290;
+  const std::string json = CalibrationsToJson(network, {ok, failed});
   EXPECT_NE(json.find("\"azimuth_correction_deg\": -5.12"), std::string::npos)
       << json;
   EXPECT_NE(json.find("\"azimuth_correction_deg\": null"), std::string::npos)
       << json;
+  const nlohmann::json parsed = nlohmann::json::parse(json);
+  EXPECT_EQ(parsed["schema_version"], kSchemaVersion);
+  EXPECT_EQ(parsed["results"][0]["radars"][0]["radar_id"], "R1");
+  EXPECT_EQ(parsed["results"][0]["radars"][0]["detections"], 1290);
+  EXPECT_EQ(parsed["results"][0]["radars"][0]["detections_used"], 1280);
+  // The radar's position in ENU and, back from it, in WGS-84: 2 km north of
+  // the origin is 0.018 deg of latitude.
+  const nlohmann::json& position = parsed["network"]["radars"][0];
+  EXPECT_EQ(position["radar_id"], "R1");
+  EXPECT_EQ(position["east_m"].get<double>(), 1000.0);
+  EXPECT_NEAR(position["lat_deg"].get<double>(), 54.3520 + 0.01797, 1e-4);
+  EXPECT_NEAR(position["lon_deg"].get<double>(), 18.6466 + 0.01541, 1e-4);
+  EXPECT_NEAR(position["height_m"].get<double>(), 5.0, 0.5);
+  EXPECT_NEAR(parsed["network"]["origin"]["lat_deg"].get<double>(), 54.3520,
+              1e-12);
 
   const std::string path = (dir_ / "calibration.json").string();
   std::string error;
-  ASSERT_TRUE(WriteCalibrations(path, {ok, failed}, &error)) << error;
+  ASSERT_TRUE(WriteCalibrations(path, network, {ok, failed}, &error)) << error;
   std::vector<Calibration> back;
   ASSERT_TRUE(ReadCalibrations(path, &back, &error)) << error;
   ASSERT_EQ(back.size(), 2u);
   EXPECT_TRUE(back[0].IsUsable());
   EXPECT_NEAR(back[0].radars[0].azimuth_correction_rad, DegToRad(-5.12), 1e-15);
-  EXPECT_EQ(back[0].radars[0].measurements_used, 1280);
+  EXPECT_EQ(back[0].radars[0].detections_used, 1280);
+  EXPECT_EQ(back[0].radars[0].detections, 1290);
   EXPECT_EQ(back[0].radars[0].outliers, 3);
   EXPECT_FALSE(back[1].IsUsable());
   EXPECT_TRUE(std::isnan(back[1].radars[0].azimuth_correction_rad));
+
+  // A schema 1 file ("id", "measurements_used") still reads.
+  ASSERT_TRUE(ParseCalibrations(
+      R"({"format_version": 1, "results": [{"estimator": "batch",
+          "status": "converged", "radars": [{"id": "R1",
+          "azimuth_correction_deg": -5.12, "measurements_used": 7,
+          "outliers": 1}]}]})",
+      "old", &back, &error))
+      << error;
+  EXPECT_EQ(back[0].radars[0].id, "R1");
+  EXPECT_EQ(back[0].radars[0].detections_used, 7);
 }
 
 TEST_F(IoTest, TruthRoundTrip) {
@@ -504,7 +541,8 @@ TEST_F(IoTest, TextReadersAgreeWithFileReaders) {
   r.azimuth_correction_rad = DegToRad(-5.0);
   c.radars.push_back(r);
   std::vector<Calibration> results;
-  ASSERT_TRUE(ParseCalibrations(CalibrationsToJson({c}), "c", &results, &error))
+  ASSERT_TRUE(ParseCalibrations(CalibrationsToJson(Network(), {c}), "c",
+                                &results, &error))
       << error;
   ASSERT_EQ(results.size(), 1u);
   EXPECT_NEAR(RadToDeg(results[0].radars[0].azimuth_correction_rad), -5.0,

@@ -264,7 +264,9 @@ std::uint64_t Fnv1a(const std::string& text) {
 
 // The output of today's problems is pinned: new simulator features draw from
 // their own stream and must not move a byte of the existing ones. The hashes
-// were recorded from `radarcal simulate --seed=1` before those features.
+// were recorded from `radarcal simulate --seed=1` before those features;
+// truth.json's again for output schema 2 (schema_version, radar_id), which
+// changed its keys, not its numbers.
 TEST(Simulator, ShippedProblemsKeepTheirBytes) {
   struct Pinned {
     const char* problem;
@@ -272,16 +274,16 @@ TEST(Simulator, ShippedProblemsKeepTheirBytes) {
     std::uint64_t measurements, truth, network, trajectory;
   };
   for (const Pinned& p : std::vector<Pinned>{
-           {"paper_4radar", false, 0xe7d21f5fb451b788ULL, 0x53fa880ec0f993aaULL,
+           {"paper_4radar", false, 0xe7d21f5fb451b788ULL, 0x8466658ee990a328ULL,
             0x2a0f26ddc252399aULL, 0x3a331fedf7330d87ULL},
-           {"paper_4radar", true, 0xe7d21f5fb451b788ULL, 0x53fa880ec0f993aaULL,
+           {"paper_4radar", true, 0xe7d21f5fb451b788ULL, 0x8466658ee990a328ULL,
             0xa63d2cc5ccda76faULL, 0x3a331fedf7330d87ULL},
-           {"paper_3radar", false, 0x7703f82909d55a9bULL, 0x3977141511fff911ULL,
+           {"paper_3radar", false, 0x7703f82909d55a9bULL, 0x48244e3952ed9a7aULL,
             0x3a54574bdc63c4c1ULL, 0x3f6cebb46a775111ULL},
-           {"stress_3d", false, 0x77752a188a2acc54ULL, 0xfa123961b4dd54afULL,
+           {"stress_3d", false, 0x77752a188a2acc54ULL, 0x475171f420d0e931ULL,
             0x2a0f26ddc252399aULL, 0x3a331fedf7330d87ULL},
            {"stress_clutter", false, 0x9adb07eafb2a2667ULL,
-            0xb50e7ae4460a93cdULL, 0x2a0f26ddc252399aULL,
+            0xa0b8f18098b1942fULL, 0x2a0f26ddc252399aULL,
             0x3a331fedf7330d87ULL}}) {
     SimulateOptions options;
     options.write_sigmas = p.write_sigmas;

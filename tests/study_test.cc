@@ -11,11 +11,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "radarcal/core/angles.h"
 #include "radarcal/io/file_util.h"
+#include "radarcal/io/schema.h"
+#include "radarcal/study/records.h"
 #include "radarcal/study/statistics.h"
 #include "test_util.h"
 
@@ -83,6 +87,13 @@ TEST_F(StudyTest, StatisticsOfASmallStudy) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("run,seed,radar_id,estimator,", 0), 0u);
+  std::map<std::string, size_t> column;
+  {
+    std::stringstream header(line);
+    for (std::string name; std::getline(header, name, ',');)
+      column.emplace(name, column.size());
+  }
+  ASSERT_EQ(column.size(), RunsColumns().size());
   double sum2 = 0.0;
   int rows = 0;
   while (std::getline(csv, line)) {
@@ -91,20 +102,56 @@ TEST_F(StudyTest, StatisticsOfASmallStudy) {
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
     // The last column, azimuth_model, is empty for the baseline (getline
     // drops a trailing empty cell).
-    ASSERT_EQ(f.size(), f[3] == "batch" ? 15u : 14u) << line;
-    if (f[3] != "batch") continue;
-    EXPECT_EQ(f[14], "constant");
-    const double after = std::stod(f[8]);
+    const bool is_batch = f[column["estimator"]] == "batch";
+    ASSERT_EQ(f.size(), is_batch ? column.size() : column.size() - 1) << line;
+    auto number = [&](const char* name) { return std::stod(f[column[name]]); };
+    // error_deg = estimated - true correction, and the true correction is
+    // minus the true bias, whichever the estimator.
+    EXPECT_NEAR(number("true_correction_deg"), -number("true_bias_deg"), 1e-6);
+    EXPECT_NEAR(
+        number("error_deg"),
+        number("azimuth_correction_deg") - number("true_correction_deg"), 2e-6)
+        << line;
+    // The iterations sit in the estimator's own column, the other is empty.
+    EXPECT_EQ(f[column["lm_iterations"]].empty(), !is_batch) << line;
+    EXPECT_EQ(f[column["gauss_newton_iterations"]].empty(), is_batch) << line;
+    EXPECT_GE(number("detections"), 300) << line;  // 0.5 Hz, 640 s
+    EXPECT_LE(number("detections_used") + number("outliers"),
+              number("detections"))
+        << line;
+    if (!is_batch) {
+      EXPECT_EQ(number("outliers"), 0) << line;
+      continue;
+    }
+    // Batch fits every detection: used or outlier.
+    EXPECT_EQ(number("detections_used") + number("outliers"),
+              number("detections"))
+        << line;
+    EXPECT_EQ(f[column["azimuth_model"]], "constant");
+    const double after = number("error_deg");
     sum2 += after * after;
     ++rows;
     // improvement_pct = (|before| - |after|) / |before| * 100
-    const double before = std::stod(f[7]);
-    EXPECT_NEAR(std::stod(f[10]),
+    const double before = number("true_bias_deg");
+    const double improvement = number("improvement_pct");
+    EXPECT_NEAR(improvement,
                 (std::abs(before) - std::abs(after)) / std::abs(before) * 100,
-                2e-3 + 1e-4 * std::abs(std::stod(f[10])));
+                2e-3 + 1e-4 * std::abs(improvement));
   }
   EXPECT_EQ(rows, 1200);
   EXPECT_NEAR(std::sqrt(sum2 / rows), batch.all.rms_deg, 1e-5);
+  // summary.json carries the schema, and per radar the mean correction and
+  // counts.
+  const nlohmann::json json =
+      nlohmann::json::parse(Slurp(Dir("s") + "/summary.json"));
+  EXPECT_EQ(json["schema_version"], kSchemaVersion);
+  const nlohmann::json& r1 = json["estimators"][0]["radars"][0];
+  EXPECT_EQ(r1["radar_id"], "R1");
+  EXPECT_GE(r1["detections_mean"].get<double>(), 300.0);
+  EXPECT_LE(r1["detections_used_mean"].get<double>(),
+            r1["detections_mean"].get<double>());
+  EXPECT_GE(r1["outliers_total"].get<double>(), 0.0);
+  EXPECT_TRUE(r1["azimuth_correction_mean_deg"].is_number());
   for (const char* file :
        {"summary.json", "summary.md", "histograms.csv", "timings.csv"}) {
     EXPECT_TRUE(std::filesystem::file_size(Dir("s") + "/" + file) > 0) << file;
@@ -237,6 +284,99 @@ TEST_F(StudyTest, BadFoldersAndSettingsAreClearErrors) {
       Cli({"study", "--runs=3", "--shard=3/2", "--output_dir=" + Dir("cli")}),
       2);
   EXPECT_EQ(Cli({"study", "--runs=3", "--output_dir=" + Dir("a_file")}), 2);
+}
+
+// A record of two radars and both estimators, by hand.
+RunRecord HandRecord(long run, double error0_deg, double error1_deg) {
+  RunRecord record;
+  record.run = run;
+  record.seed = 100 + run;
+  for (const char* id : {"A", "B"}) {
+    RadarTruth t;
+    t.id = id;
+    t.azimuth_bias_rad = DegToRad(10.0);
+    t.range_sigma_m = 1.0;
+    t.azimuth_sigma_rad = DegToRad(1.0);
+    t.scan_rate_hz = 1.0;
+    record.truth.push_back(t);
+    record.crlb_deg.push_back(0.05);
+  }
+  for (const char* estimator : {"batch", "epoch_average"}) {
+    EstimatorOutcome o;
+    o.estimator = estimator;
+    o.converged = true;
+    o.iterations_key =
+        o.estimator == "batch" ? "lm_iterations" : "gauss_newton_iterations";
+    o.iterations = 7;
+    o.error_deg = {error0_deg, error1_deg};
+    o.azimuth_correction_deg = {-10.0 + error0_deg, -10.0 + error1_deg};
+    o.azimuth_correction_sigma_deg = {0.05, 0.06};
+    o.detections = {900, 800};
+    o.detections_used = {890, 800};
+    o.outliers = {10, 0};
+    record.outcomes.push_back(o);
+  }
+  return record;
+}
+
+// records.jsonl is in degrees with _deg names and radar_id, and reads back.
+TEST(RecordsTest, JsonLineIsInDegreesAndRoundTrips) {
+  const RunRecord record = HandRecord(3, 0.25, -0.5);
+  const std::string line = RecordToJsonLine(record);
+  const nlohmann::json j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["radars"][0]["radar_id"], "A");
+  EXPECT_DOUBLE_EQ(j["radars"][0]["azimuth_bias_deg"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(j["radars"][0]["azimuth_sigma_deg"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["outcomes"][0]["error_deg"][1].get<double>(), -0.5);
+  EXPECT_EQ(j["outcomes"][0]["lm_iterations"], 7);
+  EXPECT_EQ(j["outcomes"][1]["gauss_newton_iterations"], 7);
+  EXPECT_EQ(line.find("_rad"), std::string::npos) << line;
+  RunRecord back;
+  ASSERT_TRUE(RecordFromJsonLine(line, &back));
+  EXPECT_EQ(RecordToJsonLine(back), line);
+  // A schema 1 line (radians) is not taken for a run.
+  EXPECT_FALSE(RecordFromJsonLine(
+      R"({"run":0,"seed":1,"radars":[{"id":"A","bias_rad":0.1,)"
+      R"("range_sigma_m":1,"azimuth_sigma_rad":0.01,"scan_rate_hz":1,)"
+      R"("crlb_rad":null}],"outcomes":[{"estimator":"batch",)"
+      R"("converged":true,"iterations":3,"solve_ms":1,"error_rad":[0],)"
+      R"("sigma_rad":[0]}]})",
+      &back));
+}
+
+// Every bin is written, empty ones too, between an underflow and an overflow
+// bin; nothing is clamped into the edge bins.
+TEST(HistogramsTest, EveryBinAndExplicitUnderflowAndOverflow) {
+  // error_fine_deg has 0.01 deg bins over [-1, 1): 5 deg is overflow, -3 deg
+  // underflow, 0.005 deg in bin [0, 0.01).
+  const std::vector<RunRecord> records = {HandRecord(0, 5.0, 0.005),
+                                          HandRecord(1, -3.0, 0.005),
+                                          HandRecord(2, 0.005, 0.005)};
+  std::istringstream csv(HistogramsCsv(records));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "estimator,radar_id,quantity,bin_low,bin_high,count");
+  std::map<std::string, int> bins, total;
+  std::map<std::string, std::string> fine_a;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 6u) << line;
+    const std::string key = f[0] + "/" + f[1] + "/" + f[2];
+    ++bins[key];
+    total[key] += std::stoi(f[5]);
+    if (key == "batch/A/error_fine_deg" && f[5] != "0")
+      fine_a[f[3] + ".." + f[4]] = f[5];
+  }
+  // 200 bins and the two outside.
+  EXPECT_EQ(bins["batch/A/error_fine_deg"], 202);
+  EXPECT_EQ(bins["epoch_average/B/error_deg"], 362);
+  EXPECT_EQ(total["batch/A/error_fine_deg"], 3);
+  EXPECT_EQ(total["batch/B/true_bias_deg"], 3);
+  const std::map<std::string, std::string> expected = {
+      {"-inf..-1.00", "1"}, {"0.00..0.01", "1"}, {"1.00..inf", "1"}};
+  EXPECT_EQ(fine_a, expected);
 }
 
 }  // namespace

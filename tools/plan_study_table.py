@@ -21,11 +21,11 @@ def row(plan_dir, study_dir):
     tau = plan["target_sigma_deg"]
     runs = pd.read_csv(study_dir + "/runs.csv")
     batch = runs[runs.estimator == "batch"]
-    predicted = {r["id"]: r["crlb_deg"] for r in plan["radars"]}
+    predicted = {r["radar_id"]: r["crlb_deg"] for r in plan["radars"]}
     worst_prediction = worst_batch = 0.0
     for radar_id, g in batch.groupby("radar_id"):
         crlb_rms = np.sqrt(np.mean(g.crlb_deg ** 2))
-        batch_rms = np.sqrt(np.mean(g.error_after_deg ** 2))
+        batch_rms = np.sqrt(np.mean(g.error_deg ** 2))
         worst_prediction = max(worst_prediction,
                                abs(predicted[radar_id] / crlb_rms - 1.0))
         worst_batch = max(worst_batch, batch_rms / tau)

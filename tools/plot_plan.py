@@ -72,7 +72,7 @@ def draw(plan, path, output):
                                     color="0.6", lw=0.8, ls="--"))
         ax.plot(x, y, "k^", ms=9)
         bound = radar["crlb_deg"]
-        label = radar["id"] + ("" if bound is None else
+        label = radar["radar_id"] + ("" if bound is None else
                                "\n%.4f\N{DEGREE SIGN}" % bound)
         ax.annotate(label, (x, y), textcoords="offset points", xytext=(8, 6),
                     fontsize=9)

@@ -30,7 +30,7 @@ epoch_average), so that the two can be compared:
 The primary data is runs.csv (one row per run x radar x estimator); study.json
 (or summary.json) supplies the problem name and the number of runs, and
 summary.json the paper's reported numbers when present.  Failed runs (status
-"failed", empty error_after_deg) are excluded; their count is stated under every
+"failed", empty error_deg) are excluded; their count is stated under every
 figure title.  "Got worse by more than X %" means improvement < -X %, "improved
 by more than X %" means improvement > X %, as in histograms.csv.
 
@@ -57,8 +57,8 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 DPI = 110
 PROGRAM = "plot_study.py"
-REQUIRED_COLUMNS = ("run", "radar_id", "estimator", "bias_before_deg",
-                    "error_after_deg", "improvement_pct", "crlb_deg", "status")
+REQUIRED_COLUMNS = ("run", "radar_id", "estimator", "true_bias_deg",
+                    "error_deg", "improvement_pct", "crlb_deg", "status")
 
 ESTIMATOR_ORDER = ("batch", "epoch_average")
 ESTIMATOR_COLOURS = {"batch": "#1f6fb4", "epoch_average": "#e07b00"}
@@ -131,11 +131,11 @@ def load_study(study_dir):
         raise StudyError(f"{runs_path} lacks column(s) {', '.join(missing)}")
     if runs.empty:
         raise StudyError(f"{runs_path} has no rows")
-    for column in ("bias_before_deg", "error_after_deg", "improvement_pct",
+    for column in ("true_bias_deg", "error_deg", "improvement_pct",
                    "crlb_deg"):
         runs[column] = pd.to_numeric(runs[column], errors="coerce")
     runs["ok"] = ((runs["status"] == "converged")
-                  & runs["error_after_deg"].notna())
+                  & runs["error_deg"].notna())
 
     meta = read_json(os.path.join(study_dir, "study.json")) or {}
     summary = read_json(os.path.join(study_dir, "summary.json")) or {}
@@ -255,7 +255,7 @@ def clipped_histogram(values, edges):
 def after_axis(study):
     """Half-width and bin width of the zoomed 'after' axis (deg), shared by all
     radars and estimators so that their rows can be compared."""
-    errors = study["runs"].loc[study["runs"]["ok"], "error_after_deg"].abs()
+    errors = study["runs"].loc[study["runs"]["ok"], "error_deg"].abs()
     if errors.empty or not errors.max() > 0:
         return 1.0, 0.05
     half = nice_ceil(1.05 * float(np.quantile(errors, AFTER_QUANTILE)))
@@ -268,7 +268,7 @@ def plot_before_after(study, path):
     runs = study["runs"]
     before_all = runs.loc[runs["estimator"] == estimators[0]]
     half_before = max(BEFORE_BIN_DEG,
-                      math.ceil(before_all["bias_before_deg"].abs().max()))
+                      math.ceil(before_all["true_bias_deg"].abs().max()))
     before_edges = np.arange(-half_before, half_before + BEFORE_BIN_DEG / 2,
                              BEFORE_BIN_DEG)
     half_after, after_bin = after_axis(study)
@@ -283,7 +283,7 @@ def plot_before_after(study, path):
     for row, radar in enumerate(radars):
         ax = axes[row, 0]
         before = before_all.loc[before_all["radar_id"] == radar,
-                                "bias_before_deg"]
+                                "true_bias_deg"]
         ax.hist(before, bins=before_edges, color="#8c8c8c", edgecolor="white",
                 linewidth=bar_edge_width(before_edges))
         ax.set_xlim(-half_before, half_before)
@@ -300,7 +300,7 @@ def plot_before_after(study, path):
         ax = axes[row, 1]
         notes, n_used = [], []
         for estimator in estimators:
-            after = converged(study, estimator, radar)["error_after_deg"]
+            after = converged(study, estimator, radar)["error_deg"]
             colour = estimator_colour(study, estimator)
             counts = clipped_histogram(after, after_edges)
             ax.stairs(counts, after_edges, fill=True, color=colour, alpha=0.25)
@@ -419,7 +419,7 @@ def plot_initial(study, path, worse):
     radars, estimators = study["radars"], study["estimators"]
     thresholds = WORSE_THRESHOLDS_PCT if worse else BETTER_THRESHOLDS_PCT
     runs = study["runs"]
-    top = max(INITIAL_BIN_DEG, math.ceil(runs["bias_before_deg"].abs().max()))
+    top = max(INITIAL_BIN_DEG, math.ceil(runs["true_bias_deg"].abs().max()))
     edges = np.arange(0.0, top + INITIAL_BIN_DEG / 2, INITIAL_BIN_DEG)
     verb = "got worse" if worse else "improved"
     fig, axes = new_figure(
@@ -447,7 +447,7 @@ def plot_initial(study, path, worse):
                 bottom = np.zeros(len(edges) - 1)
                 for index, radar in enumerate(radars):
                     values = selected.loc[selected["radar_id"] == radar,
-                                          "bias_before_deg"].abs()
+                                          "true_bias_deg"].abs()
                     if values.empty:
                         continue
                     counts = clipped_histogram(values, edges)
@@ -460,7 +460,7 @@ def plot_initial(study, path, worse):
                 ax.legend(loc="upper right", fontsize=7, handlelength=1.0,
                           columnspacing=0.8, ncol=min(len(radars), 4),
                           title="radar (runs)", title_fontsize=7)
-                largest = selected["bias_before_deg"].abs().max()
+                largest = selected["true_bias_deg"].abs().max()
                 ax.text(0.02, 0.95, "largest initial |error|: "
                         f"{format_deg(largest)}", transform=ax.transAxes,
                         ha="left", va="top", fontsize=8, bbox=TEXT_BOX)
@@ -499,7 +499,7 @@ def plot_error_vs_crlb(study, path):
             if rows.empty:
                 no_runs(ax, "no converged runs with a Cramer-Rao bound")
             else:
-                z = rows["error_after_deg"] / rows["crlb_deg"]
+                z = rows["error_deg"] / rows["crlb_deg"]
                 colour = estimator_colour(study, estimator)
                 counts = clipped_histogram(z, edges)
                 density = counts / (counts.sum() * Z_BIN)
@@ -509,7 +509,7 @@ def plot_error_vs_crlb(study, path):
                 ax.plot(grid, normal, color="black", linewidth=1.2,
                         label="N(0, 1)")
                 outside = int((z.abs() > Z_LIMIT).sum())
-                efficiency = math.sqrt((rows["error_after_deg"] ** 2).mean()
+                efficiency = math.sqrt((rows["error_deg"] ** 2).mean()
                                        / (rows["crlb_deg"] ** 2).mean())
                 text = (f"n {len(z)}, mean {z.mean():+.2f}, "
                         f"std {z.std():.2f}, "

@@ -47,7 +47,7 @@ def main():
             for rc, rt in zip(cal["radars"], truth["radars"]):
                 err = (rc["azimuth_correction_deg"] -
                        rt["expected_correction_deg"] + 180) % 360 - 180
-                floor = rt["azimuth_sigma_deg"] / math.sqrt(counts[rt["id"]])
+                floor = rt["azimuth_sigma_deg"] / math.sqrt(counts[rt["radar_id"]])
                 rows.append(dict(seed=seed, mode=mode, err=err, floor=floor,
                                  sigma=rc["azimuth_correction_sigma_deg"],
                                  clock=clock))

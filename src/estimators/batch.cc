@@ -117,8 +117,12 @@ std::vector<ResidualRecord> ClassifyResiduals(
     record.radar = m.radar;
     record.range_residual_m = -whitened[0] * sigma.range_m;
     record.azimuth_residual_rad = -whitened[1] * sigma.azimuth_rad;
-    if (m.HasElevation())
+    record.range_whitened = -whitened[0];
+    record.azimuth_whitened = -whitened[1];
+    if (m.HasElevation()) {
       record.elevation_residual_rad = -whitened[2] * sigma.elevation_rad;
+      record.elevation_whitened = -whitened[2];
+    }
     const ceres::LossFunction* loss = losses[m.radar];
     if (loss != nullptr) {
       double rho[3];
@@ -542,6 +546,7 @@ bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
   const BatchParameters& p = fit.parameters;
   MarginalOptions marginal;
   marginal.sandwich = true;
+  marginal.nuisance_variance = options.trajectory_sigmas;
   marginal.apply_loss = fit.mixture_fitted;
   std::vector<ceres::ResidualBlockId> blocks =
       fit.mixture_fitted ? fit.built.blocks.measurements : fit.inliers;
@@ -662,7 +667,7 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
   for (int r = 0; r < n; ++r) {
     RadarCalibration rc;
     rc.id = fit.log->network.radars[r].id;
-    rc.measurements_used = used[r];
+    rc.detections_used = used[r];
     rc.outliers = outliers[r];
     rc.range_sigma_m = fit.sigmas[r].range_m;
     rc.azimuth_sigma_rad = fit.sigmas[r].azimuth_rad;
@@ -806,9 +811,26 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
   for (std::string& w : NorthDatumWarnings(fit.log->network))
     c.warnings.push_back(std::move(w));
   ReportTelemetry(options, fit, information, have_uncertainty, &c);
+  c.knot_interval_s = grid.interval_s;
   result->trajectory.reserve(grid.count);
-  for (int k = 0; k < grid.count; ++k)
-    result->trajectory.push_back({grid.Time(k), p.KnotPosition(k)});
+  // A 2D knot's up coordinate is the one height: its sigma, 0 when given.
+  const double height_sigma_m = fit.knot_dim == 3       ? kNaN
+                                : model.target_height_m ? 0.0
+                                : have_uncertainty
+                                    ? information.Sigma(p.height())
+                                    : kNaN;
+  for (int k = 0; k < grid.count; ++k) {
+    TrajectorySample sample{grid.Time(k), p.KnotPosition(k)};
+    if (have_uncertainty && options.trajectory_sigmas) {
+      const double* knot = p.knot(k);
+      sample.sigma_enu_m = {information.NuisanceSigma(knot, 0),
+                            information.NuisanceSigma(knot, 1),
+                            fit.knot_dim == 3
+                                ? information.NuisanceSigma(knot, 2)
+                                : height_sigma_m};
+    }
+    result->trajectory.push_back(sample);
+  }
   for (const KnotGrid::Segment& segment : grid.segments) {
     c.segments.push_back({segment.start_s,
                           grid.Time(segment.first_knot + segment.count - 1),
@@ -996,8 +1018,15 @@ BatchResult FitChosenAzimuthModel(const FlightLog& log,
 }  // namespace
 
 BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
-  if (!options.model.auto_azimuth_model) return FitBatchOnce(log, options);
-  return FitChosenAzimuthModel(log, options);
+  BatchResult result = options.model.auto_azimuth_model
+                           ? FitChosenAzimuthModel(log, options)
+                           : FitBatchOnce(log, options);
+  Calibration& c = result.calibration;
+  c.iterations_key = "lm_iterations";
+  const std::vector<int> counts = log.CountPerRadar();
+  for (size_t r = 0; r < c.radars.size() && r < counts.size(); ++r)
+    c.radars[r].detections = counts[r];
+  return result;
 }
 
 }  // namespace radarcal

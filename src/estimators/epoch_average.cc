@@ -138,6 +138,10 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   Calibration& c = result.calibration;
   c = FailedCalibration(log.network, "epoch_average", "");
   c.termination = "NO_EPOCHS";
+  c.iterations_key = "gauss_newton_iterations";
+  const std::vector<int> counts = log.CountPerRadar();
+  for (int r = 0; r < n && r < static_cast<int>(counts.size()); ++r)
+    c.radars[r].detections = counts[r];
   std::string why;
   if (!options.Check(&why)) {
     c.message = "invalid options: " + why;
@@ -231,7 +235,7 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
     // Standard error of the mean, treating epochs as independent.
     rc.azimuth_correction_sigma_rad =
         m > 1 ? std::sqrt(spread2 / (m - 1) / m) : kNaN;
-    rc.measurements_used = static_cast<int>(used[r].size());
+    rc.detections_used = static_cast<int>(used[r].size());
   }
   c.status = CalibrationStatus::kConverged;
   c.termination = "CONVERGENCE";
@@ -258,6 +262,70 @@ EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
   for (std::string& w : NorthDatumWarnings(log.network))
     c.warnings.push_back(std::move(w));
   return result;
+}
+
+namespace {
+
+// The paper's model of a slant range for a horizontal one: the inverse of
+// HorizontalRange at the same elevation rule.
+double SlantRange(double horizontal_m, double measured_slant_m,
+                  double elevation_rad, double antenna_up_m,
+                  const EpochAverageOptions& options) {
+  if (std::isnan(elevation_rad) &&
+      options.height_model == BaselineHeightModel::kKnownHeight) {
+    const double dz = options.target_height_m - antenna_up_m;
+    return std::hypot(horizontal_m, dz);
+  }
+  // Same elevation as the conversion of the measured range used.
+  const double horizontal =
+      HorizontalRange(measured_slant_m, elevation_rad, antenna_up_m, options);
+  return horizontal_m * measured_slant_m / horizontal;
+}
+
+}  // namespace
+
+std::vector<ResidualRecord> EpochAverageResiduals(
+    const FlightLog& log, const EpochAverageOptions& options,
+    const EpochAverageResult& result) {
+  std::vector<ResidualRecord> residuals(log.measurements.size());
+  const std::vector<EpochSolution>& epochs = result.epochs;
+  const Calibration& c = result.calibration;
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    const Measurement& m = log.measurements[i];
+    ResidualRecord& r = residuals[i];
+    r.time_s = m.time_s;
+    r.radar = m.radar;
+    r.range_residual_m = r.azimuth_residual_rad = kNaN;
+    r.robust_weight = 0.0;
+    r.excluded = true;
+    // The drone between the two solved epochs around the detection, if they
+    // are within max_gap_s of each other (Eq. 25's rule, turned around).
+    const auto after = std::lower_bound(
+        epochs.begin(), epochs.end(), m.time_s,
+        [](const EpochSolution& e, double t) { return e.time_s < t; });
+    if (!c.IsUsable() || after == epochs.end() || after == epochs.begin())
+      continue;
+    const EpochSolution& a = *(after - 1);
+    const EpochSolution& b = *after;
+    if (b.time_s - a.time_s > options.max_gap_s) continue;
+    const double w = (m.time_s - a.time_s) / (b.time_s - a.time_s);
+    const Eigen::Vector2d drone =
+        (1.0 - w) * a.position_en_m + w * b.position_en_m;
+    const RadarSite& site = log.network.radars[m.radar];
+    const Eigen::Vector2d d = drone - site.position_enu_m.head<2>();
+    const double bias =
+        BiasFromCorrection(c.radars[m.radar].azimuth_correction_rad);
+    r.azimuth_residual_rad =
+        WrapToPi(m.azimuth_rad - (std::atan2(d.x(), d.y()) + bias));
+    r.range_residual_m =
+        m.range_m - SlantRange(d.norm(), m.range_m, m.elevation_rad,
+                               site.position_enu_m.z(), options);
+    r.range_whitened = r.range_residual_m / site.range_sigma_m;
+    r.azimuth_whitened = r.azimuth_residual_rad / site.azimuth_sigma_rad;
+    r.robust_weight = 1.0;
+    r.excluded = false;
+  }
+  return residuals;
 }
 
 }  // namespace radarcal

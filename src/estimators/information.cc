@@ -12,6 +12,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include "radarcal/estimators/band_matrix.h"
+
 namespace radarcal {
 namespace {
 
@@ -255,6 +257,25 @@ void Invert(const Eigen::MatrixXd& s, MarginalInformation* result) {
           : Eigen::MatrixXd(s.ldlt().solve(Eigen::MatrixXd::Identity(n, n)));
 }
 
+// The diagonal of H_nn^-1 from the band (BandMatrix::InverseBand, Takahashi's
+// recurrence); false when H_nn is not positive definite.
+bool BandInverseDiagonal(const InformationParts& parts,
+                         Eigen::VectorXd* diagonal) {
+  const int n = parts.num_nuisance, w = parts.band_rows - 1;
+  BandMatrix band(n, w);
+  for (int col = 0; col < n; ++col) {
+    for (int d = 0; d <= w && col + d < n; ++d) {
+      band.at(col + d, col) =
+          parts.h_nn_band[static_cast<size_t>(col) * parts.band_rows + d];
+    }
+  }
+  if (!band.Factor()) return false;
+  const BandMatrix inverse = band.InverseBand();
+  diagonal->resize(n);
+  for (int i = 0; i < n; ++i) (*diagonal)(i) = inverse.at(i, i);
+  return true;
+}
+
 // B = sum_c u_c u_c^T (see the header), with `influence` = H_nn^-1 H_ni, and
 // the small-sample factor G / (G - 1) of G clusters.
 bool SandwichMeat(ceres::Problem* problem,
@@ -315,6 +336,11 @@ bool MarginalizeOnto(ceres::Problem* problem,
   }
   Eigen::MatrixXd s = parts.h_ii;
   Eigen::MatrixXd influence(layout.num_nuisance, p);  // H_nn^-1 H_ni
+  Eigen::VectorXd band_inverse_diagonal;              // diag(H_nn^-1)
+  if (options.nuisance_variance &&
+      !BandInverseDiagonal(parts, &band_inverse_diagonal)) {
+    band_inverse_diagonal.setConstant(layout.num_nuisance, kNaN());
+  }
   if (layout.num_nuisance > 0) {
     BandFactor ldlt(parts.TakeNuisance());
     if (ldlt.info() != Eigen::Success ||
@@ -330,6 +356,14 @@ bool MarginalizeOnto(ceres::Problem* problem,
   }
   s = 0.5 * (s + s.transpose());
   Invert(s, result);
+  if (options.nuisance_variance) {
+    // The diagonal of A^-1 + influence S^-1 influence^T.
+    result->nuisance_variance =
+        band_inverse_diagonal + (influence * result->covariance)
+                                    .cwiseProduct(influence)
+                                    .rowwise()
+                                    .sum();
+  }
   if (!options.sandwich) return true;
   if (result->singular) {
     result->sandwich_covariance = NaNMatrix(p);
@@ -361,10 +395,28 @@ bool ReducedInformation::Compute(
     const MarginalOptions& options) {
   std::vector<double*> nuisance;
   interest_.clear();
-  for (double* block : variable_blocks)
-    (is_nuisance(block) ? nuisance : interest_).push_back(block);
+  nuisance_offset_.clear();
+  int offset = 0;  // the nuisance columns, in Layout's order
+  for (double* block : variable_blocks) {
+    if (!is_nuisance(block)) {
+      interest_.push_back(block);
+      continue;
+    }
+    nuisance.push_back(block);
+    nuisance_offset_[block] = offset;
+    offset += problem->ParameterBlockTangentSize(block);
+  }
   return MarginalizeOnto(problem, residual_blocks, nuisance, interest_, options,
                          &marginal_);
+}
+
+double ReducedInformation::NuisanceSigma(const double* block, int i) const {
+  const Eigen::VectorXd& variance = marginal_.nuisance_variance;
+  const auto it = nuisance_offset_.find(block);
+  if (it == nuisance_offset_.end() || it->second + i >= variance.size())
+    return kNaN();
+  const double v = variance(it->second + i);
+  return v > 0.0 ? std::sqrt(v) : kNaN();
 }
 
 double ReducedInformation::SigmaIn(const Eigen::MatrixXd& covariance,

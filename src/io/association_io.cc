@@ -7,6 +7,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/schema.h"
 
 namespace radarcal {
 namespace {
@@ -48,13 +49,14 @@ const char* AssociationStatusName(AssociationStatus status) {
 std::string AssociationToJson(const Network& network,
                               const Association& association) {
   OrderedJson json;
+  json["schema_version"] = kSchemaVersion;
   json["status"] = AssociationStatusName(association.status);
   json["message"] = association.message;
   json["groups_detections"] = association.component_detections;
   json["radars"] = OrderedJson::array();
   for (size_t r = 0; r < network.radars.size(); ++r) {
     OrderedJson j;
-    j["id"] = network.radars[r].id;
+    j["radar_id"] = network.radars[r].id;
     const double bias = r < association.vote_bias_rad.size()
                             ? association.vote_bias_rad[r]
                             : kNaN;

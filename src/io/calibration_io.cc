@@ -4,12 +4,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <utility>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/core/geodesy.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/schema.h"
 
 namespace radarcal {
 namespace {
@@ -94,11 +97,12 @@ OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
     return usable ? JsonNumberOrNull(value) : nullptr;
   };
   OrderedJson j;
-  j["id"] = r.id;
+  j["radar_id"] = r.id;
   j["azimuth_correction_deg"] = valid(RadToDeg(r.azimuth_correction_rad));
   j["azimuth_correction_sigma_deg"] =
       valid(RadToDeg(r.azimuth_correction_sigma_rad));
-  j["measurements_used"] = r.measurements_used;
+  j["detections"] = r.detections;
+  j["detections_used"] = r.detections_used;
   j["outliers"] = r.outliers;
   if (!std::isnan(r.range_bias_m)) {
     j["range_bias_m"] = valid(r.range_bias_m);
@@ -134,6 +138,37 @@ OrderedJson RadarToJson(const RadarCalibration& r, bool usable) {
   return j;
 }
 
+// The radars' positions as the estimators used them: ENU metres about the
+// origin and, when the network has an origin, WGS-84 as well.
+OrderedJson NetworkPositionsToJson(const Network& network) {
+  OrderedJson j;
+  std::optional<LocalFrame> frame;
+  if (network.origin) {
+    frame.emplace(*network.origin);
+    j["origin"] = {{"lat_deg", network.origin->lat_deg},
+                   {"lon_deg", network.origin->lon_deg},
+                   {"height_m", network.origin->height_m}};
+  } else {
+    j["origin"] = nullptr;
+  }
+  j["radars"] = OrderedJson::array();
+  for (const RadarSite& site : network.radars) {
+    OrderedJson r;
+    r["radar_id"] = site.id;
+    r["east_m"] = site.position_enu_m.x();
+    r["north_m"] = site.position_enu_m.y();
+    r["up_m"] = site.position_enu_m.z();
+    if (frame) {
+      const GeodeticPoint p = frame->ToGeodetic(site.position_enu_m);
+      r["lat_deg"] = p.lat_deg;
+      r["lon_deg"] = p.lon_deg;
+      r["height_m"] = p.height_m;
+    }
+    j["radars"].push_back(r);
+  }
+  return j;
+}
+
 OrderedJson CalibrationToJson(const Calibration& c) {
   const bool usable = c.IsUsable();
   OrderedJson j;
@@ -145,14 +180,21 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   for (const RadarCalibration& r : c.radars)
     j["radars"].push_back(RadarToJson(r, usable));
   OrderedJson solver;
-  solver["iterations"] = c.iterations;
+  solver[c.iterations_key] = c.iterations;
   solver["solve_time_s"] = c.solve_time_s;
   solver["termination"] = c.termination;
   j["solver"] = solver;
   if (c.epochs_used >= 0) j["epochs_used"] = c.epochs_used;
   if (c.epochs_dropped >= 0) j["epochs_dropped"] = c.epochs_dropped;
   if (c.epochs_singular >= 0) j["epochs_singular"] = c.epochs_singular;
-  if (c.knots >= 0) j["knots"] = c.knots;
+  if (c.knots >= 0) {
+    j["knots"] = c.knots;
+    j["knot_interval_s"] = JsonNumberOrNull(c.knot_interval_s);
+    j["trajectory_time_s"] =
+        "trajectory.csv has one row per knot; within each segment the knots "
+        "lie at start_s + k * knot_interval_s (k = 0 .. knots - 1), and the "
+        "drone's position between two knots is their linear interpolation";
+  }
   if (!c.segments.empty()) {
     j["segments"] = OrderedJson::array();
     for (const TrajectorySegment& s : c.segments) {
@@ -221,7 +263,10 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
                      const nlohmann::json& json, bool usable,
                      RadarCalibration* r, std::string* error) {
   JsonFields f(path, pointer, json);
-  f.Id("id", &r->id);
+  // "radar_id" since schema 2, "id" before.
+  const bool old_id =
+      json.is_object() && !json.contains("radar_id") && json.contains("id");
+  f.Id(old_id ? "id" : "radar_id", &r->id);
   double correction_deg = kNaN, sigma_deg = kNaN;
   // An explicit null is a radar the estimator gave no correction (calibrate
   // writes it for a radar without measurements); a missing key is an error.
@@ -232,11 +277,16 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
     f.NumberIn("azimuth_correction_deg", -360.0, 360.0, &correction_deg);
   }
   f.OptionalNumberIn("azimuth_correction_sigma_deg", 0.0, 360.0, &sigma_deg);
-  long long used = 0, outliers = 0;
-  f.OptionalInteger("measurements_used", &used);
+  long long detections = 0, used = 0, outliers = 0;
+  const char* used_key = json.is_object() && json.contains("measurements_used")
+                             ? "measurements_used"  // schema 1
+                             : "detections_used";
+  f.OptionalInteger("detections", &detections);
+  f.OptionalInteger(used_key, &used);
   f.OptionalInteger("outliers", &outliers);
   for (const auto& [key, count] :
-       {std::pair<const char*, long long>{"measurements_used", used},
+       {std::pair<const char*, long long>{"detections", detections},
+        {used_key, used},
         {"outliers", outliers}}) {
     if (f.ok() && (count < 0 || count > std::numeric_limits<int>::max())) {
       f.Fail(key, "must be a count in [0, 2147483647]");
@@ -251,26 +301,29 @@ bool ReadRadarResult(const std::string& path, const std::string& pointer,
   }
   r->azimuth_correction_rad = DegToRad(correction_deg);
   r->azimuth_correction_sigma_rad = DegToRad(sigma_deg);
-  r->measurements_used = static_cast<int>(used);
+  r->detections = static_cast<int>(detections);
+  r->detections_used = static_cast<int>(used);
   r->outliers = static_cast<int>(outliers);
   return true;
 }
 
 }  // namespace
 
-std::string CalibrationsToJson(const std::vector<Calibration>& results) {
+std::string CalibrationsToJson(const Network& network,
+                               const std::vector<Calibration>& results) {
   OrderedJson json;
-  json["format_version"] = kCalibrationFormatVersion;
+  json["schema_version"] = kSchemaVersion;
+  json["network"] = NetworkPositionsToJson(network);
   json["results"] = OrderedJson::array();
   for (const Calibration& c : results)
     json["results"].push_back(CalibrationToJson(c));
   return json.dump(2) + "\n";
 }
 
-bool WriteCalibrations(const std::string& path,
+bool WriteCalibrations(const std::string& path, const Network& network,
                        const std::vector<Calibration>& results,
                        std::string* error) {
-  return WriteFileAtomically(path, CalibrationsToJson(results), error);
+  return WriteFileAtomically(path, CalibrationsToJson(network, results), error);
 }
 
 namespace {
@@ -315,7 +368,8 @@ bool CalibrationsFromJson(const std::string& path, const nlohmann::json& json,
         return false;
       }
       if (!ids.insert(r.id).second) {
-        *error = JsonError(path, radar_pointer + "/id",
+        const bool old_id = !(*radars)[k].contains("radar_id");
+        *error = JsonError(path, radar_pointer + (old_id ? "/id" : "/radar_id"),
                            "duplicate radar id '" + r.id + "'");
         return false;
       }
@@ -344,6 +398,7 @@ bool ParseCalibrations(std::string text, const std::string& name,
 
 std::string TruthToJson(const SimulationTruth& truth) {
   OrderedJson json;
+  json["schema_version"] = kSchemaVersion;
   json["problem"] = truth.problem;
   json["seed"] = truth.seed;
   json["target_height_m"] = truth.target_height_m;
@@ -354,7 +409,7 @@ std::string TruthToJson(const SimulationTruth& truth) {
   json["radars"] = OrderedJson::array();
   for (const RadarTruth& r : truth.radars) {
     OrderedJson j;
-    j["id"] = r.id;
+    j["radar_id"] = r.id;
     j["azimuth_bias_deg"] = RadToDeg(r.azimuth_bias_rad);
     j["expected_correction_deg"] =
         RadToDeg(CorrectionFromBias(r.azimuth_bias_rad));
@@ -416,7 +471,11 @@ bool ReadTruth(const std::string& path, SimulationTruth* truth,
     JsonFields r(path, "/radars/" + std::to_string(i), (*radars)[i]);
     RadarTruth t;
     double bias_deg = 0.0, azimuth_sigma_deg = 0.0, elevation_sigma_deg = kNaN;
-    r.Id("id", &t.id);
+    // "radar_id" since schema 2, "id" before.
+    const bool old_id = (*radars)[i].is_object() &&
+                        !(*radars)[i].contains("radar_id") &&
+                        (*radars)[i].contains("id");
+    r.Id(old_id ? "id" : "radar_id", &t.id);
     r.Number("azimuth_bias_deg", &bias_deg);
     r.OptionalNumber("range_bias_m", &t.range_bias_m);
     r.OptionalNumber("time_offset_s", &t.time_offset_s);

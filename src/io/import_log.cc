@@ -17,6 +17,7 @@
 #include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
+#include "radarcal/io/schema.h"
 
 namespace radarcal {
 
@@ -234,7 +235,7 @@ std::string ImportedMeasurementsToCsv(const ImportedLog& log) {
 
 std::string ImportReportToJson(const ImportedLog& log) {
   nlohmann::ordered_json json;
-  json["format_version"] = 1;
+  json["schema_version"] = kSchemaVersion;
   json["format"] = log.format;
   json["inputs"] = log.inputs;
   json["time_origin_utc"] = log.time_origin_utc;
@@ -258,7 +259,7 @@ std::string ImportReportToJson(const ImportedLog& log) {
     const RadarSite& site = log.network.radars[i];
     const ImportedRadar& r = log.radars[i];
     nlohmann::ordered_json radar;
-    radar["id"] = site.id;
+    radar["radar_id"] = site.id;
     radar["source_key"] = r.source_key;
     radar["detections"] = r.detections;
     radar["from_location"] = r.from_location;

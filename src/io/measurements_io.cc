@@ -167,6 +167,7 @@ bool ReadMeasurementRows(const std::string& path, CsvReader* reader,
       return false;
     }
     ++rows_per_radar[m.radar];
+    m.row = static_cast<int>(measurements->size());
     measurements->push_back(std::move(m));
   }
   if (!error->empty()) return false;

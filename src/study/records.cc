@@ -72,6 +72,79 @@ std::vector<std::vector<DiagnosticOutcome>> DiagnosticsFromJson(
 
 }  // namespace
 
+namespace {
+
+// The file keys an outcome's iterations may have (Calibration).
+constexpr const char* kIterationKeys[] = {"lm_iterations",
+                                          "gauss_newton_iterations"};
+
+nlohmann::ordered_json Numbers(const std::vector<double>& values) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (double v : values) list.push_back(JsonNumberOrNull(v));
+  return list;
+}
+
+std::vector<double> NumbersFrom(const nlohmann::json& list) {
+  std::vector<double> values;
+  for (const nlohmann::json& v : list) values.push_back(NumberFrom(v));
+  return values;
+}
+
+nlohmann::ordered_json OutcomeToJson(const EstimatorOutcome& o) {
+  nlohmann::ordered_json e;
+  e["estimator"] = o.estimator;
+  e["converged"] = o.converged;
+  e[o.iterations_key] = o.iterations;
+  e["solve_ms"] = o.solve_ms;
+  e["azimuth_correction_deg"] = Numbers(o.azimuth_correction_deg);
+  e["error_deg"] = Numbers(o.error_deg);
+  e["azimuth_correction_sigma_deg"] = Numbers(o.azimuth_correction_sigma_deg);
+  e["detections"] = o.detections;
+  e["detections_used"] = o.detections_used;
+  e["outliers"] = o.outliers;
+  if (!o.azimuth_models.empty()) e["azimuth_models"] = o.azimuth_models;
+  if (!o.diagnostics.empty())
+    e["diagnostics"] = DiagnosticsToJson(o.diagnostics);
+  return e;
+}
+
+// Throws nlohmann::json::exception on a missing key or a wrong type.
+EstimatorOutcome OutcomeFromJson(const nlohmann::json& e, size_t radars,
+                                 bool* complete) {
+  EstimatorOutcome o;
+  o.estimator = e.at("estimator").get<std::string>();
+  o.converged = e.at("converged").get<bool>();
+  for (const char* key : kIterationKeys) {
+    if (!e.contains(key)) continue;
+    o.iterations_key = key;
+    o.iterations = e.at(key).get<int>();
+  }
+  o.solve_ms = e.at("solve_ms").get<double>();
+  o.azimuth_correction_deg = NumbersFrom(e.at("azimuth_correction_deg"));
+  o.error_deg = NumbersFrom(e.at("error_deg"));
+  o.azimuth_correction_sigma_deg =
+      NumbersFrom(e.at("azimuth_correction_sigma_deg"));
+  o.detections = e.at("detections").get<std::vector<int>>();
+  o.detections_used = e.at("detections_used").get<std::vector<int>>();
+  o.outliers = e.at("outliers").get<std::vector<int>>();
+  if (e.contains("diagnostics"))
+    o.diagnostics = DiagnosticsFromJson(e.at("diagnostics"));
+  if (e.contains("azimuth_models"))
+    o.azimuth_models = e.at("azimuth_models").get<std::vector<std::string>>();
+  const auto sized = [radars](size_t n) { return n == radars; };
+  *complete = o.iterations_key != "iterations" &&
+              sized(o.azimuth_correction_deg.size()) &&
+              sized(o.error_deg.size()) &&
+              sized(o.azimuth_correction_sigma_deg.size()) &&
+              sized(o.detections.size()) && sized(o.detections_used.size()) &&
+              sized(o.outliers.size()) &&
+              (o.diagnostics.empty() || sized(o.diagnostics.size())) &&
+              (o.azimuth_models.empty() || sized(o.azimuth_models.size()));
+  return o;
+}
+
+}  // namespace
+
 std::string RecordToJsonLine(const RunRecord& record) {
   nlohmann::ordered_json j;
   j["run"] = record.run;
@@ -79,30 +152,16 @@ std::string RecordToJsonLine(const RunRecord& record) {
   j["radars"] = nlohmann::ordered_json::array();
   for (size_t r = 0; r < record.truth.size(); ++r) {
     const RadarTruth& t = record.truth[r];
-    j["radars"].push_back({{"id", t.id},
-                           {"bias_rad", t.azimuth_bias_rad},
+    j["radars"].push_back({{"radar_id", t.id},
+                           {"azimuth_bias_deg", RadToDeg(t.azimuth_bias_rad)},
                            {"range_sigma_m", t.range_sigma_m},
-                           {"azimuth_sigma_rad", t.azimuth_sigma_rad},
+                           {"azimuth_sigma_deg", RadToDeg(t.azimuth_sigma_rad)},
                            {"scan_rate_hz", t.scan_rate_hz},
-                           {"crlb_rad", JsonNumberOrNull(record.crlb_rad[r])}});
+                           {"crlb_deg", JsonNumberOrNull(record.crlb_deg[r])}});
   }
   j["outcomes"] = nlohmann::ordered_json::array();
-  for (const EstimatorOutcome& o : record.outcomes) {
-    nlohmann::ordered_json e;
-    e["estimator"] = o.estimator;
-    e["converged"] = o.converged;
-    e["iterations"] = o.iterations;
-    e["solve_ms"] = o.solve_ms;
-    e["error_rad"] = nlohmann::ordered_json::array();
-    e["sigma_rad"] = nlohmann::ordered_json::array();
-    for (double v : o.error_after_rad)
-      e["error_rad"].push_back(JsonNumberOrNull(v));
-    for (double v : o.sigma_rad) e["sigma_rad"].push_back(JsonNumberOrNull(v));
-    if (!o.azimuth_models.empty()) e["azimuth_models"] = o.azimuth_models;
-    if (!o.diagnostics.empty())
-      e["diagnostics"] = DiagnosticsToJson(o.diagnostics);
-    j["outcomes"].push_back(e);
-  }
+  for (const EstimatorOutcome& o : record.outcomes)
+    j["outcomes"].push_back(OutcomeToJson(o));
   return j.dump();
 }
 
@@ -115,38 +174,19 @@ bool RecordFromJsonLine(const std::string& line, RunRecord* record) {
     r.seed = j.at("seed").get<std::uint64_t>();
     for (const nlohmann::json& radar : j.at("radars")) {
       RadarTruth t;
-      t.id = radar.at("id").get<std::string>();
-      t.azimuth_bias_rad = radar.at("bias_rad").get<double>();
+      t.id = radar.at("radar_id").get<std::string>();
+      t.azimuth_bias_rad = DegToRad(radar.at("azimuth_bias_deg").get<double>());
       t.range_sigma_m = radar.at("range_sigma_m").get<double>();
-      t.azimuth_sigma_rad = radar.at("azimuth_sigma_rad").get<double>();
+      t.azimuth_sigma_rad =
+          DegToRad(radar.at("azimuth_sigma_deg").get<double>());
       t.scan_rate_hz = radar.at("scan_rate_hz").get<double>();
       r.truth.push_back(t);
-      r.crlb_rad.push_back(NumberFrom(radar.at("crlb_rad")));
+      r.crlb_deg.push_back(NumberFrom(radar.at("crlb_deg")));
     }
     for (const nlohmann::json& e : j.at("outcomes")) {
-      EstimatorOutcome o;
-      o.estimator = e.at("estimator").get<std::string>();
-      o.converged = e.at("converged").get<bool>();
-      o.iterations = e.at("iterations").get<int>();
-      o.solve_ms = e.at("solve_ms").get<double>();
-      for (const nlohmann::json& v : e.at("error_rad"))
-        o.error_after_rad.push_back(NumberFrom(v));
-      for (const nlohmann::json& v : e.at("sigma_rad"))
-        o.sigma_rad.push_back(NumberFrom(v));
-      if (e.contains("diagnostics"))
-        o.diagnostics = DiagnosticsFromJson(e.at("diagnostics"));
-      if (e.contains("azimuth_models")) {
-        o.azimuth_models =
-            e.at("azimuth_models").get<std::vector<std::string>>();
-      }
-      if (o.error_after_rad.size() != r.truth.size() ||
-          o.sigma_rad.size() != r.truth.size() ||
-          (!o.diagnostics.empty() && o.diagnostics.size() != r.truth.size()) ||
-          (!o.azimuth_models.empty() &&
-           o.azimuth_models.size() != r.truth.size())) {
-        return false;
-      }
-      r.outcomes.push_back(std::move(o));
+      bool complete = false;
+      r.outcomes.push_back(OutcomeFromJson(e, r.truth.size(), &complete));
+      if (!complete) return false;
     }
     if (r.truth.empty() || r.outcomes.empty()) return false;
     *record = std::move(r);
@@ -156,24 +196,61 @@ bool RecordFromJsonLine(const std::string& line, RunRecord* record) {
   }
 }
 
-double ImprovementPercent(double before_rad, double after_rad) {
-  const double before = std::abs(before_rad);
-  if (!(before > 0.0) || !std::isfinite(after_rad)) return kNaN;
-  return (before - std::abs(after_rad)) / before * 100.0;
+double ImprovementPercent(double before, double after) {
+  const double magnitude = std::abs(before);
+  if (!(magnitude > 0.0) || !std::isfinite(after)) return kNaN;
+  return (magnitude - std::abs(after)) / magnitude * 100.0;
 }
 
+const std::vector<std::string>& RunsColumns() {
+  static const std::vector<std::string> columns = {
+      "run",
+      "seed",
+      "radar_id",
+      "estimator",
+      "range_sigma_m",
+      "azimuth_sigma_deg",
+      "scan_rate_hz",
+      "true_bias_deg",
+      "true_correction_deg",
+      "azimuth_correction_deg",
+      "azimuth_correction_sigma_deg",
+      "error_deg",
+      "improvement_pct",
+      "crlb_deg",
+      "status",
+      "detections",
+      "detections_used",
+      "outliers",
+      "lm_iterations",
+      "gauss_newton_iterations",
+      "azimuth_model"};
+  return columns;
+}
+
+namespace {
+
+// The iteration count under its own column, the other column empty.
+void IterationCells(const EstimatorOutcome& o, CsvLine* line) {
+  for (const char* key : kIterationKeys) {
+    if (o.iterations_key == key) {
+      line->Integer(o.iterations);
+    } else {
+      line->Text("");
+    }
+  }
+}
+
+}  // namespace
+
 std::string RunsCsv(const std::vector<RunRecord>& records) {
-  std::string csv =
-      CsvHeader({"run", "seed", "radar_id", "estimator", "range_sigma_m",
-                 "azimuth_sigma_deg", "scan_rate_hz", "bias_before_deg",
-                 "error_after_deg", "sigma_deg", "improvement_pct", "crlb_deg",
-                 "status", "iterations", "azimuth_model"});
+  std::string csv = CsvHeader(RunsColumns());
   CsvLine line;
   for (const RunRecord& record : records) {
     for (const EstimatorOutcome& o : record.outcomes) {
       for (size_t r = 0; r < record.truth.size(); ++r) {
         const RadarTruth& t = record.truth[r];
-        const double after = o.converged ? o.error_after_rad[r] : kNaN;
+        const double error = o.converged ? o.error_deg[r] : kNaN;
         line.Integer(record.run)
             .Text(std::to_string(record.seed))
             .Text(t.id)
@@ -182,13 +259,18 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
             .Fixed(RadToDeg(t.azimuth_sigma_rad), 3)
             .Fixed(t.scan_rate_hz, 3)
             .Fixed(RadToDeg(t.azimuth_bias_rad), 6)
-            .Cell(RadToDeg(after), 6)
-            .Cell(o.converged ? RadToDeg(o.sigma_rad[r]) : kNaN, 6)
-            .Cell(ImprovementPercent(t.azimuth_bias_rad, after), 3)
-            .Cell(RadToDeg(record.crlb_rad[r]), 6)
+            .Fixed(RadToDeg(CorrectionFromBias(t.azimuth_bias_rad)), 6)
+            .Cell(o.converged ? o.azimuth_correction_deg[r] : kNaN, 6)
+            .Cell(o.converged ? o.azimuth_correction_sigma_deg[r] : kNaN, 6)
+            .Cell(error, 6)
+            .Cell(ImprovementPercent(RadToDeg(t.azimuth_bias_rad), error), 3)
+            .Cell(record.crlb_deg[r], 6)
             .Text(o.converged ? "converged" : "failed")
-            .Integer(o.iterations)
-            .Text(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
+            .Integer(o.detections[r])
+            .Integer(o.detections_used[r])
+            .Integer(o.outliers[r]);
+        IterationCells(o, &line);
+        line.Text(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
             .AppendTo(&csv);
       }
     }
@@ -197,17 +279,14 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
 }
 
 std::string TimingsCsv(const std::vector<RunRecord>& records) {
-  std::string csv =
-      CsvHeader({"run", "estimator", "solve_ms", "iterations", "status"});
+  std::string csv = CsvHeader({"run", "estimator", "solve_ms", "lm_iterations",
+                               "gauss_newton_iterations", "status"});
   CsvLine line;
   for (const RunRecord& record : records) {
     for (const EstimatorOutcome& o : record.outcomes) {
-      line.Integer(record.run)
-          .Text(o.estimator)
-          .Fixed(o.solve_ms, 3)
-          .Integer(o.iterations)
-          .Text(o.converged ? "converged" : "failed")
-          .AppendTo(&csv);
+      line.Integer(record.run).Text(o.estimator).Fixed(o.solve_ms, 3);
+      IterationCells(o, &line);
+      line.Text(o.converged ? "converged" : "failed").AppendTo(&csv);
     }
   }
   return csv;

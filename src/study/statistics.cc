@@ -9,6 +9,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/schema.h"
 
 namespace radarcal {
 namespace {
@@ -21,6 +22,17 @@ struct Accumulator {
   int failed = 0, above_before = 0, above_after = 0, worse = 0, crlb_count = 0,
       nees_count = 0;
   double crlb2 = 0.0, nees = 0.0;
+  // Sums over the converged runs: correction, detections, used, outliers.
+  double correction_sum = 0.0;
+  long long detections = 0, used = 0, outliers = 0;
+
+  void AddCounts(double correction_deg, int detections_, int used_,
+                 int outliers_) {
+    correction_sum += correction_deg;
+    detections += detections_;
+    used += used_;
+    outliers += outliers_;
+  }
 
   void Add(double before_deg, double after_deg, double sigma_deg,
            double crlb_deg) {
@@ -43,7 +55,12 @@ struct Accumulator {
     s.id = id;
     s.failed = failed;
     s.runs = static_cast<int>(errors_deg.size());
+    s.outliers_total = outliers;
     if (s.runs == 0) return s;
+    s.azimuth_correction_mean_deg = correction_sum / s.runs;
+    s.detections_mean = static_cast<double>(detections) / s.runs;
+    s.detections_used_mean = static_cast<double>(used) / s.runs;
+    s.outliers_mean = static_cast<double>(outliers) / s.runs;
     double sum = 0.0, sum2 = 0.0;
     s.min_abs_deg = std::abs(errors_deg[0]);
     for (double v : errors_deg) {
@@ -72,9 +89,15 @@ struct Accumulator {
 };
 
 nlohmann::ordered_json RadarToJson(const RadarSummary& s) {
-  return {{"id", s.id},
+  return {{"radar_id", s.id},
           {"runs", s.runs},
           {"failed", s.failed},
+          {"azimuth_correction_mean_deg",
+           JsonNumberOrNull(s.azimuth_correction_mean_deg)},
+          {"detections_mean", JsonNumberOrNull(s.detections_mean)},
+          {"detections_used_mean", JsonNumberOrNull(s.detections_used_mean)},
+          {"outliers_mean", JsonNumberOrNull(s.outliers_mean)},
+          {"outliers_total", s.outliers_total},
           {"mean_deg", JsonNumberOrNull(s.mean_deg)},
           {"std_deg", JsonNumberOrNull(s.std_deg)},
           {"rms_deg", JsonNumberOrNull(s.rms_deg)},
@@ -122,17 +145,47 @@ std::string PaperRow(const std::string& label, const nlohmann::json& paper,
   return row + " |\n";
 }
 
+// Equal bins over [low, low + bins * width) and the two outside: values below
+// low (underflow) and at or above the top (overflow); NaN is not counted.
 struct Histogram {
   double low, width;
   int bins;
   std::vector<int> counts;
+  int underflow = 0, overflow = 0;
   Histogram(double low_, double width_, int bins_)
       : low(low_), width(width_), bins(bins_), counts(bins_, 0) {}
   void Add(double v) {
-    if (!std::isfinite(v)) return;
-    const int k = std::clamp(static_cast<int>(std::floor((v - low) / width)), 0,
-                             bins - 1);
-    ++counts[k];
+    if (std::isnan(v)) return;
+    const double k = std::floor((v - low) / width);
+    if (k < 0.0) {
+      ++underflow;
+    } else if (k >= bins) {
+      ++overflow;
+    } else {
+      ++counts[static_cast<int>(k)];
+    }
+  }
+  // Every bin, empty ones included, between the underflow and overflow rows
+  // (bin_low -inf and bin_high inf).
+  void AppendRows(const std::string& estimator, const std::string& radar_id,
+                  const std::string& quantity, std::string* csv) const {
+    CsvLine line;
+    const auto row = [&](const std::string& from, const std::string& to,
+                         int count) {
+      line.Text(estimator)
+          .Text(radar_id)
+          .Text(quantity)
+          .Text(from)
+          .Text(to)
+          .Integer(count)
+          .AppendTo(csv);
+    };
+    row("-inf", FormatFixed(low, 2), underflow);
+    for (int k = 0; k < bins; ++k) {
+      row(FormatFixed(low + k * width, 2),
+          FormatFixed(low + (k + 1) * width, 2), counts[k]);
+    }
+    row(FormatFixed(low + bins * width, 2), "inf", overflow);
   }
 };
 
@@ -161,11 +214,15 @@ StudySummary Summarize(const std::string& problem,
       }
       for (size_t r = 0; r < num_radars; ++r) {
         const double before = RadToDeg(record.truth[r].azimuth_bias_rad);
-        const double after = RadToDeg(o.error_after_rad[r]);
-        const double sigma = RadToDeg(o.sigma_rad[r]);
-        const double crlb = RadToDeg(record.crlb_rad[r]);
+        const double after = o.error_deg[r];
+        const double sigma = o.azimuth_correction_sigma_deg[r];
+        const double crlb = record.crlb_deg[r];
         per_radar[r].Add(before, after, sigma, crlb);
         pooled.Add(before, after, sigma, crlb);
+        for (Accumulator* a : {&per_radar[r], &pooled}) {
+          a->AddCounts(o.azimuth_correction_deg[r], o.detections[r],
+                       o.detections_used[r], o.outliers[r]);
+        }
       }
     }
     for (size_t r = 0; r < num_radars; ++r) {
@@ -180,8 +237,13 @@ StudySummary Summarize(const std::string& problem,
 std::string SummaryToJson(const StudySummary& summary,
                           const nlohmann::json& paper) {
   nlohmann::ordered_json j;
+  j["schema_version"] = kSchemaVersion;
   j["problem"] = summary.problem;
   j["runs"] = summary.runs;
+  j["error_deg"] =
+      "estimated - true correction (wrapped): the constant azimuth error left "
+      "once the correction is applied; mean_deg .. worst_abs_deg, rms_deg, "
+      "efficiency and nees are its statistics over the converged runs";
   j["estimators"] = nlohmann::ordered_json::array();
   for (const EstimatorSummary& e : summary.estimators) {
     nlohmann::ordered_json ej;
@@ -204,7 +266,8 @@ std::string SummaryToMarkdown(const StudySummary& summary,
   std::string md =
       "# Study summary: " + summary.problem + ", " +
       std::to_string(summary.runs) + " runs\n\n" +
-      "Constant azimuth error after calibration (estimated bias − true bias), "
+      "Constant azimuth error after calibration (error_deg: estimated − true "
+      "correction), "
       "degrees, in the layout of the paper's Tables 1–2. *best*/*worst*: "
       "smallest/largest |error|. Efficiency: RMS error / RMS Cramér–Rao "
       "bound; NEES: mean (error / reported sigma)².\n";
@@ -260,7 +323,6 @@ std::string SummaryToMarkdown(const StudySummary& summary,
 std::string HistogramsCsv(const std::vector<RunRecord>& records) {
   std::string csv = CsvHeader(
       {"estimator", "radar_id", "quantity", "bin_low", "bin_high", "count"});
-  CsvLine line;
   if (records.empty()) return csv;
   const size_t num_radars = records.front().truth.size();
   for (size_t e = 0; e < records.front().outcomes.size(); ++e) {
@@ -268,9 +330,9 @@ std::string HistogramsCsv(const std::vector<RunRecord>& records) {
     for (size_t r = 0; r < num_radars; ++r) {
       // quantity -> histogram, in a fixed order
       std::vector<std::pair<std::string, Histogram>> h = {
-          {"before_deg", Histogram(-180.0, 1.0, 360)},
-          {"after_deg", Histogram(-180.0, 1.0, 360)},
-          {"after_fine_deg", Histogram(-1.0, 0.01, 200)},
+          {"true_bias_deg", Histogram(-180.0, 1.0, 360)},
+          {"error_deg", Histogram(-180.0, 1.0, 360)},
+          {"error_fine_deg", Histogram(-1.0, 0.01, 200)},
           {"improvement_pct", Histogram(-210.0, 10.0, 32)},
           {"before_abs_deg_worse_gt0", Histogram(0.0, 0.5, 360)},
           {"before_abs_deg_worse_gt50", Histogram(0.0, 0.5, 360)},
@@ -282,9 +344,8 @@ std::string HistogramsCsv(const std::vector<RunRecord>& records) {
         const EstimatorOutcome& o = record.outcomes[e];
         if (!o.converged) continue;
         const double before = RadToDeg(record.truth[r].azimuth_bias_rad);
-        const double after = RadToDeg(o.error_after_rad[r]);
-        const double improvement = ImprovementPercent(
-            record.truth[r].azimuth_bias_rad, o.error_after_rad[r]);
+        const double after = o.error_deg[r];
+        const double improvement = ImprovementPercent(before, after);
         h[0].second.Add(before);
         h[1].second.Add(after);
         h[2].second.Add(after);
@@ -297,18 +358,8 @@ std::string HistogramsCsv(const std::vector<RunRecord>& records) {
         }
       }
       for (const auto& [quantity, histogram] : h) {
-        for (int k = 0; k < histogram.bins; ++k) {
-          if (histogram.counts[k] == 0)
-            continue;  // sparse: empty bins are implied
-          const double low = histogram.low + k * histogram.width;
-          line.Text(estimator)
-              .Text(records.front().truth[r].id)
-              .Text(quantity)
-              .Fixed(low, 2)
-              .Fixed(low + histogram.width, 2)
-              .Integer(histogram.counts[k])
-              .AppendTo(&csv);
-        }
+        histogram.AppendRows(estimator, records.front().truth[r].id, quantity,
+                             &csv);
       }
     }
   }

@@ -17,6 +17,7 @@
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/schema.h"
 #include "radarcal/sim/simulator.h"
 #include "radarcal/study/simulated_crlb.h"
 #include "radarcal/study/statistics.h"
@@ -72,17 +73,25 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
   EstimatorOutcome o;
   o.estimator = c.estimator;
   o.converged = c.IsUsable();
+  o.iterations_key = c.iterations_key;
   o.iterations = c.iterations;
   o.solve_ms = 1e3 * c.solve_time_s;
   for (size_t r = 0; r < truth.radars.size(); ++r) {
     const RadarCalibration& rc = c.radars[r];
-    // The error is estimated - true bias.
+    // The error is estimated - true correction: what is left of the azimuth
+    // error once the estimated correction is applied.
+    const bool usable = o.converged && std::isfinite(rc.azimuth_correction_rad);
     const double error =
-        WrapToPi(BiasFromCorrection(rc.azimuth_correction_rad) -
-                 truth.radars[r].azimuth_bias_rad);
-    o.error_after_rad.push_back(
-        o.converged && std::isfinite(rc.azimuth_correction_rad) ? error : kNaN);
-    o.sigma_rad.push_back(o.converged ? rc.azimuth_correction_sigma_rad : kNaN);
+        WrapToPi(rc.azimuth_correction_rad -
+                 CorrectionFromBias(truth.radars[r].azimuth_bias_rad));
+    o.azimuth_correction_deg.push_back(
+        usable ? RadToDeg(rc.azimuth_correction_rad) : kNaN);
+    o.error_deg.push_back(usable ? RadToDeg(error) : kNaN);
+    o.azimuth_correction_sigma_deg.push_back(
+        o.converged ? RadToDeg(rc.azimuth_correction_sigma_rad) : kNaN);
+    o.detections.push_back(rc.detections);
+    o.detections_used.push_back(rc.detections_used);
+    o.outliers.push_back(rc.outliers);
     if (!c.azimuth_model.empty()) {
       std::array<bool, kNumAzimuthTerms> terms{};
       for (int k = 0; k < kNumAzimuthTerms; ++k)
@@ -108,6 +117,7 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
 // timings.json: mean, median and largest wall time per estimator.
 std::string TimingsJson(const std::vector<RunRecord>& records) {
   nlohmann::ordered_json j;
+  j["schema_version"] = kSchemaVersion;
   j["note"] =
       "wall times of this machine and run; not part of the reproducible "
       "outputs";
@@ -199,10 +209,12 @@ RunRecord RunOneFlight(const Problem& problem, const StudyOptions& options,
   const bool simulated =
       Simulate(problem, record.seed, SimulateOptions(), &flight, &error);
   record.truth = flight.truth.radars;
-  record.crlb_rad.assign(problem.radars.size(), kNaN);
+  record.crlb_deg.assign(problem.radars.size(), kNaN);
   if (simulated && options.with_crlb) {
-    record.crlb_rad =
+    const std::vector<double> bound =
         CrlbAtTruth(flight, options.batch.model).azimuth_bias_sigma_rad;
+    for (size_t r = 0; r < bound.size() && r < record.crlb_deg.size(); ++r)
+      record.crlb_deg[r] = RadToDeg(bound[r]);
   }
   record.outcomes.push_back(Outcome(
       CalibrateBatch(flight.log, options.batch).calibration, flight.truth));
@@ -216,7 +228,7 @@ std::string StudyConfigJson(const std::string& problem_text,
                             const Problem& problem,
                             const StudyOptions& options) {
   nlohmann::ordered_json j;
-  j["format_version"] = 2;
+  j["schema_version"] = kSchemaVersion;
   j["problem"] = problem.name;
   j["problem_fnv1a64"] = Fingerprint(problem_text);
   j["runs"] = options.runs;
@@ -464,6 +476,17 @@ bool MergeStudies(const std::vector<std::string>& inputs,
   if (config.is_discarded() || !config.contains("runs") ||
       !config["runs"].is_number_integer()) {
     *error = JoinPath(inputs[0], kConfigFile) + ":0: not a radarcal study.json";
+    return false;
+  }
+  if (!config.contains("schema_version") ||
+      config["schema_version"] != kSchemaVersion) {
+    *error =
+        JoinPath(inputs[0], kConfigFile) +
+        ":0: written with another output schema (schema_version " +
+        (config.contains("schema_version") ? config["schema_version"].dump()
+                                           : std::string("1")) +
+        ", this radarcal writes " + std::to_string(kSchemaVersion) +
+        "); merge it with the radarcal that wrote it";
     return false;
   }
   const long runs = config["runs"].get<long>();

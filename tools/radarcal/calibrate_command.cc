@@ -78,13 +78,23 @@ int RunCalibrate() {
     c.warnings.insert(c.warnings.end(), association_warnings.begin(),
                       association_warnings.end());
   }
-  bool ok = out.Write("calibration.json", CalibrationsToJson(results), &error);
-  if (ok && run_batch && batch.calibration.IsUsable()) {
-    ok = out.Write("trajectory.csv", TrajectoryToCsv(batch.trajectory),
-                   &error) &&
-         out.Write("residuals.csv",
-                   ResidualsToCsv(log.network, batch.residuals), &error);
+  bool ok = out.Write("calibration.json",
+                      CalibrationsToJson(log.network, results), &error);
+  // residuals.csv: every usable estimator's rows, batch's first.
+  std::string residuals;
+  if (run_batch && batch.calibration.IsUsable()) {
+    ok = ok &&
+         out.Write("trajectory.csv", TrajectoryToCsv(batch.trajectory), &error);
+    residuals = ResidualsToCsv(log, "batch", batch.residuals);
   }
+  if (run_baseline && baseline.calibration.IsUsable()) {
+    residuals +=
+        ResidualsToCsv(log, "epoch_average",
+                       EpochAverageResiduals(log, baseline_options, baseline),
+                       residuals.empty());
+  }
+  if (ok && !residuals.empty())
+    ok = out.Write("residuals.csv", residuals, &error);
   if (ok && run_baseline && FLAGS_epoch_deltas) {
     ok = out.Write("epoch_deltas.csv",
                    EpochDeltasToCsv(log.network, baseline.epochs), &error);
@@ -92,6 +102,8 @@ int RunCalibrate() {
   if (!ok) return BadInput(error);
   out.Commit();
   std::printf("%s", CalibrationTable(log.network, results, nullptr).c_str());
+  std::fflush(stdout);
+  std::fprintf(stderr, "%s", CalibrationWarnings(results).c_str());
   return ExitCodeOf(results);
 }
 

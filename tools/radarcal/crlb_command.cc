@@ -15,7 +15,9 @@
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/measurements_io.h"
+#include "radarcal/io/schema.h"
 #include "radarcal/study/simulated_crlb.h"
+#include "report.h"
 #include "route_flags.h"
 
 DECLARE_bool(expected);
@@ -28,20 +30,22 @@ int Report(const std::string& source, const Network& network,
            const std::vector<int>& counts,
            const std::vector<double>& azimuth_sigma_rad,
            const CrlbResult& bound) {
+  const int width = IdColumnWidth(network);
   std::printf(
-      "Cramer-Rao bound of each radar's azimuth bias (%s)\n%8s %12s %14s "
+      "Cramer-Rao bound of each radar's azimuth bias (%s)\n%*s %12s %14s "
       "%12s\n",
-      source.c_str(), "radar", "detections", "sigma_az_deg", "crlb_deg");
+      source.c_str(), width, "radar", "detections", "sigma_az_deg", "crlb_deg");
   nlohmann::ordered_json json;
+  json["schema_version"] = kSchemaVersion;
   json["source"] = source;
   json["singular"] = bound.singular;
   json["radars"] = nlohmann::ordered_json::array();
   for (size_t r = 0; r < network.radars.size(); ++r) {
     const double crlb_deg = RadToDeg(bound.azimuth_bias_sigma_rad[r]);
-    std::printf("%8s %12d %14.3f %12.5f\n", network.radars[r].id.c_str(),
+    std::printf("%*s %12d %14.3f %12.5f\n", width, network.radars[r].id.c_str(),
                 counts[r], RadToDeg(azimuth_sigma_rad[r]), crlb_deg);
     nlohmann::ordered_json entry = {
-        {"id", network.radars[r].id},
+        {"radar_id", network.radars[r].id},
         {"crlb_deg", JsonNumberOrNull(crlb_deg)},
         {"detections", counts[r]},
         {"azimuth_sigma_deg",
@@ -60,7 +64,8 @@ int Report(const std::string& source, const Network& network,
     }
     json["radars"].push_back(entry);
   }
-  if (bound.singular) std::printf("warning: the information is singular\n");
+  if (bound.singular)
+    std::fprintf(stderr, "radarcal: warning: the information is singular\n");
   if (FLAGS_output_dir.empty()) return kExitOk;
   std::string error;
   OutputFolder out(FLAGS_output_dir);

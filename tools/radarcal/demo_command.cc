@@ -51,10 +51,13 @@ int RunDemo() {
   std::printf(
       "%s", CalibrationTable(flight.log.network, results, &flight.truth, &bound)
                 .c_str());
+  std::fflush(stdout);
+  std::fprintf(stderr, "%s", CalibrationWarnings(results).c_str());
   if (!FLAGS_output_dir.empty()) {
     OutputFolder out(FLAGS_output_dir);
     if (!WriteSimulatedFlight(flight, kTrajectoryStepS, &out, &error) ||
-        !out.Write("calibration.json", CalibrationsToJson(results), &error)) {
+        !out.Write("calibration.json",
+                   CalibrationsToJson(flight.log.network, results), &error)) {
       return BadInput(error);
     }
     out.Commit();

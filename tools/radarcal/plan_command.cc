@@ -20,6 +20,7 @@
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/network_io.h"
+#include "radarcal/io/schema.h"
 #include "radarcal/plan/planner.h"
 #include "radarcal/plan/route_files.h"
 #include "radarcal/sim/problem.h"
@@ -155,6 +156,7 @@ bool PlanOptionsFromFlags(const Network& network, PlanOptions* options,
 nlohmann::ordered_json PlanJson(const PlanInputs& in, const PlanOptions& o,
                                 const Plan& plan) {
   nlohmann::ordered_json j;
+  j["schema_version"] = kSchemaVersion;
   j["target_sigma_deg"] = RadToDeg(o.target_sigma_rad);
   j["flight_s"] = plan.flight_s;
   j["floor_s"] = plan.floor_s;

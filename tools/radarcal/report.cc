@@ -1,6 +1,7 @@
 // Plain-text per-radar tables.
 #include "report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -22,11 +23,19 @@ std::string Pad(const std::string& s, size_t width) {
 
 }  // namespace
 
+int IdColumnWidth(const Network& network) {
+  size_t width = 8;
+  for (const RadarSite& site : network.radars)
+    width = std::max(width, site.id.size() + 2);
+  return static_cast<int>(width);
+}
+
 std::string CalibrationTable(const Network& network,
                              const std::vector<Calibration>& results,
                              const SimulationTruth* truth,
                              const std::vector<double>* crlb_rad) {
-  std::string out = Pad("radar", 8);
+  const size_t id_width = IdColumnWidth(network);
+  std::string out = Pad("radar", id_width);
   if (truth != nullptr) out += Pad("true corr", 12);
   if (crlb_rad != nullptr) out += Pad("CRLB", 9);
   for (const Calibration& c : results) {
@@ -36,7 +45,7 @@ std::string CalibrationTable(const Network& network,
   }
   out += "\n";
   for (size_t r = 0; r < network.radars.size(); ++r) {
-    out += Pad(network.radars[r].id, 8);
+    out += Pad(network.radars[r].id, id_width);
     double expected = kNaN;
     if (truth != nullptr) {
       expected =
@@ -63,7 +72,7 @@ std::string CalibrationTable(const Network& network,
                 : "--",
             9);
       }
-      out += Pad(std::to_string(rc.measurements_used) + "/" +
+      out += Pad(std::to_string(rc.detections_used) + "/" +
                      std::to_string(rc.outliers),
                  12);
     }
@@ -92,7 +101,15 @@ std::string CalibrationTable(const Network& network,
            (c.message.empty() ? "" : " (" + c.message + ")");
     if (c.solve_time_s > 0.0) out += Printf(", %.1f ms", 1e3 * c.solve_time_s);
     out += "\n";
-    for (const std::string& w : c.warnings) out += "  warning: " + w + "\n";
+  }
+  return out;
+}
+
+std::string CalibrationWarnings(const std::vector<Calibration>& results) {
+  std::string out;
+  for (const Calibration& c : results) {
+    for (const std::string& w : c.warnings)
+      out += "radarcal: warning: " + c.estimator + ": " + w + "\n";
   }
   return out;
 }

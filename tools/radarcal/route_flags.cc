@@ -9,6 +9,7 @@
 #include "radarcal/core/limits.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/network_io.h"
+#include "report.h"
 
 DEFINE_string(route, "",
               "route.csv (waypoint, time_s, east_m/north_m/up_m or "
@@ -121,19 +122,21 @@ bool ProblemForRoute(Problem* problem, std::string* error) {
 nlohmann::ordered_json ReportExpectedBound(
     const Network& network, const std::vector<NominalRadar>& nominal,
     const ExpectedBound& bound) {
-  std::printf("%8s %11s %11s %8s %13s %10s %10s\n", "radar", "coverage_s",
-              "detections", "rate_hz", "sigma_az_deg", "crlb_deg", "floor_deg");
+  const int width = IdColumnWidth(network);
+  std::printf("%*s %11s %11s %8s %13s %10s %10s\n", width, "radar",
+              "coverage_s", "detections", "rate_hz", "sigma_az_deg", "crlb_deg",
+              "floor_deg");
   nlohmann::ordered_json radars = nlohmann::ordered_json::array();
   for (size_t r = 0; r < network.radars.size(); ++r) {
     const ExpectedRadarBound& b = bound.radars[r];
     const double crlb_deg = RadToDeg(b.azimuth_bias_sigma_rad);
     const double floor_deg = RadToDeg(b.floor_rad);
-    std::printf("%8s %11.1f %11d %8.3f %13.3f %10.5f %10.5f\n",
+    std::printf("%*s %11.1f %11d %8.3f %13.3f %10.5f %10.5f\n", width,
                 network.radars[r].id.c_str(), b.coverage_s, b.detections,
                 nominal[r].scan_rate_hz, RadToDeg(nominal[r].azimuth_sigma_rad),
                 crlb_deg, floor_deg);
     radars.push_back(
-        {{"id", network.radars[r].id},
+        {{"radar_id", network.radars[r].id},
          {"coverage_s", b.coverage_s},
          {"detections", b.detections},
          {"scan_rate_hz", nominal[r].scan_rate_hz},
@@ -142,7 +145,8 @@ nlohmann::ordered_json ReportExpectedBound(
          {"crlb_deg", JsonNumberOrNull(crlb_deg)},
          {"floor_deg", JsonNumberOrNull(floor_deg)}});
   }
-  if (bound.singular) std::printf("warning: the information is singular\n");
+  if (bound.singular)
+    std::fprintf(stderr, "radarcal: warning: the information is singular\n");
   return radars;
 }
 

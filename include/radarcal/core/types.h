@@ -65,6 +65,10 @@ struct Measurement {
   double elevation_rad = kNaN;  // NaN: not measured
   std::string track_id;         // empty: not given
   int line = 0;  // 1-based line in the source file, 0 if synthetic
+  // 0-based index among the file's data rows (header, comment and blank
+  // lines not counted: the index pandas' read_csv(comment="#") gives it);
+  // -1 if synthetic.
+  int row = -1;
 
   bool HasElevation() const { return !std::isnan(elevation_rad); }
 };
@@ -158,7 +162,13 @@ struct RadarCalibration {
   std::string id;
   double azimuth_correction_rad = kNaN;        // c = -bias (Eq. 23)
   double azimuth_correction_sigma_rad = kNaN;  // 1-sigma of c
-  int measurements_used = 0;
+  // Detections of this radar in the log the estimator was given; of them,
+  // those that entered the estimate (batch: fitted and not outliers;
+  // epoch_average: read by the interpolation of a solved common epoch), and
+  // those the estimator rejected as outliers (batch; epoch_average has no
+  // outlier rejection: 0).
+  int detections = 0;
+  int detections_used = 0;
   int outliers = 0;
   double range_bias_m = kNaN;  // measured range = true range + range_bias_m
   double range_bias_sigma_m = kNaN;
@@ -201,8 +211,12 @@ struct Calibration {
   // automatic choice did per radar); empty for the baseline.
   std::string azimuth_model;
 
-  // Solver report.
+  // Solver report. `iterations` counts what `iterations_key` names, the key
+  // it has in the files: "lm_iterations" (batch: Levenberg-Marquardt
+  // iterations summed over its solves) or "gauss_newton_iterations"
+  // (epoch_average: Gauss-Newton iterations summed over its epochs).
   int iterations = 0;
+  std::string iterations_key = "iterations";
   double solve_time_s = 0.0;
   std::string termination;
 
@@ -211,6 +225,7 @@ struct Calibration {
   int epochs_dropped = -1;   // epoch_average: epochs that hit the iteration cap
   int epochs_singular = -1;  // epoch_average: epochs the geometry left open
   int knots = -1;            // batch: trajectory knots
+  double knot_interval_s = kNaN;  // batch: knot spacing within a segment
   std::vector<TrajectorySegment> segments;  // batch: the trajectory's pieces
   int excluded = 0;  // batch: rows left out, isolated in too short a segment
 
@@ -248,7 +263,12 @@ struct ResidualRecord {
   double range_residual_m = 0.0;
   double azimuth_residual_rad = 0.0;
   double elevation_residual_rad = kNaN;  // NaN without elevation
-  double robust_weight = 1.0;            // loss-function weight at the solution
+  // The same divided by the noise sigmas of the fit (NaN: not measured or
+  // not fitted).
+  double range_whitened = kNaN;
+  double azimuth_whitened = kNaN;
+  double elevation_whitened = kNaN;
+  double robust_weight = 1.0;  // loss-function weight at the solution
   bool outlier = false;
   // Left out of the fit: isolated in a segment too short to fix the drone
   // (residuals NaN, counted as an outlier).

@@ -51,6 +51,8 @@ struct BatchOptions {
   // batch.cc).
   bool stop_on_reported_unknowns = true;
   bool compute_uncertainty = true;  // sigma of each bias (Schur complement)
+  // With it, also each knot's east/north/up sigma (the trajectory's).
+  bool trajectory_sigmas = true;
   CovarianceKind covariance = CovarianceKind::kSandwich;
   double warn_sigma_deg = 1.0;     // warn when a bias's sigma exceeds this
   DiagnosticsOptions diagnostics;  // residual tests after the fit

@@ -72,6 +72,17 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
 EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
                                          const EpochAverageOptions& options);
 
+// Every detection against the baseline's fit, in log order: the drone
+// interpolated between the two solved epochs around it (at most max_gap_s
+// apart), its bearing plus the estimated bias, and its slant range by the
+// paper's own range model (Eq. 5: the measured or assumed elevation, or the
+// known height). Detections outside the epochs are marked excluded, with NaN
+// residuals; whitened residuals need the network's stated sigmas (else NaN).
+// The baseline has no elevation model and no outliers.
+std::vector<ResidualRecord> EpochAverageResiduals(
+    const FlightLog& log, const EpochAverageOptions& options,
+    const EpochAverageResult& result);
+
 }  // namespace radarcal
 
 #endif  // RADARCAL_ESTIMATORS_EPOCH_AVERAGE_H_

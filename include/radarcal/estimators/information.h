@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <unordered_map>
 #include <vector>
 
 namespace radarcal {
@@ -31,6 +32,11 @@ struct MarginalInformation {
   // S^-1 B S^-1; empty unless asked for, NaN when S is singular.
   Eigen::MatrixXd sandwich_covariance;
   int clusters = 0;  // score clusters in B
+  // Per nuisance column, its variance with every unknown estimated: the
+  // diagonal of (H^-1)_nn = A^-1 + A^-1 H_ni S^-1 H_in A^-1 (A = H_nn), from
+  // the entries of A^-1 within the band and the influence H_nn^-1 H_ni
+  // already at hand; empty unless asked for, NaN when S is singular.
+  Eigen::VectorXd nuisance_variance;
   bool singular = false;
   // Smallest eigenvalue of the correlation-scaled S (1 = independent, ~0 = a
   // direction the data do not determine).
@@ -49,6 +55,9 @@ struct MarginalOptions {
   // of `clusters` (aligned with the residual blocks; empty: one per block).
   bool sandwich = false;
   std::vector<long> clusters;
+  // Also MarginalInformation::nuisance_variance (O(n w^2) for n nuisance
+  // columns of bandwidth w).
+  bool nuisance_variance = false;
 };
 
 // Evaluates the Jacobians of `residual_blocks` at the problem's current values
@@ -86,6 +95,9 @@ class ReducedInformation {
   double Sigma(const double* block) const;
   // The same from the sandwich covariance (NaN when not computed).
   double SandwichSigma(const double* block) const;
+  // 1-sigma of component `i` of a nuisance block, every other unknown
+  // estimated too; NaN unless computed (MarginalOptions::nuisance_variance).
+  double NuisanceSigma(const double* block, int i) const;
   // The model sigma of `block` were the blocks `known` known exactly: from S
   // with their rows and columns left out (how much they cost `block`).
   double SigmaWithKnown(const double* block,
@@ -98,6 +110,8 @@ class ReducedInformation {
   double SigmaIn(const Eigen::MatrixXd& covariance, const double* block) const;
 
   std::vector<double*> interest_;
+  // Where each nuisance block's columns start in nuisance_variance.
+  std::unordered_map<const double*, int> nuisance_offset_;
   MarginalInformation marginal_;
 };
 

@@ -10,20 +10,19 @@
 
 namespace radarcal {
 
-// Format version written into calibration.json; bumped when a key changes
-// meaning.
-inline constexpr int kCalibrationFormatVersion = 1;
+// The JSON text of the results, one entry per estimator, with the schema
+// version (io/schema.h) and the network's radar positions (ENU, and WGS-84
+// when it has an origin). A result that is not usable has null corrections, so
+// nothing can be applied from it by mistake.
+std::string CalibrationsToJson(const Network& network,
+                               const std::vector<Calibration>& results);
 
-// The JSON text of the results, one entry per estimator. A result that is not
-// usable has null corrections, so nothing can be applied from it by mistake.
-std::string CalibrationsToJson(const std::vector<Calibration>& results);
-
-bool WriteCalibrations(const std::string& path,
+bool WriteCalibrations(const std::string& path, const Network& network,
                        const std::vector<Calibration>& results,
                        std::string* error);
 
 // Reads calibration.json: every result with its status and per-radar
-// corrections.
+// corrections. Reads schema 1 files too ("id", "measurements_used").
 bool ReadCalibrations(const std::string& path,
                       std::vector<Calibration>* results, std::string* error);
 // ReadCalibrations on the text of a calibration.json; `name` stands for the

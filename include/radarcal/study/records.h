@@ -25,15 +25,26 @@ struct DiagnosticOutcome {
   double effect_sigma = kNaN;
 };
 
-// One estimator's result on one run.
+// One estimator's result on one run. Angles in degrees, as in the files.
 struct EstimatorOutcome {
   std::string estimator;
   bool converged = false;
+  // Solver iterations, and the file key that says what they count
+  // (Calibration::iterations_key).
+  std::string iterations_key = "iterations";
   int iterations = 0;
   double solve_ms = 0.0;  // wall time (not deterministic)
-  // Per radar: estimated - true bias; NaN if failed.
-  std::vector<double> error_after_rad;
-  std::vector<double> sigma_rad;  // per radar: reported 1-sigma; NaN if none
+  // Per radar: the estimated correction, error_deg = estimated - true
+  // correction (wrapped; the constant azimuth error left after applying the
+  // correction) and the reported 1-sigma; NaN if failed or none.
+  std::vector<double> azimuth_correction_deg;
+  std::vector<double> error_deg;
+  std::vector<double> azimuth_correction_sigma_deg;
+  // Per radar: detections in the flight, used, and rejected as outliers
+  // (RadarCalibration).
+  std::vector<int> detections;
+  std::vector<int> detections_used;
+  std::vector<int> outliers;
   // Per radar: the azimuth model it was fitted with ("constant", "harmonic",
   // ...; --azimuth_model=auto chooses it); empty when the estimator has none.
   std::vector<std::string> azimuth_models;
@@ -46,7 +57,7 @@ struct RunRecord {
   // The flight's seed: radarcal simulate --seed reproduces it.
   std::uint64_t seed = 0;
   std::vector<RadarTruth> truth;
-  std::vector<double> crlb_rad;  // per radar (NaN when not computed)
+  std::vector<double> crlb_deg;  // per radar (NaN when not computed)
   std::vector<EstimatorOutcome> outcomes;
 };
 
@@ -58,12 +69,16 @@ std::string RecordToJsonLine(const RunRecord& record);
 bool RecordFromJsonLine(const std::string& line, RunRecord* record);
 
 // improvement_pct: the paper's measure, (|before| - |after|) / |before| * 100.
-double ImprovementPercent(double before_rad, double after_rad);
+double ImprovementPercent(double before, double after);  // one unit
+
+// The columns of runs.csv (README, "Output files").
+const std::vector<std::string>& RunsColumns();
 
 // runs.csv: one row per run x radar x estimator, sorted as given.
 std::string RunsCsv(const std::vector<RunRecord>& records);
 
-// timings.csv: run, estimator, solve_ms, iterations.
+// timings.csv: run, estimator, solve_ms, lm_iterations,
+// gauss_newton_iterations (the one that is not the estimator's empty), status.
 std::string TimingsCsv(const std::vector<RunRecord>& records);
 
 // diagnostics.csv: one row per run x radar x estimator x residual test that

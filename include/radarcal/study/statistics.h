@@ -28,6 +28,13 @@ struct RadarSummary {
   double rms_crlb_deg = kNaN;
   double efficiency = kNaN;  // rms / rms_crlb
   double nees = kNaN;        // mean of (error / reported sigma)^2
+  // Over the converged runs: the mean estimated correction, the mean counts of
+  // detections, of those used and of outliers, and the outliers in all.
+  double azimuth_correction_mean_deg = kNaN;
+  double detections_mean = kNaN;
+  double detections_used_mean = kNaN;
+  double outliers_mean = kNaN;
+  long long outliers_total = 0;
 };
 
 struct EstimatorSummary {
@@ -54,10 +61,12 @@ std::string SummaryToJson(const StudySummary& summary,
 std::string SummaryToMarkdown(const StudySummary& summary,
                               const nlohmann::json& paper);
 
-// histograms.csv (tidy): estimator,radar_id,quantity,bin_low,bin_high,count for
-// before_deg / after_deg (1 deg bins, Figs 8-11), after_fine_deg (0.01 deg),
-// improvement_pct (10 % bins, Fig 12), and the initial |error| of runs that got
-// worse by > 0/50/100 % (Fig 13) or better by > 0/50/80 % (Fig 14).
+// histograms.csv (tidy): estimator,radar_id,quantity,bin_low,bin_high,count
+// for true_bias_deg / error_deg (1 deg bins, Figs 8-11), error_fine_deg (0.01
+// deg), improvement_pct (10 % bins, Fig 12), and the initial |error| of runs
+// that got worse by > 0/50/100 % (Fig 13) or better by > 0/50/80 % (Fig 14).
+// Every bin is written, empty ones too, with an underflow row (bin_low -inf)
+// before them and an overflow row (bin_high inf) after: no value is clamped.
 std::string HistogramsCsv(const std::vector<RunRecord>& records);
 
 }  // namespace radarcal
