@@ -79,6 +79,26 @@ TEST_F(IoTest, NetworkRoundTrip) {
               network.radars[0].azimuth_sigma_rad, 1e-15);
 }
 
+// A radar's id may be given as "radar_id", the name of every output file;
+// both at once is an error.
+TEST_F(IoTest, NetworkTakesRadarIdForId) {
+  Network network;
+  std::string error;
+  ASSERT_TRUE(ParseNetwork(R"({"radars": [
+      {"radar_id": "A", "east_m": 0, "north_m": 0, "up_m": 2},
+      {"id": "B", "east_m": 900, "north_m": 0, "up_m": 2}]})",
+                           "n", &network, &error))
+      << error;
+  EXPECT_EQ(network.radars[0].id, "A");
+  EXPECT_EQ(network.radars[1].id, "B");
+  EXPECT_FALSE(ParseNetwork(R"({"radars": [
+      {"id": "A", "radar_id": "A", "east_m": 0, "north_m": 0, "up_m": 2},
+      {"id": "B", "east_m": 900, "north_m": 0, "up_m": 2}]})",
+                            "n", &network, &error));
+  EXPECT_EQ(error.rfind("n:/radars/0/radar_id: give the radar's id as", 0), 0u)
+      << error;
+}
+
 TEST_F(IoTest, NetworkFieldFormatKeysRoundTrip) {
   const std::string text = R"({"radars": [
     {"id": "R1", "east_m": 0, "north_m": 0, "up_m": 2, "north_datum": "magnetic",

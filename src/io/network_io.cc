@@ -119,11 +119,15 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
                const std::optional<LocalFrame>& frame, RadarSite* radar,
                std::string* error) {
   JsonFields f(path, pointer, json);
-  f.OnlyKeys({"id", "east_m", "north_m", "up_m", "lat_deg", "lon_deg",
-              "height_m", "range_sigma_m", "azimuth_sigma_deg",
+  f.OnlyKeys({"id", "radar_id", "east_m", "north_m", "up_m", "lat_deg",
+              "lon_deg", "height_m", "range_sigma_m", "azimuth_sigma_deg",
               "elevation_sigma_deg", "north_datum", "sapient_node_id",
               "asterix_sac_sic", "comment"});
-  f.Id("id", &radar->id);
+  // "id", or "radar_id" as every output file names it; not both.
+  if (f.ok() && f.Has("id") && f.Has("radar_id"))
+    f.Fail("radar_id",
+           "give the radar's id as \"id\" or \"radar_id\", not both");
+  f.Id(f.Has("radar_id") ? "radar_id" : "id", &radar->id);
   ReadRadarPosition(&f, frame, radar);
   SigmaIfPresent(&f, "range_sigma_m", limits::kMaxRangeSigmaM,
                  &radar->range_sigma_m);
