@@ -103,8 +103,6 @@ std::string AssociationSummary(const Network& network,
       text += ", " + std::to_string(count) + " rejected: " + reason;
     text += "\n";
   }
-  for (const std::string& warning : association.warnings)
-    text += "warning: " + warning + "\n";
   return text;
 }
 

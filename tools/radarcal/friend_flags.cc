@@ -122,6 +122,11 @@ int SelectFriend(const BatchOptions& batch, FlightLog* log, OutputFolder* out,
   }
   std::printf("%s", AssociationSummary(log->network, association).c_str());
   if (!association.ok()) {
+    // A failed association's warnings, since no calibration will carry them.
+    std::fflush(stdout);
+    for (const std::string& w : association.warnings)
+      std::fprintf(stderr, "radarcal: warning: friend association: %s\n",
+                   w.c_str());
     out->Commit();
     std::fprintf(stderr, "radarcal: friend association %s: %s\n",
                  AssociationStatusName(association.status),

@@ -18,7 +18,8 @@ std::string AssociationToJson(const Network& network,
                               const Association& association);
 
 // One line per radar: kept detections of all, the chosen tracks, and the
-// rejected ones by reason.
+// rejected ones by reason (the warnings are not in it: the command line prints
+// them on stderr).
 std::string AssociationSummary(const Network& network,
                                const Association& association);
 
