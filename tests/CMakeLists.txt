@@ -52,6 +52,12 @@ add_test(NAME plot_plan_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_plan_smoke.sh $<TARGET_FILE:radarcal_cli>
           ${PROJECT_SOURCE_DIR})
 
+# The README's table of output files against what the commands write, and one
+# schema_version everywhere (tests/output_schema_check.py).
+add_test(NAME output_schema
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_schema_check.py
+          $<TARGET_FILE:radarcal_cli> ${PROJECT_SOURCE_DIR})
+
 # Layers, include cycles and function length (tests/code_structure_check.py).
 add_test(NAME code_structure
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_structure_check.py
