@@ -62,6 +62,11 @@ TEST(ProgressBarTest, FitsTheWidthAndShowsNoEtaBeforeARunFinished) {
           << frame;
     }
   }
+  // The bar keeps its width from the first frame to the last.
+  const size_t bar_end = ProgressBar(0, 1000, 0, 0.0, 80).find(']');
+  for (long done : {1L, 42L, 999L, 1000L}) {
+    EXPECT_EQ(ProgressBar(done, 1000, 0, 0.5, 80).find(']'), bar_end) << done;
+  }
   // The first frame: nothing done yet, so no rate and no ETA of 0.
   const std::string first = ProgressBar(0, 1000, 0, 0.0, 80);
   EXPECT_NE(first.find("ETA --:--:--"), std::string::npos) << first;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 namespace radarcal::cli {
@@ -89,9 +90,14 @@ std::string ProgressBar(long done, long total, long first_done,
   } else {
     tail += "  -- runs/s  ETA --:--:--";
   }
-  // The bar takes what the numbers leave, 10 to 30 cells; on a terminal
-  // narrower than that the numbers alone, cut to fit.
-  const int room = columns - 1 - static_cast<int>(tail.size()) - 2;
+  // The bar takes what the numbers leave at their widest (all runs done, a
+  // four-digit rate), so that it keeps its width from frame to frame: 10 to
+  // 30 cells; on a terminal narrower than that the numbers alone, cut to fit.
+  const std::string all = std::to_string(total);
+  const int widest = static_cast<int>(
+      std::max(tail.size(), (" " + all + "/" + all + " runs").size() +
+                                std::strlen("  9999.9 runs/s  ETA 00:00:00")));
+  const int room = columns - 1 - widest - 2;
   if (room < 10) return tail.substr(1, std::max(0, columns - 1));
   const int width = std::min(30, room);
   const int filled =
