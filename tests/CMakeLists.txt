@@ -36,6 +36,11 @@ radarcal_test(scene_test)
 radarcal_test(association_test)
 radarcal_test(telemetry_test)
 radarcal_test(data_dir_test)
+radarcal_test(information_test)
+# The command line's text helpers (flag suggestions, wrapping, progress bar).
+radarcal_test(cli_text_test ${PROJECT_SOURCE_DIR}/tools/radarcal/text_util.cc)
+target_include_directories(cli_text_test PRIVATE
+  ${PROJECT_SOURCE_DIR}/tools/radarcal)
 
 # The Python tools run under Debian's /usr/bin/python3 (numpy, pandas, matplotlib).
 add_test(NAME plot_study_smoke
@@ -47,6 +52,12 @@ add_test(NAME plot_routes_smoke
 add_test(NAME plot_plan_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_plan_smoke.sh $<TARGET_FILE:radarcal_cli>
           ${PROJECT_SOURCE_DIR})
+
+# The README's table of output files against what the commands write, and one
+# schema_version everywhere (tests/output_schema_check.py).
+add_test(NAME output_schema
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_schema_check.py
+          $<TARGET_FILE:radarcal_cli> ${PROJECT_SOURCE_DIR})
 
 # Layers, include cycles and function length (tests/code_structure_check.py).
 add_test(NAME code_structure

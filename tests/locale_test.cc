@@ -66,8 +66,9 @@ Outputs Produce(const std::string& folder) {
   baseline.target_height_m = problem.route.height_m;
   Calibration epochs = CalibrateEpochAverage(log, baseline).calibration;
   batch.calibration.solve_time_s = epochs.solve_time_s = 0.0;  // wall times
-  o.calibration_json = CalibrationsToJson({batch.calibration, epochs});
-  o.residuals_csv = ResidualsToCsv(log.network, batch.residuals);
+  o.calibration_json =
+      CalibrationsToJson(log.network, {batch.calibration, epochs});
+  o.residuals_csv = ResidualsToCsv(log, "batch", batch.residuals);
   o.trajectory_csv = TrajectoryToCsv(batch.trajectory);
   StudyOptions study;
   study.runs = 1;

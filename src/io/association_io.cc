@@ -8,6 +8,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/core/number_text.h"
 #include "radarcal/io/json.h"
+#include "radarcal/io/schema.h"
 
 namespace radarcal {
 namespace {
@@ -49,13 +50,14 @@ const char* AssociationStatusName(AssociationStatus status) {
 std::string AssociationToJson(const Network& network,
                               const Association& association) {
   OrderedJson json;
+  json["schema_version"] = kSchemaVersion;
   json["status"] = AssociationStatusName(association.status);
   json["message"] = association.message;
   json["groups_detections"] = association.component_detections;
   json["radars"] = OrderedJson::array();
   for (size_t r = 0; r < network.radars.size(); ++r) {
     OrderedJson j;
-    j["id"] = network.radars[r].id;
+    j["radar_id"] = network.radars[r].id;
     const double bias = r < association.vote_bias_rad.size()
                             ? association.vote_bias_rad[r]
                             : kNaN;
@@ -102,8 +104,6 @@ std::string AssociationSummary(const Network& network,
       text += ", " + std::to_string(count) + " rejected: " + reason;
     text += "\n";
   }
-  for (const std::string& warning : association.warnings)
-    text += "warning: " + warning + "\n";
   return text;
 }
 

@@ -286,8 +286,10 @@ py::dict CorrectionColumns(const Result& r) {
   c["azimuth_correction_sigma_deg"] = Column(radars.size(), [&](size_t i) {
     return RadToDeg(radars[i].azimuth_correction_sigma_rad);
   });
-  c["measurements_used"] = IntColumn(
-      radars.size(), [&](size_t i) { return radars[i].measurements_used; });
+  c["detections"] =
+      IntColumn(radars.size(), [&](size_t i) { return radars[i].detections; });
+  c["detections_used"] = IntColumn(
+      radars.size(), [&](size_t i) { return radars[i].detections_used; });
   c["outliers"] =
       IntColumn(radars.size(), [&](size_t i) { return radars[i].outliers; });
   return c;
@@ -371,13 +373,17 @@ py::object Calibrate(const Flight& flight, const std::string& estimator,
 // calibration.json of these results, byte for byte as `radarcal calibrate`.
 std::string CalibrationJson(const py::object& results) {
   std::vector<Calibration> list;
+  Network network;
   if (py::isinstance<Result>(results)) {
+    network = results.cast<const Result&>().network;
     list.push_back(results.cast<const Result&>().calibration);
   } else {
-    for (const py::handle& r : results)
+    for (const py::handle& r : results) {
+      network = r.cast<const Result&>().network;
       list.push_back(r.cast<const Result&>().calibration);
+    }
   }
-  return CalibrationsToJson(list);
+  return CalibrationsToJson(network, list);
 }
 
 // ---- CRLB ---------------------------------------------------------------

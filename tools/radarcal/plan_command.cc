@@ -20,6 +20,7 @@
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 #include "radarcal/io/network_io.h"
+#include "radarcal/io/schema.h"
 #include "radarcal/plan/planner.h"
 #include "radarcal/plan/route_files.h"
 #include "radarcal/sim/problem.h"
@@ -155,6 +156,7 @@ bool PlanOptionsFromFlags(const Network& network, PlanOptions* options,
 nlohmann::ordered_json PlanJson(const PlanInputs& in, const PlanOptions& o,
                                 const Plan& plan) {
   nlohmann::ordered_json j;
+  j["schema_version"] = kSchemaVersion;
   j["target_sigma_deg"] = RadToDeg(o.target_sigma_rad);
   j["flight_s"] = plan.flight_s;
   j["floor_s"] = plan.floor_s;
@@ -193,8 +195,8 @@ nlohmann::ordered_json PlanJson(const PlanInputs& in, const PlanOptions& o,
 }  // namespace
 
 int RunPlan() {
-  if (FLAGS_output_dir.empty())
-    return BadInput("plan: --output_dir is required");
+  if (const int code = RequireFlags("plan", {"output_dir"}); code != kExitOk)
+    return code;
   if (!(FLAGS_target_sigma_deg > 0.0 && FLAGS_target_sigma_deg <= 45.0))
     return BadInput("plan: --target_sigma_deg must be in (0, 45]");
   PlanInputs in;
