@@ -92,6 +92,11 @@ def test_bad_options_raise():
         radarcal.calibrate(flight, loss="nonsense")
     with pytest.raises(ValueError, match="estimator must be"):
         radarcal.calibrate(flight, "kalman")
+    # A value each option parses but the options' check refuses: the message
+    # carries the check's reason, not an empty one.
+    with pytest.raises(radarcal.InputError,
+                       match="batch options: loss_scale must be > 0"):
+        radarcal.calibrate(flight, loss_scale=-1)
 
 
 def test_bad_input_raises_with_the_cli_message(logged, tmp_path):

@@ -130,7 +130,8 @@ bool SetOption(const OptionTable<T>& table, const std::string& name,
   const OptionField<T>* field = FindOption(table, name);
   if (field == nullptr) return false;
   std::string why;
-  Require(field->set(text, options, &why), name + ": " + why);
+  const bool set = field->set(text, options, &why);
+  Require(set, name + ": " + why);
   return true;
 }
 
@@ -156,7 +157,8 @@ Options OptionsFromKeywords(const py::kwargs& kwargs, const Network& network,
     }
   }
   std::string why;
-  Require(o.batch.Check(&why), "batch options: " + why);
+  const bool batch_ok = o.batch.Check(&why);  // before `why` is read
+  Require(batch_ok, "batch options: " + why);
   o.baseline.target_height_m =
       o.batch.model.target_height_m.value_or(known_height_m);
   o.baseline.approximation_radar = 0;
@@ -166,7 +168,8 @@ Options OptionsFromKeywords(const py::kwargs& kwargs, const Network& network,
             "approximation_radar: no radar '" + o.approximation_radar +
                 "' in the network");
   }
-  Require(o.baseline.Check(&why), "epoch_average options: " + why);
+  const bool baseline_ok = o.baseline.Check(&why);
+  Require(baseline_ok, "epoch_average options: " + why);
   return o;
 }
 
