@@ -128,6 +128,33 @@ TEST_F(IoTest, NetworkFieldFormatKeysRoundTrip) {
   EXPECT_NE(warnings[0].find("declination"), std::string::npos);
 }
 
+TEST_F(IoTest, NetworkGroundHeightsReadAndRoundTrip) {
+  const std::string text = R"({
+  "origin": {"lat_deg": 54.3520, "lon_deg": 18.6466, "height_m": 10.0},
+  "radars": [
+    {"id": "R1", "east_m": 0, "north_m": 0, "up_m": 35, "ground_up_m": 33},
+    {"id": "R2", "lat_deg": 54.3521, "lon_deg": 18.6771, "height_m": 52.5,
+     "ground_height_m": 50.0},
+    {"id": "R3", "east_m": 900, "north_m": 0, "up_m": 2}]})";
+  Network network;
+  std::string error;
+  ASSERT_TRUE(ReadNetwork(Write("network.json", text), &network, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(network.radars[0].ground_up_m, 33.0);
+  // Geodetic: 2.5 m below the antenna, in ENU up about the origin.
+  EXPECT_NEAR(
+      network.radars[1].position_enu_m.z() - network.radars[1].ground_up_m, 2.5,
+      1e-6);
+  EXPECT_TRUE(std::isnan(network.radars[2].ground_up_m));
+  const std::string out = (dir_ / "copy.json").string();
+  ASSERT_TRUE(WriteNetwork(out, network, &error)) << error;
+  Network copy;
+  ASSERT_TRUE(ReadNetwork(out, &copy, &error)) << error;
+  EXPECT_DOUBLE_EQ(copy.radars[0].ground_up_m, 33.0);
+  EXPECT_NEAR(copy.radars[1].ground_up_m, network.radars[1].ground_up_m, 1e-9);
+  EXPECT_TRUE(std::isnan(copy.radars[2].ground_up_m));
+}
+
 TEST_F(IoTest, MeasurementsAnyColumnOrderBomCrlfCommentsUnsorted) {
   Network network;
   std::string error;

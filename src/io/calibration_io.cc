@@ -176,6 +176,7 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   j["status"] = CalibrationStatusName(c.status);
   if (!c.message.empty()) j["message"] = c.message;
   if (!c.azimuth_model.empty()) j["azimuth_model"] = c.azimuth_model;
+  if (!c.height_model.empty()) j["height_model"] = c.height_model;
   j["radars"] = OrderedJson::array();
   for (const RadarCalibration& r : c.radars)
     j["radars"].push_back(RadarToJson(r, usable));
@@ -351,6 +352,7 @@ bool CalibrationsFromJson(const std::string& path, const nlohmann::json& json,
     }
     f.OptionalString("message", &c.message);
     f.OptionalString("azimuth_model", &c.azimuth_model);
+    f.OptionalString("height_model", &c.height_model);
     const nlohmann::json* radars = f.Array("radars", true);
     if (!f.ok()) {
       *error = f.error();

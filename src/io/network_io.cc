@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <utility>
 
 #include "radarcal/core/angles.h"
@@ -48,7 +49,7 @@ bool ReadOrigin(const std::string& path, const nlohmann::json& json,
 
 // ENU or geodetic (converted with the network's origin), never both.
 void ReadRadarPosition(JsonFields* f, const std::optional<LocalFrame>& frame,
-                       RadarSite* radar) {
+                       RadarSite* radar, GeodeticPoint* point) {
   const int enu_keys = f->Has("east_m") + f->Has("north_m") + f->Has("up_m");
   const int geo_keys =
       f->Has("lat_deg") + f->Has("lon_deg") + f->Has("height_m");
@@ -73,15 +74,14 @@ void ReadRadarPosition(JsonFields* f, const std::optional<LocalFrame>& frame,
                 &radar->position_enu_m.z());
     return;
   }
-  GeodeticPoint point;
-  ReadGeodeticFields(f, &point);
+  ReadGeodeticFields(f, point);
   if (f->ok() && !frame) {
     f->Fail(nullptr,
             "radar '" + radar->id +
                 "' is geodetic but the network has no \"origin\" to convert "
                 "it to ENU");
   }
-  if (f->ok()) radar->position_enu_m = frame->ToEnu(point);
+  if (f->ok()) radar->position_enu_m = frame->ToEnu(*point);
   if (f->ok() && radar->position_enu_m.head<2>().lpNorm<Eigen::Infinity>() >
                      limits::kMaxHorizontalM) {
     f->Fail(nullptr, "radar '" + radar->id + "' is more than " +
@@ -89,6 +89,38 @@ void ReadRadarPosition(JsonFields* f, const std::optional<LocalFrame>& frame,
                              static_cast<int>(limits::kMaxHorizontalM / 1000)) +
                          " km from the network origin");
   }
+}
+
+// The optional ground height: ground_up_m (ENU up) for a radar given in ENU,
+// ground_height_m (ellipsoidal, like height_m) for a geodetic one; at or below
+// the antenna.
+void ReadRadarGround(JsonFields* f, const std::optional<LocalFrame>& frame,
+                     const GeodeticPoint& point, RadarSite* radar) {
+  const bool geodetic = f->Has("lat_deg");
+  const char* key = geodetic ? "ground_height_m" : "ground_up_m";
+  const char* other = geodetic ? "ground_up_m" : "ground_height_m";
+  if (f->ok() && f->Has(other)) {
+    return f->Fail(other, std::string("goes with a radar given in ") +
+                              (geodetic ? "ENU (up_m); this one is geodetic, "
+                                          "give ground_height_m"
+                                        : "geodetic coordinates (height_m); "
+                                          "this one is in ENU, give "
+                                          "ground_up_m"));
+  }
+  double ground = kNaN;
+  f->OptionalNumberIn(key, -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
+                      &ground);
+  if (!f->ok() || std::isnan(ground)) return;
+  const double antenna = geodetic ? point.height_m : radar->position_enu_m.z();
+  if (ground > antenna) {
+    std::ostringstream why;
+    why << "the ground (" << ground << " m) must not be above the antenna ("
+        << (geodetic ? "height_m " : "up_m ") << antenna << " m)";
+    return f->Fail(key, why.str());
+  }
+  radar->ground_up_m =
+      geodetic ? frame->ToEnu({point.lat_deg, point.lon_deg, ground}).z()
+               : ground;
 }
 
 // north_datum, sapient_node_id and asterix_sac_sic, each optional.
@@ -122,13 +154,15 @@ bool ReadRadar(const std::string& path, const std::string& pointer,
   f.OnlyKeys({"id", "radar_id", "east_m", "north_m", "up_m", "lat_deg",
               "lon_deg", "height_m", "range_sigma_m", "azimuth_sigma_deg",
               "elevation_sigma_deg", "north_datum", "sapient_node_id",
-              "asterix_sac_sic", "comment"});
+              "asterix_sac_sic", "ground_up_m", "ground_height_m", "comment"});
   // "id", or "radar_id" as every output file names it; not both.
   if (f.ok() && f.Has("id") && f.Has("radar_id"))
     f.Fail("radar_id",
            "give the radar's id as \"id\" or \"radar_id\", not both");
   f.Id(f.Has("radar_id") ? "radar_id" : "id", &radar->id);
-  ReadRadarPosition(&f, frame, radar);
+  GeodeticPoint point;
+  ReadRadarPosition(&f, frame, radar, &point);
+  ReadRadarGround(&f, frame, point, radar);
   SigmaIfPresent(&f, "range_sigma_m", limits::kMaxRangeSigmaM,
                  &radar->range_sigma_m);
   double azimuth_sigma_deg = kNaN, elevation_sigma_deg = kNaN;
@@ -238,6 +272,7 @@ std::string NetworkToJson(const Network& network) {
     r["east_m"] = radar.position_enu_m.x();
     r["north_m"] = radar.position_enu_m.y();
     r["up_m"] = radar.position_enu_m.z();
+    if (!std::isnan(radar.ground_up_m)) r["ground_up_m"] = radar.ground_up_m;
     if (!std::isnan(radar.range_sigma_m))
       r["range_sigma_m"] = radar.range_sigma_m;
     if (!std::isnan(radar.azimuth_sigma_rad)) {

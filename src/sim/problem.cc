@@ -480,7 +480,8 @@ bool ReadProblemRadar(const std::string& path, size_t i,
   const std::string pointer = "/radars/" + std::to_string(i);
   JsonFields r(path, pointer, json);
   radar->sensor = base;
-  r.OnlyKeys({"id", "east_m", "north_m", "up_m", "sensor", "comment"});
+  r.OnlyKeys(
+      {"id", "east_m", "north_m", "up_m", "ground_up_m", "sensor", "comment"});
   r.Id("id", &radar->id);
   r.NumberIn("east_m", -limits::kMaxHorizontalM, limits::kMaxHorizontalM,
              &radar->position_enu_m.x());
@@ -488,6 +489,8 @@ bool ReadProblemRadar(const std::string& path, size_t i,
              &radar->position_enu_m.y());
   r.NumberIn("up_m", -limits::kMaxAbsHeightM, limits::kMaxAbsHeightM,
              &radar->position_enu_m.z());
+  r.OptionalNumberIn("ground_up_m", -limits::kMaxAbsHeightM,
+                     radar->position_enu_m.z(), &radar->ground_up_m);
   if (r.ok() && !ids->insert(radar->id).second) {
     r.Fail("id", "duplicate radar id '" + radar->id + "'");
   }

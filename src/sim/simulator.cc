@@ -122,6 +122,7 @@ RadarSite StatedSite(const ProblemRadar& radar, const RadarTruth& t,
   RadarSite site;
   site.id = radar.id;
   site.position_enu_m = radar.position_enu_m;
+  site.ground_up_m = radar.ground_up_m;
   // The oracle option wins over a problem's wrong statement.
   const double stated_scale =
       options.write_sigmas ? 1.0 : faults.stated_sigma_scale.value_or(kNaN);

@@ -28,6 +28,10 @@ struct RadarSite {
   double range_sigma_m = kNaN;        // 1-sigma slant-range noise
   double azimuth_sigma_rad = kNaN;    // 1-sigma azimuth noise
   double elevation_sigma_rad = kNaN;  // 1-sigma elevation noise (3D radars)
+  // ENU up of the ground at the radar, at or below the antenna (NaN: not
+  // stated). The batch estimator holds a 2D network's drone above the lowest
+  // ground (batch_problem.h, DroneHeightLowerBound).
+  double ground_up_m = kNaN;
   // What the radar's azimuth zero is: "true", "magnetic", "grid", "platform",
   // or "" (not stated; taken as true north). The bias estimated against the
   // network's ENU frame includes the difference to true north.
@@ -210,6 +214,10 @@ struct Calibration {
   // The azimuth model fitted ("constant", a list, or "auto: ..." with what the
   // automatic choice did per radar); empty for the baseline.
   std::string azimuth_model;
+  // The drone height model of a 2D network ("constant", "profile", or
+  // "auto: ..." with what the automatic choice did); empty for the baseline
+  // and for 3D radars, whose knots always carry the height.
+  std::string height_model;
 
   // Solver report. `iterations` counts what `iterations_key` names, the key
   // it has in the files: "lm_iterations" (batch: Levenberg-Marquardt
@@ -229,7 +237,9 @@ struct Calibration {
   std::vector<TrajectorySegment> segments;  // batch: the trajectory's pieces
   int excluded = 0;  // batch: rows left out, isolated in too short a segment
 
-  double target_height_m = kNaN;  // drone height used or estimated (ENU up)
+  // Drone height used or estimated (ENU up); with a height profile, the
+  // profile's mean over the knots (no sigma).
+  double target_height_m = kNaN;
   double target_height_sigma_m = kNaN;
   // With a drone log (estimators/telemetry.h): fixes used, the log's clock
   // offset (stamped = true + offset) and its constant position offset

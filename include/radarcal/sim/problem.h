@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "radarcal/core/geodesy.h"
+#include "radarcal/core/types.h"
 #include "radarcal/sim/random.h"
 #include "radarcal/sim/route.h"
 #include "radarcal/sim/scene.h"
@@ -79,6 +80,8 @@ struct FaultModel {
 struct ProblemRadar {
   std::string id;
   Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
+  // ENU up of the ground at the radar (NaN: not stated in network.json).
+  double ground_up_m = kNaN;
   // The problem's model with this radar's overrides applied.
   SensorModel sensor;
 };
