@@ -430,6 +430,44 @@ TEST_F(CliTest, CrlbForAProblemAndForALog) {
   }
 }
 
+// --height_model=auto on a climbing drone's log: calibrate takes the profile
+// and says so, and crlb at the estimate is the bound of the profile model.
+TEST_F(CliTest, HeightProfileInCalibrationAndCrlb) {
+  const std::string problem =
+      testing::kSourceDir + "/problems/stress_climb.json";
+  ASSERT_EQ(Run({"simulate", "--problem=" + problem, "--seed=2",
+                 "--output_dir=" + Dir("sim")})
+                .code,
+            0);
+  const std::vector<std::string> log = {
+      "--network=" + Dir("sim") + "/network.json",
+      "--measurements=" + Dir("sim") + "/measurements.csv",
+      "--height_model=auto"};
+  std::vector<std::string> calibrate = {"calibrate", "--estimator=batch",
+                                        "--output_dir=" + Dir("c")};
+  calibrate.insert(calibrate.end(), log.begin(), log.end());
+  const testing::CliResult fitted = Run(calibrate);
+  ASSERT_EQ(fitted.code, 0) << fitted.err;
+  EXPECT_NE(fitted.out.find("height model: auto: profile"), std::string::npos)
+      << fitted.out;
+  const nlohmann::json calibration =
+      nlohmann::json::parse(Slurp(Dir("c") + "/calibration.json"));
+  EXPECT_EQ(calibration["results"][0]["height_model"].get<std::string>().rfind(
+                "auto: profile", 0),
+            0u);
+  std::vector<std::string> crlb = {"crlb", "--output_dir=" + Dir("b")};
+  crlb.insert(crlb.end(), log.begin(), log.end());
+  const testing::CliResult bound = Run(crlb);
+  ASSERT_EQ(bound.code, 0) << bound.err;
+  const nlohmann::json json =
+      nlohmann::json::parse(Slurp(Dir("b") + "/crlb.json"));
+  EXPECT_EQ(json["height_model"], "profile");
+  for (const nlohmann::json& r : json["radars"]) {
+    EXPECT_GT(r["crlb_deg"].get<double>(), 0.02);
+    EXPECT_LT(r["crlb_deg"].get<double>(), 0.1);
+  }
+}
+
 TEST_F(CliTest, EstimationFailureExitsThreeWithNoNumbers) {
   std::ofstream(Dir("network.json")) << R"({"radars": [
       {"id": "A", "east_m": 0, "north_m": 0, "up_m": 2},

@@ -222,6 +222,53 @@ TEST(MotionPriorError, SecondDifferenceOverIntervalSquaredAndSigma) {
   ExpectGradientsCorrect(scalar.get(), {{4.0}});
 }
 
+// --height_model=profile: the 3D knots' horizontal axes keep the motion prior,
+// the up axis gets its own (same form, own sigma), each knot's height a prior.
+TEST(HeightProfileTerms, ExactResidualsAndJacobians) {
+  const double a[3] = {0.0, 0.0, 20.0}, b[3] = {10.0, 1.0, 21.5},
+               c[3] = {22.0, 2.0, 25.0};
+  double horizontal[2], vertical[1], height[1];
+  ASSERT_TRUE((MotionPriorError<3, 0, 2>(2.0, 0.5))(a, b, c, horizontal));
+  EXPECT_NEAR(horizontal[0], (0.0 - 20.0 + 22.0) / (4.0 * 0.5), 1e-12);
+  EXPECT_NEAR(horizontal[1], 0.0, 1e-12);
+  ASSERT_TRUE(VerticalMotionPriorError(2.0, 0.1)(a, b, c, vertical));
+  EXPECT_NEAR(vertical[0], (20.0 - 43.0 + 25.0) / (4.0 * 0.1), 1e-12);
+  ASSERT_TRUE(KnotHeightPriorError(22.0, 30.0)(c, height));
+  EXPECT_NEAR(height[0], (25.0 - 22.0) / 30.0, 1e-12);
+  const std::vector<std::vector<double>> knots = {
+      {1, 2, 3}, {4, 5, 7}, {9, 9, 12}};
+  std::unique_ptr<ceres::CostFunction> h_prior(
+      MotionPriorError<3, 0, 2>::Create(1.0, 2.0));
+  ExpectGradientsCorrect(h_prior.get(), knots);
+  std::unique_ptr<ceres::CostFunction> v_prior(
+      VerticalMotionPriorError::Create(1.0, 0.05));
+  ExpectGradientsCorrect(v_prior.get(), knots);
+  std::unique_ptr<ceres::CostFunction> knot_prior(
+      KnotHeightPriorError::Create(22.0, 300.0));
+  ExpectGradientsCorrect(knot_prior.get(), {{90.0, 960.0, 60.0}});
+  // A 2D radar's row on profile knots: range and azimuth only, the height
+  // entering the range through the interpolated knots' up coordinates, below
+  // (15 m) and above (60 m) the antenna at 2 m.
+  std::unique_ptr<ceres::CostFunction> row(
+      RangeAzimuthElevationError::Create(Sample(3.0)));
+  for (double up : {15.0, 60.0}) {
+    ExpectGradientsCorrect(row.get(), {{90.0, 960.0, up},
+                                       {95.0, 965.0, up + 3.0},
+                                       {DegToRad(2.0)},
+                                       {0.5},
+                                       {0.05}});
+    const double knot_a[3] = {100.0, 950.0, up}, bias = 0.0, range_bias = 0.0,
+                 offset = 0.0;
+    double residual[3];
+    ASSERT_TRUE((RangeAzimuthElevationError(Sample(0.0)))(
+        knot_a, knot_a, &bias, &range_bias, &offset, residual));
+    const double slant = std::sqrt(1000.0 * 1000.0 + (up - 2.0) * (up - 2.0));
+    EXPECT_NEAR(residual[0], (slant - 1000.0) / 0.8, 1e-9);
+    EXPECT_NEAR(residual[1], 0.0, 1e-12);
+    EXPECT_EQ(residual[2], 0.0);  // no elevation measured
+  }
+}
+
 TEST(MeanClockOffsetError, MeanOverSigmaWithExactJacobian) {
   const MeanClockOffsetError error(3, 0.01);
   const double a = 0.3, b = -0.1, c = 0.4;

@@ -35,6 +35,8 @@ std::string OtherValue(OptionType type, const std::string& text,
       if (name == "covariance") return text == "model" ? "sandwich" : "model";
       if (name == "azimuth_model")
         return text == "constant" ? "harmonic,range" : "constant";
+      if (name == "height_model")
+        return text == "constant" ? "profile" : "constant";
       break;
   }
   ADD_FAILURE() << "no other value for " << name;

@@ -100,8 +100,8 @@ TEST_F(StudyTest, StatisticsOfASmallStudy) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    // The last column, azimuth_model, is empty for the baseline (getline
-    // drops a trailing empty cell).
+    // The last columns, azimuth_model and height_model, are empty for the
+    // baseline (getline drops the trailing empty cell).
     const bool is_batch = f[column["estimator"]] == "batch";
     ASSERT_EQ(f.size(), is_batch ? column.size() : column.size() - 1) << line;
     auto number = [&](const char* name) { return std::stod(f[column[name]]); };
@@ -128,6 +128,7 @@ TEST_F(StudyTest, StatisticsOfASmallStudy) {
               number("detections"))
         << line;
     EXPECT_EQ(f[column["azimuth_model"]], "constant");
+    EXPECT_EQ(f[column["height_model"]], "constant");
     const double after = number("error_deg");
     sum2 += after * after;
     ++rows;

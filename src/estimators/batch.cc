@@ -345,7 +345,7 @@ bool Initialize(const BatchModel& model, BatchFit* fit, std::string* why) {
   const std::vector<RadarSeries> series = RadarSeries::FromLog(log);
   fit->sigmas = NoiseSigmasFor(log, series);
   fit->counts = log.CountPerRadar();
-  fit->knot_dim = log.HasElevation() ? 3 : 2;
+  fit->knot_dim = KnotDim(log, model);
   const double height_guess =
       model.target_height_m.value_or(HeightPriorMean(log.network, model));
   if (!InitializeBatch(log, series, fit->grid, height_guess, &fit->guess,
@@ -818,6 +818,10 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
     c.target_height_m = *p.height();
     if (!model.target_height_m)
       c.target_height_sigma_m = ReportedSigma(options, information, p.height());
+  } else if (HeightProfileFor(*fit.log, model)) {
+    double sum = 0.0;
+    for (int k = 0; k < grid.count; ++k) sum += p.knot(k)[2];
+    c.target_height_m = sum / grid.count;
   }
   for (std::string& w : NorthDatumWarnings(fit.log->network))
     c.warnings.push_back(std::move(w));
@@ -933,6 +937,7 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
     return result;
   };
   c.estimator = "batch";
+  if (!log.HasElevation()) c.height_model = HeightModelName(options.model);
   c.azimuth_model = options.model.radar_azimuth_terms.empty()
                         ? AzimuthModelName(options.model.azimuth_terms)
                         : "per radar";
@@ -1032,12 +1037,79 @@ BatchResult FitChosenAzimuthModel(const FlightLog& log,
   return result;
 }
 
+// One fit with the height model `options` states: its azimuth model chosen
+// (--azimuth_model=auto) or as stated.
+BatchResult FitStatedHeightModel(const FlightLog& log,
+                                 const BatchOptions& options) {
+  if (!options.model.auto_azimuth_model) return FitBatchOnce(log, options);
+  return FitChosenAzimuthModel(log, options);
+}
+
+// The flight's failed height-change test, or null.
+const DiagnosticTest* FailedHeightTest(const Calibration& c) {
+  if (!c.IsUsable()) return nullptr;
+  for (const RadarCalibration& rc : c.radars) {
+    for (const DiagnosticTest& t : rc.diagnostics.tests) {
+      if (t.name == kTestHeightChange && t.failed) return &t;
+    }
+  }
+  return nullptr;
+}
+
+// --height_model=auto: the constant height; the profile instead when the
+// constant fit's height-change test fails (its p-value below the diagnostics'
+// threshold, the false-alarm level) or the constant fit itself fails (a climb
+// can keep the clutter mixture from settling), and the profile's fit is
+// usable.
+BatchResult FitChosenHeightModel(const FlightLog& log,
+                                 const BatchOptions& options) {
+  BatchOptions stated = options;
+  stated.model.auto_height_model = false;
+  stated.model.height_profile = false;
+  BatchResult constant = FitStatedHeightModel(log, stated);
+  if (log.HasElevation()) return constant;
+  const DiagnosticTest* test = FailedHeightTest(constant.calibration);
+  const bool failed = !constant.calibration.IsUsable();
+  if (test == nullptr && !failed) {
+    constant.calibration.height_model = "auto: constant";
+    return constant;
+  }
+  ClassicOStringStream why;
+  why.precision(2);
+  if (failed) {
+    why << "the constant height's fit failed: " << constant.calibration.message;
+  } else {
+    why << "the constant height's height_change test failed (p = "
+        << test->p_value << ")";
+  }
+  stated.model.height_profile = true;
+  BatchResult profile = FitStatedHeightModel(log, stated);
+  if (!profile.calibration.IsUsable()) {
+    constant.calibration.height_model = "auto: constant";
+    constant.calibration.warnings.push_back(
+        "height model: " + why.str() + " but the profile's fit failed (" +
+        profile.calibration.message + "); kept constant");
+    return constant;
+  }
+  profile.calibration.height_model = "auto: profile (" + why.str() + ")";
+  return profile;
+}
+
 }  // namespace
 
+BatchModel FittedModel(const BatchModel& model, const Calibration& c) {
+  BatchModel fitted = model;
+  if (model.auto_height_model) {
+    fitted.auto_height_model = false;
+    fitted.height_profile = c.height_model.rfind("auto: profile", 0) == 0;
+  }
+  return fitted;
+}
+
 BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
-  BatchResult result = options.model.auto_azimuth_model
-                           ? FitChosenAzimuthModel(log, options)
-                           : FitBatchOnce(log, options);
+  BatchResult result = options.model.auto_height_model
+                           ? FitChosenHeightModel(log, options)
+                           : FitStatedHeightModel(log, options);
   Calibration& c = result.calibration;
   c.iterations_key = "lm_iterations";
   const std::vector<int> counts = log.CountPerRadar();

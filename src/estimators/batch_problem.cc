@@ -31,6 +31,15 @@ bool BatchModel::Check(std::string* why) const {
   if (!(height_prior_sigma_m > 0.0 && height_prior_sigma_m <= 1e5)) {
     return fail("height_prior_sigma_m must lie in (0, 1e5]");
   }
+  if (!(vertical_motion_sigma_mps2 > 0.0 &&
+        vertical_motion_sigma_mps2 <= 1e3)) {
+    return fail("vertical_motion_sigma_mps2 must lie in (0, 1000]");
+  }
+  if ((height_profile || auto_height_model) && target_height_m) {
+    return fail("height_model=" + HeightModelName(*this) +
+                " estimates the drone height; it cannot be combined with "
+                "target_height_m");
+  }
   if (target_height_m &&
       !(std::abs(*target_height_m) <= limits::kMaxAbsHeightM)) {
     return fail("target_height_m must lie in [-20000, 20000]");
@@ -127,6 +136,23 @@ std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms) {
   return name.empty() ? "constant" : name;
 }
 
+bool ParseHeightModelOption(const std::string& text, BatchModel* model,
+                            std::string* why) {
+  if (text != "constant" && text != "profile" && text != "auto") {
+    *why =
+        "height_model: must be constant, profile or auto, got '" + text + "'";
+    return false;
+  }
+  model->height_profile = text == "profile";
+  model->auto_height_model = text == "auto";
+  return true;
+}
+
+std::string HeightModelName(const BatchModel& model) {
+  if (model.auto_height_model) return "auto";
+  return model.height_profile ? "profile" : "constant";
+}
+
 bool KnotGrid::ForTimes(const std::vector<double>& times_s, double interval_s,
                         double gap_s, KnotGrid* grid, std::string* why) {
   *grid = KnotGrid();
@@ -204,11 +230,22 @@ double MeanAntennaHeight(const Network& network) {
   return network.radars.empty() ? 0.0 : sum / network.radars.size();
 }
 
-double MaxAntennaHeight(const Network& network) {
-  double highest = -std::numeric_limits<double>::infinity();
-  for (const RadarSite& radar : network.radars)
-    highest = std::max(highest, radar.position_enu_m.z());
-  return highest;
+double DroneHeightLowerBound(const Network& network) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const RadarSite& radar : network.radars) {
+    lowest = std::min(lowest, std::isnan(radar.ground_up_m)
+                                  ? radar.position_enu_m.z() + 1.0
+                                  : radar.ground_up_m);
+  }
+  return lowest;
+}
+
+bool HeightProfileFor(const FlightLog& log, const BatchModel& model) {
+  return model.height_profile && !log.HasElevation();
+}
+
+int KnotDim(const FlightLog& log, const BatchModel& model) {
+  return log.HasElevation() || HeightProfileFor(log, model) ? 3 : 2;
 }
 
 double HeightPriorMean(const Network& network, const BatchModel& model) {
@@ -254,27 +291,29 @@ struct BuildContext {
 };
 
 // The trajectory: one block per knot; the motion prior over knot triples of
-// one segment (it never bridges a gap).
+// one segment (it never bridges a gap); with a height profile over the
+// horizontal axes only (AddHeightProfile adds the vertical one).
 void AddTrajectory(BuildContext& b) {
   const int dim = b.p->knot_dim();
+  const bool profile = HeightProfileFor(b.log, b.model);
   for (int k = 0; k < b.grid.count; ++k) {
     b.problem->AddParameterBlock(b.p->knot(k), dim);
     b.blocks->variable_parameters.push_back(b.p->knot(k));
   }
+  const double dt = b.grid.interval_s, sigma = b.model.accel_sigma_mps2;
   for (int k = 1; k + 1 < b.grid.count; ++k) {
     if (b.grid.EndsSegment(k - 1) || b.grid.EndsSegment(k)) continue;
     ceres::CostFunction* prior =
-        dim == 2 ? MotionPriorError<2>::Create(b.grid.interval_s,
-                                               b.model.accel_sigma_mps2)
-                 : MotionPriorError<3>::Create(b.grid.interval_s,
-                                               b.model.accel_sigma_mps2);
+        dim == 2  ? MotionPriorError<2>::Create(dt, sigma)
+        : profile ? MotionPriorError<3, 0, 2>::Create(dt, sigma)
+                  : MotionPriorError<3>::Create(dt, sigma);
     b.blocks->priors.push_back(b.problem->AddResidualBlock(
         prior, nullptr, b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)));
   }
 }
 
 // The drone height of 2D knots: known and constant, or estimated with a weak
-// prior and held above the highest antenna.
+// prior and held above DroneHeightLowerBound.
 void AddHeight(BuildContext& b) {
   if (b.p->knot_dim() != 2) return;
   double* height = b.p->height();
@@ -283,16 +322,42 @@ void AddHeight(BuildContext& b) {
     b.problem->SetParameterBlockConstant(height);
     return;
   }
-  // 2D ranges see (h - antenna up)^2 only: above and below an antenna look
-  // alike. The drone is taken to fly above every antenna (give
-  // --target_height_m if not).
   b.problem->SetParameterLowerBound(height, 0,
-                                    MaxAntennaHeight(b.log.network) + 1.0);
+                                    DroneHeightLowerBound(b.log.network));
   b.blocks->priors.push_back(b.problem->AddResidualBlock(
       ScalarPriorError::Create(HeightPriorMean(b.log.network, b.model),
                                b.model.height_prior_sigma_m),
       nullptr, height));
   b.blocks->variable_parameters.push_back(height);
+}
+
+// --height_model=profile with 2D radars: the knots' up coordinate is the drone
+// height at that knot. Each is held above DroneHeightLowerBound and gets the
+// height prior, widened by the root of its segment's knot count (together
+// they hold the segment's mean height as the constant model's prior holds its
+// one height); the vertical motion prior (the horizontal one's form, its own
+// sigma) ties neighbours.
+void AddHeightProfile(BuildContext& b) {
+  if (!HeightProfileFor(b.log, b.model)) return;
+  const double bound = DroneHeightLowerBound(b.log.network);
+  const double mean = HeightPriorMean(b.log.network, b.model);
+  for (const KnotGrid::Segment& segment : b.grid.segments) {
+    const double sigma = b.model.height_prior_sigma_m *
+                         std::sqrt(static_cast<double>(segment.count));
+    for (int k = segment.first_knot; k < segment.first_knot + segment.count;
+         ++k) {
+      b.problem->SetParameterLowerBound(b.p->knot(k), 2, bound);
+      b.blocks->priors.push_back(b.problem->AddResidualBlock(
+          KnotHeightPriorError::Create(mean, sigma), nullptr, b.p->knot(k)));
+    }
+  }
+  for (int k = 1; k + 1 < b.grid.count; ++k) {
+    if (b.grid.EndsSegment(k - 1) || b.grid.EndsSegment(k)) continue;
+    b.blocks->priors.push_back(b.problem->AddResidualBlock(
+        VerticalMotionPriorError::Create(b.grid.interval_s,
+                                         b.model.vertical_motion_sigma_mps2),
+        nullptr, b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)));
+  }
 }
 
 // Each radar's constant azimuth bias, the quantity the calibration is for.
@@ -430,6 +495,7 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   // offsets, azimuth terms (the order of the marginal information).
   AddTrajectory(b);
   AddHeight(b);
+  AddHeightProfile(b);
   AddAzimuthBiases(b);
   AddRangeBiases(b);
   AddClockOffsets(b);

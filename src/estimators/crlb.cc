@@ -27,7 +27,7 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
     result.singular = true;
     return result;
   }
-  const int knot_dim = log.HasElevation() ? 3 : 2;
+  const int knot_dim = KnotDim(log, model);
   BatchParameters parameters(grid.count, knot_dim, num_radars);
   for (int k = 0; k < grid.count; ++k) {
     for (int c = 0; c < knot_dim; ++c)

@@ -808,12 +808,19 @@ void Diagnoser::AddPriors(NuisanceInformation* info) const {
   const int dim = layout_.knot_dim;
   // The motion prior over knot triples of one segment, per axis, looser than
   // the fit's (DiagnosticsOptions::motion_prior_scale).
-  const double w = 1.0 / (grid.interval_s * grid.interval_s *
-                          model.accel_sigma_mps2 * options_.motion_prior_scale);
-  const double coefficient[3] = {w, -2.0 * w, w};
+  // A height profile's vertical axis has its own sigma.
+  const bool profile = HeightProfileFor(*fit_.log, model);
+  auto weight = [&](int c) {
+    const double sigma = profile && c == 2 ? model.vertical_motion_sigma_mps2
+                                           : model.accel_sigma_mps2;
+    return 1.0 / (grid.interval_s * grid.interval_s * sigma *
+                  options_.motion_prior_scale);
+  };
   for (int k = 1; k + 1 < grid.count; ++k) {
     if (grid.EndsSegment(k - 1) || grid.EndsSegment(k)) continue;
     for (int c = 0; c < dim; ++c) {
+      const double w = weight(c);
+      const double coefficient[3] = {w, -2.0 * w, w};
       double residual = 0.0;
       for (int p = 0; p < 3; ++p)
         residual += coefficient[p] * fit_.knots[k - 1 + p][c];
@@ -1510,14 +1517,14 @@ std::string HeightWarning(const DiagnosticTest& t, const BatchModel& model,
         << "), which the range or clock offsets found above can cause: "
            "calibrate again with "
         << range_flags
-        << " first; if this warning stays, the height changes (not modelled "
-           "yet: fly at a constant height)";
+        << " first; if this warning stays, the height changes: calibrate "
+           "with --height_model=profile";
   } else if (height_free) {
     out << "the drone's height changes during the flight (by up to "
         << Size(t, 1) << " from the fitted constant height, " << PValue(t)
-        << "): 2D radars are modelled with one height, so this is not "
-           "modelled yet; fly at a constant height (--estimate_range_bias "
-           "would absorb it wrongly)";
+        << "): the constant height does not hold; calibrate again with "
+           "--height_model=profile (or auto), which estimates the height at "
+           "every knot (--estimate_range_bias would absorb it wrongly)";
   } else if (model.target_height_m) {
     out << "the drone's height is not --target_height_m="
         << *model.target_height_m << " (off by up to " << Size(t, 1) << ", "
@@ -1526,10 +1533,11 @@ std::string HeightWarning(const DiagnosticTest& t, const BatchModel& model,
            "have it estimated";
   } else {
     out << "the drone's height is not its estimate, which sits at its lower "
-           "bound just above the highest antenna (off by up to "
+           "bound (the lowest ground_up_m in network.json, or 1 m above the "
+           "lowest antenna where none is stated; off by up to "
         << Size(t, 1) << ", " << PValue(t)
-        << "): if the drone flew below an antenna, give its height with "
-           "--target_height_m";
+        << "): if the drone flew lower, state each radar's ground_up_m in "
+           "network.json or give its height with --target_height_m";
   }
   return out.str();
 }

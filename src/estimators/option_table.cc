@@ -12,9 +12,10 @@ namespace {
 
 // Every field of these structs is a setting in a table below (or, for the
 // baseline's target height and start radar and batch's per-radar azimuth
-// terms, derived by the caller; auto_azimuth_model is set by azimuth_model). A
+// terms, derived by the caller; auto_azimuth_model is set by azimuth_model,
+// height_profile and auto_height_model by height_model). A
 // new field changes the size: add it to its table, then update the size here.
-static_assert(sizeof(BatchModel) == 136 + sizeof(TelemetryModel),
+static_assert(sizeof(BatchModel) == 152 + sizeof(TelemetryModel),
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
@@ -158,6 +159,19 @@ OptionTable<BatchOptions> MakeBatchTable() {
     Double<O>("height_prior_sigma_m", "batch: prior sigma of an unknown drone "
               "height, metres",
               [](O& o) -> double& { return o.model.height_prior_sigma_m; }),
+    Named<O>("height_model", "batch, 2D radars: the drone height: constant "
+             "(one height for the flight) | profile (a height at every knot, "
+             "tied by a vertical motion prior) | auto (constant, or profile "
+             "when the constant fit's height_change test fails)",
+             [](const O& o) { return HeightModelName(o.model); },
+             [](const std::string& text, O* o, std::string* why) {
+               return ParseHeightModelOption(text, &o->model, why);
+             }),
+    Double<O>("vertical_motion_sigma_mps2", "batch with --height_model="
+              "profile: vertical motion prior, sigma of the drone's vertical "
+              "acceleration averaged over one knot interval, m/s^2",
+              [](O& o) -> double& {
+                return o.model.vertical_motion_sigma_mps2; }),
     Bool<O>("estimate_range_bias", "batch: estimate a constant range bias per "
             "radar",
             [](O& o) -> bool& { return o.model.estimate_range_bias; }),

@@ -10,6 +10,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/core/geodesy.h"
 #include "radarcal/core/limits.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
 
@@ -113,7 +114,7 @@ void ReadRadarGround(JsonFields* f, const std::optional<LocalFrame>& frame,
   if (!f->ok() || std::isnan(ground)) return;
   const double antenna = geodetic ? point.height_m : radar->position_enu_m.z();
   if (ground > antenna) {
-    std::ostringstream why;
+    ClassicOStringStream why;
     why << "the ground (" << ground << " m) must not be above the antenna ("
         << (geodetic ? "height_m " : "up_m ") << antenna << " m)";
     return f->Fail(key, why.str());

@@ -104,6 +104,7 @@ nlohmann::ordered_json OutcomeToJson(const EstimatorOutcome& o) {
   e["detections_used"] = o.detections_used;
   e["outliers"] = o.outliers;
   if (!o.azimuth_models.empty()) e["azimuth_models"] = o.azimuth_models;
+  if (!o.height_model.empty()) e["height_model"] = o.height_model;
   if (!o.diagnostics.empty())
     e["diagnostics"] = DiagnosticsToJson(o.diagnostics);
   return e;
@@ -132,6 +133,8 @@ EstimatorOutcome OutcomeFromJson(const nlohmann::json& e, size_t radars,
     o.diagnostics = DiagnosticsFromJson(e.at("diagnostics"));
   if (e.contains("azimuth_models"))
     o.azimuth_models = e.at("azimuth_models").get<std::vector<std::string>>();
+  if (e.contains("height_model"))
+    o.height_model = e.at("height_model").get<std::string>();
   const auto sized = [radars](size_t n) { return n == radars; };
   *complete = o.iterations_key != "iterations" &&
               sized(o.azimuth_correction_deg.size()) &&
@@ -225,7 +228,8 @@ const std::vector<std::string>& RunsColumns() {
       "outliers",
       "lm_iterations",
       "gauss_newton_iterations",
-      "azimuth_model"};
+      "azimuth_model",
+      "height_model"};
   return columns;
 }
 
@@ -272,6 +276,7 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
             .Integer(o.outliers[r]);
         IterationCells(o, &line);
         line.Text(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
+            .Text(o.height_model)
             .AppendTo(&csv);
       }
     }

@@ -77,6 +77,7 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
   o.iterations_key = c.iterations_key;
   o.iterations = c.iterations;
   o.solve_ms = 1e3 * c.solve_time_s;
+  o.height_model = c.height_model;
   for (size_t r = 0; r < truth.radars.size(); ++r) {
     const RadarCalibration& rc = c.radars[r];
     // The error is estimated - true correction: what is left of the azimuth

@@ -26,10 +26,11 @@ DECLARE_bool(expected);
 namespace radarcal::cli {
 namespace {
 
+// `height_model`: the bound's drone height model ("" for 3D radars).
 int Report(const std::string& source, const Network& network,
            const std::vector<int>& counts,
            const std::vector<double>& azimuth_sigma_rad,
-           const CrlbResult& bound) {
+           const std::string& height_model, const CrlbResult& bound) {
   const int width = IdColumnWidth(network);
   std::printf(
       "Cramer-Rao bound of each radar's azimuth bias (%s)\n%*s %12s %14s "
@@ -39,6 +40,7 @@ int Report(const std::string& source, const Network& network,
   json["schema_version"] = kSchemaVersion;
   json["source"] = source;
   json["singular"] = bound.singular;
+  if (!height_model.empty()) json["height_model"] = height_model;
   json["radars"] = nlohmann::ordered_json::array();
   for (size_t r = 0; r < network.radars.size(); ++r) {
     const double crlb_deg = RadToDeg(bound.azimuth_bias_sigma_rad[r]);
@@ -114,9 +116,11 @@ int RunCrlb() {
     for (const RadarCalibration& r : result.calibration.radars) {
       sigma.push_back(r.azimuth_sigma_rad);
     }
+    const BatchModel fitted = FittedModel(options.model, result.calibration);
     return Report("logged flight, at the batch estimate", log.network,
                   log.CountPerRadar(), sigma,
-                  CrlbAtEstimate(log, options.model, result));
+                  log.HasElevation() ? "" : HeightModelName(fitted),
+                  CrlbAtEstimate(log, fitted, result));
   }
   std::string path;
   Problem problem;
@@ -134,6 +138,7 @@ int RunCrlb() {
   return Report(
       problem.name + " seed " + std::to_string(FLAGS_seed) + ", at the truth",
       flight.log.network, flight.log.CountPerRadar(), sigma,
+      flight.log.HasElevation() ? "" : HeightModelName(options.model),
       CrlbAtTruth(flight, options.model));
 }
 

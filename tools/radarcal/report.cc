@@ -82,6 +82,8 @@ std::string CalibrationTable(const Network& network,
     if (!c.IsUsable()) continue;
     if (c.azimuth_model != "constant" && !c.azimuth_model.empty())
       out += c.estimator + " azimuth model: " + c.azimuth_model + "\n";
+    if (c.height_model != "constant" && !c.height_model.empty())
+      out += c.estimator + " height model: " + c.height_model + "\n";
     for (const RadarCalibration& rc : c.radars) {
       if (!rc.HasAzimuthTerms()) continue;
       out += c.estimator + " " + rc.id + " azimuth model:";

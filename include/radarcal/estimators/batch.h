@@ -83,6 +83,10 @@ struct BatchResult {
 // result.calibration.status with a message and no usable numbers.
 BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options);
 
+// The model a calibration was fitted with: `model` with the height model the
+// automatic choice took (--height_model=auto; Calibration::height_model).
+BatchModel FittedModel(const BatchModel& model, const Calibration& c);
+
 }  // namespace radarcal
 
 #endif  // RADARCAL_ESTIMATORS_BATCH_H_

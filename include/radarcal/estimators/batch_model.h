@@ -36,6 +36,17 @@ struct BatchModel {
   // where d(range)/dh = 0.
   double height_above_antennas_m = 20.0;
   double height_prior_sigma_m = 30.0;
+  // --height_model=profile: the drone height of 2D radars is estimated at
+  // every knot (the knots are then 3D, as with 3D radars) under a vertical
+  // motion prior of sigma vertical_motion_sigma_mps2; the prior above then
+  // holds each segment's mean height (each knot's prior sigma is
+  // height_prior_sigma_m times the root of its segment's knot count). No
+  // effect when radars measure elevation. False: one constant height.
+  bool height_profile = false;
+  // --height_model=auto: the constant height, or the profile when the constant
+  // fit's height-change diagnostic fails (batch.h).
+  bool auto_height_model = false;
+  double vertical_motion_sigma_mps2 = 0.1;
   bool estimate_range_bias = false;
   double range_bias_prior_sigma_m = 10.0;
   bool estimate_time_offset = false;
@@ -80,6 +91,12 @@ bool ParseAzimuthModelOption(const std::string& text, BatchModel* model,
 // The inverse: "constant" or the list.
 std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms);
 
+// --height_model: "constant", "profile" or "auto", into `model`.
+bool ParseHeightModelOption(const std::string& text, BatchModel* model,
+                            std::string* why);
+// The inverse.
+std::string HeightModelName(const BatchModel& model);
+
 // The mean clock offset is held at zero this tightly (only differences are
 // observable; see MeanClockOffsetError).
 inline constexpr double kMeanClockOffsetSigmaS = 1e-4;
@@ -123,9 +140,23 @@ struct KnotGrid {
 bool BatchGrid(const FlightLog& log, const BatchModel& model, KnotGrid* grid,
                std::string* why);
 
-// Mean and largest of the network's antenna heights (ENU up).
+// Mean of the network's antenna heights (ENU up).
 double MeanAntennaHeight(const Network& network);
-double MaxAntennaHeight(const Network& network);
+
+// The lowest height (ENU up) an unknown drone height of 2D radars may take:
+// the lowest of the radars' floors, a radar's floor being its stated ground
+// (RadarSite::ground_up_m) or, where network.json states none, 1 m above its
+// antenna. 2D ranges see (h - antenna up)^2 only, so one antenna cannot tell
+// above from below; radars at different heights can, and the bound keeps the
+// drone out of the ground's mirror image. Antennas all at one height and no
+// ground stated: above them, as before ground heights existed.
+double DroneHeightLowerBound(const Network& network);
+
+// True when the drone height of `log`'s 2D radars is a per-knot profile
+// (BatchModel::height_profile, and no radar measures elevation).
+bool HeightProfileFor(const FlightLog& log, const BatchModel& model);
+// The knots' dimension: 3 with elevations or a height profile, else 2.
+int KnotDim(const FlightLog& log, const BatchModel& model);
 
 // The prior mean (and initial value) of an unknown drone height for `network`.
 double HeightPriorMean(const Network& network, const BatchModel& model);

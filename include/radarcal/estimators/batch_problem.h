@@ -23,7 +23,8 @@ namespace radarcal {
 // All unknowns in one contiguous vector. Memory layout:
 // clang-format off
 //   [knot 0 | knot 1 | ... | knot K-1]  K blocks of D = knot_dim doubles
-//                                       (D = 2: east, north; D = 3: + up)
+//                                       (D = 2: east, north; D = 3: + up,
+//                                       3D radars or a height profile)
 //   [height]                            1 double: drone ENU up (when D = 2)
 //   [azimuth bias 0 .. n-1]             n blocks of 1 (rad)
 //   [range bias 0 .. n-1]               n blocks of 1 (m)

@@ -221,9 +221,13 @@ class AzimuthModelError {
 // knot interval, (knot_prev - 2 knot + knot_next) / dt^2, is zero-mean with
 // sigma accel_sigma_mps2 per axis. It bridges coverage gaps and one-radar
 // stretches. Parameter blocks: knot_prev[kDim], knot[kDim], knot_next[kDim].
-// Residual: kDim.
-template <int kDim>
+// Residual: kCount, the axes kFirst .. kFirst + kCount - 1 (all by default;
+// a height profile's horizontal axes are <3, 0, 2>, its vertical axis
+// VerticalMotionPriorError).
+template <int kDim, int kFirst = 0, int kCount = kDim>
 class MotionPriorError {
+  static_assert(kFirst >= 0 && kCount > 0 && kFirst + kCount <= kDim);
+
  public:
   MotionPriorError(double knot_interval_s, double accel_sigma_mps2)
       : scale_(1.0 / (knot_interval_s * knot_interval_s * accel_sigma_mps2)) {}
@@ -231,8 +235,9 @@ class MotionPriorError {
   template <typename T>
   bool operator()(const T* const knot_prev, const T* const knot,
                   const T* const knot_next, T* residual) const {
-    for (int k = 0; k < kDim; ++k) {
-      residual[k] =
+    for (int i = 0; i < kCount; ++i) {
+      const int k = kFirst + i;
+      residual[i] =
           (knot_prev[k] - T(2.0) * knot[k] + knot_next[k]) * T(scale_);
     }
     return true;
@@ -240,13 +245,41 @@ class MotionPriorError {
 
   static ceres::CostFunction* Create(double knot_interval_s,
                                      double accel_sigma_mps2) {
-    return new ceres::AutoDiffCostFunction<MotionPriorError, kDim, kDim, kDim,
+    return new ceres::AutoDiffCostFunction<MotionPriorError, kCount, kDim, kDim,
                                            kDim>(
         new MotionPriorError(knot_interval_s, accel_sigma_mps2));
   }
 
  private:
   const double scale_;  // 1 / (dt^2 sigma_a)
+};
+
+// The vertical motion prior of a height profile (BatchModel::height_profile):
+// the same second difference on the up coordinate of three consecutive 3D
+// knots, with sigma vertical_motion_sigma_mps2. Residual: 1.
+using VerticalMotionPriorError = MotionPriorError<3, 2, 1>;
+
+// Gaussian prior on one knot's height (a height profile's up coordinate):
+// residual = (knot[2] - mean) / sigma. Parameter block: knot[3].
+class KnotHeightPriorError {
+ public:
+  KnotHeightPriorError(double mean_m, double sigma_m)
+      : mean_m_(mean_m), sigma_m_(sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* const knot, T* residual) const {
+    residual[0] = (knot[2] - T(mean_m_)) / T(sigma_m_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double mean_m, double sigma_m) {
+    return new ceres::AutoDiffCostFunction<KnotHeightPriorError, 1, 3>(
+        new KnotHeightPriorError(mean_m, sigma_m));
+  }
+
+ private:
+  const double mean_m_;
+  const double sigma_m_;
 };
 
 // Holds the mean clock offset of the radars at zero. Only differences between

@@ -48,6 +48,9 @@ struct EstimatorOutcome {
   // Per radar: the azimuth model it was fitted with ("constant", "harmonic",
   // ...; --azimuth_model=auto chooses it); empty when the estimator has none.
   std::vector<std::string> azimuth_models;
+  // The drone height model it was fitted with (Calibration::height_model:
+  // "constant", "profile", "auto: ..."); empty when the estimator has none.
+  std::string height_model;
   // Per radar: its residual tests that ran (batch); empty when none did.
   std::vector<std::vector<DiagnosticOutcome>> diagnostics;
 };
