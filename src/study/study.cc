@@ -212,14 +212,17 @@ RunRecord RunOneFlight(const Problem& problem, const StudyOptions& options,
       Simulate(problem, record.seed, SimulateOptions(), &flight, &error);
   record.truth = flight.truth.radars;
   record.crlb_deg.assign(problem.radars.size(), kNaN);
+  const Calibration batch =
+      CalibrateBatch(flight.log, options.batch).calibration;
+  // The bound of the model fitted (--height_model=auto: the one it chose).
   if (simulated && options.with_crlb) {
     const std::vector<double> bound =
-        CrlbAtTruth(flight, options.batch.model).azimuth_bias_sigma_rad;
+        CrlbAtTruth(flight, FittedModel(options.batch.model, batch))
+            .azimuth_bias_sigma_rad;
     for (size_t r = 0; r < bound.size() && r < record.crlb_deg.size(); ++r)
       record.crlb_deg[r] = RadToDeg(bound[r]);
   }
-  record.outcomes.push_back(Outcome(
-      CalibrateBatch(flight.log, options.batch).calibration, flight.truth));
+  record.outcomes.push_back(Outcome(batch, flight.truth));
   record.outcomes.push_back(
       Outcome(CalibrateEpochAverage(flight.log, options.baseline).calibration,
               flight.truth));
