@@ -53,13 +53,16 @@ ROWS = [
     ("stress_short_90s", "default", [], None),
     ("stress_3d", "default", [], None),
     ("stress_8radar", "default", [], None),
-    # Deviations the batch model does not represent yet (issue 13): the bound is
-    # that of the same flight without them.
+    # The drone height of 2D radars (issue 13): a climb needs the height profile;
+    # antennas on terrain need nothing but the terrain-true height bound.
+    ("stress_climb", "--height_model=profile", ["--height_model=profile"], None),
+    ("stress_climb", "none", [], "stress_climb/--height_model=profile"),
+    ("stress_terrain", "default", [], None),
+    # Deviations the batch model does not represent by default (issue 13): the
+    # bound is that of the same flight without them.
     ("stress_bearing_harmonic", "default", [], "unmodelled"),
     ("stress_range_slope", "default", [], "unmodelled"),
     ("stress_tilt", "default", [], "unmodelled"),
-    ("stress_climb", "default", [], "unmodelled"),
-    ("stress_terrain", "default", [], "unmodelled"),
 ]
 
 TARGET_EFFICIENCY = 1.15
