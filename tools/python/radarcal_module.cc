@@ -64,19 +64,12 @@ std::string DataDir(const std::string& explicit_dir) {
   return dir;
 }
 
-// A NumPy array of `n` doubles filled by value(i), in C++.
-template <typename F>
-py::array_t<double> Column(size_t n, F value) {
-  py::array_t<double> array(static_cast<py::ssize_t>(n));
-  double* data = array.mutable_data();
-  for (size_t i = 0; i < n; ++i) data[i] = value(i);
-  return array;
-}
-
-template <typename F>
-py::array_t<int> IntColumn(size_t n, F value) {
-  py::array_t<int> array(static_cast<py::ssize_t>(n));
-  int* data = array.mutable_data();
+// A NumPy array of `n` values (doubles unless T says otherwise) filled by
+// value(i), in C++.
+template <typename T = double, typename F>
+py::array_t<T> Column(size_t n, F value) {
+  py::array_t<T> array(static_cast<py::ssize_t>(n));
+  T* data = array.mutable_data();
   for (size_t i = 0; i < n; ++i) data[i] = value(i);
   return array;
 }
@@ -203,7 +196,7 @@ py::dict MeasurementColumns(const Flight& flight) {
       Column(m.size(), [&](size_t i) { return RadToDeg(m[i].azimuth_rad); });
   c["elevation_deg"] =
       Column(m.size(), [&](size_t i) { return RadToDeg(m[i].elevation_rad); });
-  c["line"] = IntColumn(m.size(), [&](size_t i) { return m[i].line; });
+  c["line"] = Column<int>(m.size(), [&](size_t i) { return m[i].line; });
   return c;
 }
 
@@ -289,12 +282,12 @@ py::dict CorrectionColumns(const Result& r) {
   c["azimuth_correction_sigma_deg"] = Column(radars.size(), [&](size_t i) {
     return RadToDeg(radars[i].azimuth_correction_sigma_rad);
   });
-  c["detections"] =
-      IntColumn(radars.size(), [&](size_t i) { return radars[i].detections; });
-  c["detections_used"] = IntColumn(
+  c["detections"] = Column<int>(radars.size(),
+                                [&](size_t i) { return radars[i].detections; });
+  c["detections_used"] = Column<int>(
       radars.size(), [&](size_t i) { return radars[i].detections_used; });
   c["outliers"] =
-      IntColumn(radars.size(), [&](size_t i) { return radars[i].outliers; });
+      Column<int>(radars.size(), [&](size_t i) { return radars[i].outliers; });
   return c;
 }
 
