@@ -97,6 +97,14 @@ py::list RadarIds(const Network& network, const std::vector<int>& radar) {
   return ids;
 }
 
+// The `id` of every element (radars, truths, calibrations) as a Python list.
+template <typename T>
+py::list Ids(const std::vector<T>& items) {
+  py::list ids;
+  for (const T& item : items) ids.append(item.id);
+  return ids;
+}
+
 // ---- options: keyword arguments as option-table text ----------------------
 
 // The canonical text of a keyword's value, as a flag would carry it.
@@ -248,10 +256,8 @@ Simulation SimulateProblem(const std::string& problem, std::uint64_t seed) {
 
 py::object TruthTable(const Simulation& s) {
   const std::vector<RadarTruth>& radars = s.simulated.truth.radars;
-  py::list ids;
-  for (const RadarTruth& r : radars) ids.append(r.id);
   py::dict c;
-  c["radar_id"] = ids;
+  c["radar_id"] = Ids(radars);
   c["azimuth_bias_deg"] = Column(radars.size(), [&](size_t i) {
     return RadToDeg(radars[i].azimuth_bias_rad);
   });
@@ -272,10 +278,8 @@ struct Result {
 
 py::dict CorrectionColumns(const Result& r) {
   const std::vector<RadarCalibration>& radars = r.calibration.radars;
-  py::list ids;
-  for (const RadarCalibration& c : radars) ids.append(c.id);
   py::dict c;
-  c["radar_id"] = ids;
+  c["radar_id"] = Ids(radars);
   c["azimuth_correction_deg"] = Column(radars.size(), [&](size_t i) {
     return RadToDeg(radars[i].azimuth_correction_rad);
   });
@@ -385,11 +389,9 @@ std::string CalibrationJson(const py::object& results) {
 // ---- CRLB ---------------------------------------------------------------
 
 py::object CrlbTable(const Network& network, const CrlbResult& crlb) {
-  py::list ids;
-  for (const RadarSite& r : network.radars) ids.append(r.id);
   const std::vector<double>& s = crlb.azimuth_bias_sigma_rad;
   py::dict c;
-  c["radar_id"] = ids;
+  c["radar_id"] = Ids(network.radars);
   c["crlb_deg"] = Column(s.size(), [&](size_t i) { return RadToDeg(s[i]); });
   py::object table = DataFrame(c);
   table.attr("attrs")["singular"] = crlb.singular;
