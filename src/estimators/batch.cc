@@ -938,6 +938,7 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   };
   c.estimator = "batch";
   if (!log.HasElevation()) c.height_model = HeightModelName(options.model);
+  c.height_profile = HeightProfileFor(log, options.model);
   c.azimuth_model = options.model.radar_azimuth_terms.empty()
                         ? AzimuthModelName(options.model.azimuth_terms)
                         : "per radar";
@@ -1101,7 +1102,7 @@ BatchModel FittedModel(const BatchModel& model, const Calibration& c) {
   BatchModel fitted = model;
   if (model.auto_height_model) {
     fitted.auto_height_model = false;
-    fitted.height_profile = c.height_model.rfind("auto: profile", 0) == 0;
+    fitted.height_profile = c.height_profile;
   }
   return fitted;
 }

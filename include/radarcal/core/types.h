@@ -218,6 +218,8 @@ struct Calibration {
   // "auto: ..." with what the automatic choice did); empty for the baseline
   // and for 3D radars, whose knots always carry the height.
   std::string height_model;
+  // True when that model put the height at every knot (a 2D profile).
+  bool height_profile = false;
 
   // Solver report. `iterations` counts what `iterations_key` names, the key
   // it has in the files: "lm_iterations" (batch: Levenberg-Marquardt
