@@ -9,8 +9,10 @@
 #include <cmath>
 
 #include "radarcal/core/angles.h"
+#include "radarcal/estimators/azimuth_model_choice.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/cost_functions.h"
+#include "radarcal/io/calibration_io.h"
 #include "radarcal/io/csv.h"
 #include "radarcal/io/measurements_io.h"
 #include "test_util.h"
@@ -255,6 +257,91 @@ TEST(AzimuthModel, AutoAddsTheTermTheDiagnosticsFindForThatRadarOnly) {
     EXPECT_EQ(a.radars[r].azimuth_correction_rad,
               b.radars[r].azimuth_correction_rad);
   }
+}
+
+}  // namespace
+}  // namespace radarcal
+
+namespace radarcal {
+namespace {
+
+// The idealised growth of the bias sigma by a first harmonic over an arc of
+// bearings [-a, a]: with c1 = E cos = sin a / a and c2 = E cos^2 =
+// (1 + sin 2a / 2a) / 2 (sin decouples by symmetry), sqrt(c2 / (c2 - c1^2)).
+TEST(AzimuthModel, ArcInflationOfAFirstHarmonicMatchesItsClosedForm) {
+  AzimuthTerms harmonic = NoAzimuthTerms();
+  harmonic[kHarmonic1Cos] = harmonic[kHarmonic1Sin] = 0.0;
+  for (double span_deg : {40.0, 72.0, 150.0, 223.0, 300.0}) {
+    const double a = DegToRad(span_deg) / 2.0;
+    const double c1 = std::sin(a) / a;
+    const double c2 = (1.0 + std::sin(2.0 * a) / (2.0 * a)) / 2.0;
+    EXPECT_NEAR(ArcInflation(harmonic, DegToRad(span_deg)),
+                std::sqrt(c2 / (c2 - c1 * c1)),
+                1e-3 * std::sqrt(c2 / (c2 - c1 * c1)))
+        << span_deg;
+  }
+  EXPECT_NEAR(ArcInflation(harmonic, 2.0 * kPi), 1.0, 1e-9);
+  AzimuthTerms second = harmonic;
+  second[kHarmonic2Cos] = second[kHarmonic2Sin] = 0.0;
+  EXPECT_GT(ArcInflation(second, DegToRad(223.0)),
+            ArcInflation(harmonic, DegToRad(223.0)));
+  EXPECT_NEAR(ArcInflation(second, 2.0 * kPi), 1.0, 1e-9);
+}
+
+// The spread a radar's terms need is the one at which they cost its bias
+// kAutoTermInflationLimit: an arc for the harmonics, an sd for the slope.
+TEST(AzimuthModel, SpreadNeededIsWhereTheTermsCostTheLimit) {
+  AzimuthTerms terms = NoAzimuthTerms();
+  terms[kHarmonic1Cos] = terms[kHarmonic1Sin] = terms[kRangeSlope] = 0.0;
+  RouteSpread spread;
+  spread.range_mean_m = 1500.0;
+  AddSpreadNeeded(terms, &spread);
+  EXPECT_NEAR(ArcInflation(terms, spread.needed_bearing_span_rad),
+              kAutoTermInflationLimit, 1e-6);
+  const double ratio = spread.range_mean_m / spread.needed_range_sd_m;
+  EXPECT_NEAR(std::sqrt(1.0 + ratio * ratio), kAutoTermInflationLimit, 1e-9);
+  RouteSpread none;
+  AddSpreadNeeded(NoAzimuthTerms(), &none);
+  EXPECT_TRUE(std::isnan(none.needed_bearing_span_rad));
+  EXPECT_TRUE(std::isnan(none.needed_range_sd_m));
+}
+
+// On the paper's route (each corner radar sees ~72 deg of bearing) an explicit
+// harmonic is not separated from the bias: the radar is reported so, with the
+// arc it would need, in the warning and through calibration.json.
+TEST(AzimuthModel, UnseparatedTermsAreReportedWithTheSpreadNeeded) {
+  const SimulatedFlight flight =
+      testing::SimulateOrFail(testing::LoadProblem("paper_4radar"), 9);
+  BatchOptions options;
+  std::string why;
+  ASSERT_TRUE(ParseAzimuthModelOption("harmonic", &options.model, &why));
+  const Calibration c = CalibrateBatch(flight.log, options).calibration;
+  ASSERT_TRUE(c.IsUsable()) << c.message;
+  const RouteSpread& s = c.radars[0].route_spread;
+  EXPECT_FALSE(s.separated);
+  EXPECT_GT(RadToDeg(s.bearing_span_rad), 40.0);
+  EXPECT_LT(RadToDeg(s.bearing_span_rad), 120.0);
+  EXPECT_GT(s.needed_bearing_span_rad, s.bearing_span_rad + DegToRad(90.0));
+  EXPECT_TRUE(std::isnan(s.needed_range_sd_m));
+  bool warned = false;
+  for (const std::string& w : c.warnings)
+    warned =
+        warned ||
+        (w.find("radar R1: the route does not separate") != std::string::npos &&
+         w.find("bearings spread over at least") != std::string::npos);
+  EXPECT_TRUE(warned);
+
+  const std::string path = ::testing::TempDir() + "/route_spread.json";
+  std::string error;
+  ASSERT_TRUE(WriteCalibrations(path, flight.log.network, {c}, &error))
+      << error;
+  std::vector<Calibration> back;
+  ASSERT_TRUE(ReadCalibrations(path, &back, &error)) << error;
+  const RouteSpread& b = back[0].radars[0].route_spread;
+  EXPECT_FALSE(b.separated);
+  EXPECT_NEAR(b.bearing_span_rad, s.bearing_span_rad, 1e-9);
+  EXPECT_NEAR(b.needed_bearing_span_rad, s.needed_bearing_span_rad, 1e-9);
+  EXPECT_NEAR(b.range_sd_m, s.range_sd_m, 1e-6);
 }
 
 }  // namespace

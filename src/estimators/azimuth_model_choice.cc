@@ -1,8 +1,12 @@
 // The rules of the automatic azimuth model choice (azimuth_model_choice.h).
 #include "radarcal/estimators/azimuth_model_choice.h"
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <limits>
+#include <vector>
 
+#include "radarcal/core/angles.h"
 #include "radarcal/core/distributions.h"
 #include "radarcal/core/number_text.h"
 #include "radarcal/estimators/batch_problem.h"
@@ -18,7 +22,81 @@ bool Any(const AzimuthTermSet& terms) {
   return false;
 }
 
+// The terms of the bearing (the harmonics), and of the range.
+std::vector<int> BearingTerms(const AzimuthTerms& terms) {
+  std::vector<int> list;
+  for (int k = 0; k < kNumAzimuthTerms; ++k) {
+    if (k != kRangeSlope && !std::isnan(terms[k])) list.push_back(k);
+  }
+  return list;
+}
+
+std::string Degrees(double angle_rad) {
+  return FixedText(RadToDeg(angle_rad), 0);
+}
+
 }  // namespace
+
+double ArcInflation(const AzimuthTerms& terms, double span_rad) {
+  const std::vector<int> list = BearingTerms(terms);
+  const int n = static_cast<int>(list.size()) + 1;
+  constexpr int kSamples = 360;
+  Eigen::MatrixXd moments = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < kSamples; ++i) {
+    const double bearing = span_rad * ((i + 0.5) / kSamples - 0.5);
+    x(0) = 1.0;
+    for (int j = 1; j < n; ++j)
+      x(j) = AzimuthTermBasis(list[j - 1], bearing, 0.0);
+    moments += x * x.transpose();
+  }
+  moments /= kSamples;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(moments);
+  const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(n, 0);
+  const double variance = e0.dot(ldlt.solve(e0));
+  if (ldlt.info() != Eigen::Success || !(variance > 0.0) ||
+      ldlt.rcond() < 1e-12)
+    return std::numeric_limits<double>::infinity();
+  return std::sqrt(variance);
+}
+
+// Bisection on the arc (the growth falls as the arc widens, to 1 at a full
+// circle); for a slope in range the growth is sqrt(1 + mean^2 / sd^2).
+void AddSpreadNeeded(const AzimuthTerms& terms, RouteSpread* spread) {
+  const double limit = kAutoTermInflationLimit;
+  if (!BearingTerms(terms).empty()) {
+    double narrow = 0.0, wide = 2.0 * kPi;
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (narrow + wide);
+      (ArcInflation(terms, mid) > limit ? narrow : wide) = mid;
+    }
+    spread->needed_bearing_span_rad = wide;
+  }
+  if (!std::isnan(terms[kRangeSlope])) {
+    spread->needed_range_sd_m =
+        spread->range_mean_m / std::sqrt(limit * limit - 1.0);
+  }
+}
+
+std::string SpreadNeededText(const RadarCalibration& rc) {
+  const RouteSpread& s = rc.route_spread;
+  std::string text;
+  if (!std::isnan(s.needed_bearing_span_rad)) {
+    text += "bearings spread over at least " +
+            Degrees(s.needed_bearing_span_rad) + " deg around it (its span " +
+            Degrees(s.bearing_span_rad) + " deg; a route that circles it)";
+  }
+  if (!std::isnan(s.needed_range_sd_m)) {
+    text += std::string(text.empty() ? "" : " and ") +
+            "ranges with an sd of at least " +
+            FixedText(s.needed_range_sd_m, 0) + " m (theirs " +
+            FixedText(s.range_sd_m, 0) + " m about " +
+            FixedText(s.range_mean_m, 0) + " m; fly toward and away from it)";
+  }
+  if (text.empty()) return "";
+  return text + " would separate the terms to " +
+         FixedText(kAutoTermInflationLimit, 1) + "x";
+}
 
 std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c) {
   std::vector<AzimuthTermSet> chosen(c.radars.size(), AzimuthTermSet{});
@@ -56,7 +134,7 @@ std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
     return "not separated from the bias by the route (its bias sigma would "
            "grow " +
            FixedText(grow, 6).substr(0, 4) + "x, Wald p = " + FixedText(p, 6) +
-           ")";
+           "; " + SpreadNeededText(rc) + ")";
   }
   if (!(p < p_threshold))
     return "not supported once fitted (Wald p = " + FixedText(p, 6) + ")";

@@ -623,10 +623,13 @@ void WarnAboutRadar(const BatchOptions& options, const BatchFit& fit, int r,
   }
 }
 
-// The largest arc of bearings from radar r to the fitted track that holds no
-// measurement is 360 deg less the returned span (degrees).
-double BearingSpanDeg(const BatchFit& fit, int r) {
+// The route as radar r saw it (RouteSpread): the largest arc of bearings to
+// the fitted track that holds no measurement is 2 pi less the span; the
+// ranges are the measured ones.
+RouteSpread MeasureRouteSpread(const BatchFit& fit, int r) {
+  RouteSpread spread;
   std::vector<double> bearings;
+  double sum = 0.0, sum_squares = 0.0;
   const Eigen::Vector3d& q = fit.log->network.radars[r].position_enu_m;
   for (const Measurement& m : fit.log->measurements) {
     if (m.radar != r) continue;
@@ -635,20 +638,28 @@ double BearingSpanDeg(const BatchFit& fit, int r) {
     const Eigen::Vector3d p = (1.0 - w) * fit.parameters.KnotPosition(a) +
                               w * fit.parameters.KnotPosition(a + 1);
     bearings.push_back(std::atan2(p.x() - q.x(), p.y() - q.y()));
+    sum += m.range_m;
+    sum_squares += m.range_m * m.range_m;
   }
-  if (bearings.size() < 2) return 0.0;
+  if (bearings.size() < 2) return spread;
   std::sort(bearings.begin(), bearings.end());
   double gap = bearings.front() + 2.0 * kPi - bearings.back();
   for (size_t i = 1; i < bearings.size(); ++i)
     gap = std::max(gap, bearings[i] - bearings[i - 1]);
-  return RadToDeg(2.0 * kPi - gap);
+  const double n = static_cast<double>(bearings.size());
+  spread.bearing_span_rad = 2.0 * kPi - gap;
+  spread.range_mean_m = sum / n;
+  spread.range_sd_m = std::sqrt(std::max(
+      0.0, sum_squares / n - spread.range_mean_m * spread.range_mean_m));
+  return spread;
 }
 
 // The azimuth error terms of radar r against its bias: when the route's
 // bearings (or ranges) cannot tell them apart, the bias sigma grows many times
-// over what it would be with the terms known. Says so, with the remedy.
-void WarnAboutAzimuthTerms(const BatchOptions& options, const BatchFit& fit,
-                           int r, const RadarCalibration& rc,
+// over what it would be with the terms known. Says so, with the spread the
+// route would need.
+void WarnAboutAzimuthTerms(const BatchOptions& options, int r,
+                           const RadarCalibration& rc,
                            std::vector<std::string>* warnings) {
   const double with = rc.azimuth_correction_model_sigma_rad;
   if (!(rc.azimuth_term_inflation > kTermInflationLimit)) return;
@@ -657,11 +668,8 @@ void WarnAboutAzimuthTerms(const BatchOptions& options, const BatchFit& fit,
       AzimuthModelName(options.model.AzimuthTermsOf(r)) +
       ") from its bias: the bias sigma is " + FormatDeg(with) + ", " +
       Fixed(rc.azimuth_term_inflation, 1) +
-      " times what it would be with the terms "
-      "known; its bearings span " +
-      Fixed(BearingSpanDeg(fit, r), 0) +
-      " deg (a harmonic needs a route that circles the radar, 360 deg); fly "
-      "such a route, or drop the terms the diagnostics do not call for");
+      " times what it would be with the terms known; " + SpreadNeededText(rc) +
+      "; fly such a route, or drop the terms the diagnostics do not call for");
 }
 
 // Step 7: the calibration, radar by radar, with its warnings.
@@ -715,9 +723,13 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       terms.push_back(p.azimuth_term(r, term));
     }
     if (!terms.empty()) {
+      rc.route_spread = MeasureRouteSpread(fit, r);
+      AddSpreadNeeded(rc.azimuth_terms, &rc.route_spread);
       rc.azimuth_term_inflation =
           rc.azimuth_correction_model_sigma_rad /
           information.SigmaWithKnown(p.azimuth_bias(r), terms);
+      rc.route_spread.separated =
+          !(rc.azimuth_term_inflation > kTermInflationLimit);
     }
     if (fit.mixture_fitted) {
       const ClutterMixture& m = fit.mixtures[r];
@@ -726,7 +738,7 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
       rc.clutter_azimuth_spread_rad = m.azimuth_spread_rad;
     }
     WarnAboutRadar(options, fit, r, rc, &c->warnings);
-    WarnAboutAzimuthTerms(options, fit, r, rc, &c->warnings);
+    WarnAboutAzimuthTerms(options, r, rc, &c->warnings);
     c->radars.push_back(rc);
   }
 }

@@ -77,6 +77,37 @@ std::string TermKey(int term, bool sigma) {
          AzimuthTermUnit(term);
 }
 
+// How the route spread the radar's measurements, and what its terms need.
+OrderedJson RouteSpreadToJson(const RouteSpread& s) {
+  OrderedJson j;
+  j["separated"] = s.separated;
+  j["bearing_span_deg"] = JsonNumberOrNull(RadToDeg(s.bearing_span_rad));
+  j["needed_bearing_span_deg"] =
+      JsonNumberOrNull(RadToDeg(s.needed_bearing_span_rad));
+  j["range_mean_m"] = JsonNumberOrNull(s.range_mean_m);
+  j["range_sd_m"] = JsonNumberOrNull(s.range_sd_m);
+  j["needed_range_sd_m"] = JsonNumberOrNull(s.needed_range_sd_m);
+  return j;
+}
+
+void ReadRouteSpread(const std::string& path, const nlohmann::json* json,
+                     JsonFields* parent, RouteSpread* s) {
+  if (json == nullptr) return;
+  JsonFields f(path, parent->pointer() + "/route", *json);
+  f.OnlyKeys({"separated", "bearing_span_deg", "needed_bearing_span_deg",
+              "range_mean_m", "range_sd_m", "needed_range_sd_m"});
+  f.OptionalBool("separated", &s->separated);
+  double span_deg = kNaN, needed_span_deg = kNaN;
+  f.OptionalNumberIn("bearing_span_deg", 0.0, 360.0, &span_deg);
+  f.OptionalNumberIn("needed_bearing_span_deg", 0.0, 360.0, &needed_span_deg);
+  s->bearing_span_rad = DegToRad(span_deg);
+  s->needed_bearing_span_rad = DegToRad(needed_span_deg);
+  f.OptionalNumberIn("range_mean_m", 0.0, 1e8, &s->range_mean_m);
+  f.OptionalNumberIn("range_sd_m", 0.0, 1e8, &s->range_sd_m);
+  f.OptionalNumberIn("needed_range_sd_m", 0.0, 1e9, &s->needed_range_sd_m);
+  parent->Absorb(f);
+}
+
 OrderedJson AzimuthModelToJson(const RadarCalibration& r, bool usable) {
   OrderedJson j = OrderedJson::object();
   for (int k = 0; k < kNumAzimuthTerms; ++k) {
@@ -89,6 +120,7 @@ OrderedJson AzimuthModelToJson(const RadarCalibration& r, bool usable) {
   }
   j["bias_sigma_inflation"] =
       usable ? JsonNumberOrNull(r.azimuth_term_inflation) : nullptr;
+  if (usable) j["route"] = RouteSpreadToJson(r.route_spread);
   return j;
 }
 
@@ -236,7 +268,7 @@ void ReadAzimuthModel(const std::string& path, const std::string& pointer,
                       RadarCalibration* r) {
   if (json == nullptr) return;
   JsonFields f(path, pointer + "/azimuth_model", *json);
-  std::vector<std::string> keys = {"bias_sigma_inflation"};
+  std::vector<std::string> keys = {"bias_sigma_inflation", "route"};
   for (int k = 0; k < kNumAzimuthTerms; ++k) {
     keys.push_back(TermKey(k, false));
     keys.push_back(TermKey(k, true));
@@ -257,6 +289,8 @@ void ReadAzimuthModel(const std::string& path, const std::string& pointer,
     r->azimuth_terms[k] = value / scale;
     r->azimuth_term_sigmas[k] = sigma / scale;
   }
+  if (f.ok())
+    ReadRouteSpread(path, f.Object("route", false), &f, &r->route_spread);
   parent->Absorb(f);
 }
 

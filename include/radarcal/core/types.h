@@ -161,6 +161,23 @@ struct RadarDiagnostics {
   const DiagnosticTest* Find(const std::string& name) const;
 };
 
+// How the route spread one radar's measurements, against what its azimuth
+// error terms need to be told apart from its bias (batch, radars with terms);
+// NaN where it does not apply.
+struct RouteSpread {
+  double bearing_span_rad = kNaN;  // the arc its bearings to the track span
+  double range_mean_m = kNaN;      // its measured ranges' mean and sd
+  double range_sd_m = kNaN;
+  // The spread that would separate its terms (estimators/
+  // azimuth_model_choice.h): bearings evenly over this arc, ranges with this
+  // sd about the same mean; NaN for a family of terms it does not have.
+  double needed_bearing_span_rad = kNaN;
+  double needed_range_sd_m = kNaN;
+  // False when the route does not separate its terms from its bias (the bias
+  // sigma grows more than kTermInflationLimit times by them).
+  bool separated = true;
+};
+
 // The result for one radar. Optional estimates are NaN when not estimated.
 struct RadarCalibration {
   std::string id;
@@ -200,6 +217,7 @@ struct RadarCalibration {
   // The bias's model sigma over what it would be with the terms known: how
   // well the route separates them from the bias (1: fully).
   double azimuth_term_inflation = kNaN;
+  RouteSpread route_spread;  // radars with terms
   bool HasAzimuthTerms() const;
 };
 

@@ -45,6 +45,21 @@ std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c);
 // none).
 std::string TermRejection(const RadarCalibration& rc, double p_threshold);
 
+// The spread a radar's terms need (RouteSpread::needed_*): the smallest arc
+// of bearings spread evenly over it, and the smallest sd of slant ranges about
+// the route's mean range, at which the terms make the bias sigma at most
+// kAutoTermInflationLimit times the sigma with them known. An idealised
+// figure: the track known, no priors, bearing and range terms taken apart.
+void AddSpreadNeeded(const AzimuthTerms& terms, RouteSpread* spread);
+
+// The bias sigma's growth by the bearing terms of `terms` for bearings spread
+// evenly over an arc of `span_rad` (1 for a full circle; infinite for none).
+double ArcInflation(const AzimuthTerms& terms, double span_rad);
+
+// "bearings spread over at least 222 deg would separate it (they span 72
+// deg)", and likewise for ranges: what the route of `rc` lacks.
+std::string SpreadNeededText(const RadarCalibration& rc);
+
 // "auto: R1 harmonic, R3 range; the others constant" (or "auto: constant for
 // every radar").
 std::string DescribeChoice(const Network& network,
