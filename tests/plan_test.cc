@@ -219,6 +219,35 @@ TEST_F(RouteFilesTest, MissionPlanRoundTrips) {
   ExpectSameRoute(route, back, 1e-6);
 }
 
+// The reader on a text in memory (the fuzz harness's entry): the name's
+// ending picks the format, and messages carry the name.
+TEST_F(RouteFilesTest, TextAndFileReadAlike) {
+  const Network network = OriginNetwork();
+  const std::string plan =
+      MissionPlanJson(ZigZag(), *network.origin, Eigen::Vector3d(-800, 0, 0));
+  RouteReadOptions options;
+  options.turn_radius_m = 40.0;
+  Route from_file, from_text;
+  std::string error;
+  ASSERT_TRUE(ReadRouteFile(WriteFile("text.plan", plan), network, options,
+                            &from_file, &error))
+      << error;
+  ASSERT_TRUE(
+      ParseRouteText(plan, "x.plan", network, options, &from_text, &error))
+      << error;
+  ExpectSameRoute(from_file, from_text, 0.0);
+  EXPECT_FALSE(
+      ParseRouteText(plan, "x.csv", network, options, &from_text, &error));
+  EXPECT_EQ(error.rfind("x.csv:", 0), 0u) << error;
+  ASSERT_TRUE(ParseRouteText("east_m,north_m\n0,0\n100,0\n", "r.csv", network,
+                             options, &from_text, &error))
+      << error;
+  EXPECT_EQ(from_text.waypoints_enu_m.size(), 2u);
+  EXPECT_FALSE(ParseRouteText("east_m,north_m\n0,0\n100,x\n", "r.csv", network,
+                              options, &from_text, &error));
+  EXPECT_EQ(error, "r.csv:3: north_m is not a finite number");
+}
+
 TEST_F(RouteFilesTest, BadRoutesNameTheFileAndTheLine) {
   EXPECT_EQ(ReadError(WriteFile("a.csv", "east_m,north_m\n0,0\n100,x\n")),
             Dir("a.csv") + ":3: north_m is not a finite number");

@@ -231,6 +231,11 @@ TEST(FlightPath, RejectsReversalsAndArcsThatDoNotFit) {
   route.waypoints_enu_m = {{0.0, 0.0}, {60.0, 0.0}, {60.0, 60.0}, {0.0, 60.0}};
   route.turn_radius_m = 50.0;
   EXPECT_FALSE(FlightPath::FromRoute(route, &path, &error));
+  // A NaN waypoint (a route reader once let one through, and crlb then never
+  // finished) is refused.
+  route.waypoints_enu_m = {{0.0, 0.0}, {std::nan(""), 0.0}, {500.0, 0.0}};
+  EXPECT_FALSE(FlightPath::FromRoute(route, &path, &error));
+  EXPECT_EQ(error, "route: waypoint 1 is not finite");
 }
 
 TEST(Problems, PaperFlightDurations) {

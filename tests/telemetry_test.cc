@@ -84,6 +84,37 @@ TEST(DroneLogReader, MapsColumnsAndHeights) {
   EXPECT_EQ(log.fixes[1].line, 4);
 }
 
+// The reader on a text in memory (the fuzz harness's entry) gives what it
+// gives on the file, and names the text by the name it is given.
+TEST(DroneLogReader, TextAndFileReadAlike) {
+  const std::string text =
+      "time_s,lat_deg,lon_deg,height_ellipsoid_m,sigma_h_m\n"
+      "0,54.352,18.6466,25,2\n0.2,54.3521,18.6466,26,\n";
+  const std::string path = ::testing::TempDir() + "/text_log.csv";
+  std::ofstream(path) << text;
+  const TelemetryColumns columns;
+  DroneTelemetry from_file, from_text;
+  std::string error;
+  ASSERT_TRUE(ReadDroneLog(path, columns, WithOrigin(), &from_file, &error))
+      << error;
+  ASSERT_TRUE(
+      ParseDroneLog(text, "log", columns, WithOrigin(), &from_text, &error))
+      << error;
+  ASSERT_EQ(from_text.fixes.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(from_text.fixes[i].position_enu_m,
+              from_file.fixes[i].position_enu_m);
+    EXPECT_EQ(from_text.fixes[i].line, from_file.fixes[i].line);
+  }
+  EXPECT_EQ(from_text.fixes[0].sigma_enu_m.x(), 2.0);
+  EXPECT_FALSE(ParseDroneLog(text + "0.1,54.35,18.64,30,\n", "log", columns,
+                             WithOrigin(), &from_text, &error));
+  EXPECT_EQ(error, "log:4: time does not increase");
+  EXPECT_FALSE(
+      ParseDroneLog(text, "log", columns, Network(), &from_text, &error));
+  EXPECT_EQ(error.rfind("log: ", 0), 0u) << error;
+}
+
 // A paper flight with almost noise-free radars and a noise-free log whose
 // clock is 10 s late.
 FlightLog FlightWithLog(double clock_offset_s, double log_start_s,

@@ -214,19 +214,35 @@ bool ParseFiniteDouble(std::string_view field, double* value) {
   return true;
 }
 
-bool ReadCsv(const std::string& path, CsvTable* table, std::string* error) {
-  *table = CsvTable();
-  CsvReader reader;
-  if (!reader.Open(path, error)) return false;
-  table->header = reader.header();
-  table->header_line = reader.header_line();
+namespace {
+
+// Every row of an opened reader.
+bool ReadAllRows(CsvReader* reader, CsvTable* table, std::string* error) {
+  table->header = reader->header();
+  table->header_line = reader->header_line();
   std::vector<std::string_view> fields;
   int line = 0;
-  while (reader.Next(&fields, &line, error)) {
+  while (reader->Next(&fields, &line, error)) {
     table->rows.push_back(
         CsvRow{line, std::vector<std::string>(fields.begin(), fields.end())});
   }
   return error->empty();
+}
+
+}  // namespace
+
+bool ReadCsv(const std::string& path, CsvTable* table, std::string* error) {
+  *table = CsvTable();
+  CsvReader reader;
+  return reader.Open(path, error) && ReadAllRows(&reader, table, error);
+}
+
+bool ParseCsv(std::string_view text, const std::string& name, CsvTable* table,
+              std::string* error) {
+  *table = CsvTable();
+  CsvReader reader;
+  return reader.OpenText(text, name, error) &&
+         ReadAllRows(&reader, table, error);
 }
 
 }  // namespace radarcal

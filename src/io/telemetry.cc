@@ -137,22 +137,18 @@ bool TelemetryColumns::Parse(const std::string& mapping, std::string* why) {
   return true;
 }
 
-bool ReadDroneLog(const std::string& path, const TelemetryColumns& columns,
-                  const Network& network, DroneTelemetry* telemetry,
-                  std::string* error) {
-  *telemetry = DroneTelemetry();
-  if (!network.origin) {
-    *error = path + ": a drone log needs the network's origin (network.json)";
-    return false;
-  }
-  CsvReader reader;
-  if (!reader.Open(path, error)) return false;
+namespace {
+
+// The fixes of an opened log `path`.
+bool ReadFixes(const std::string& path, const TelemetryColumns& columns,
+               const Network& network, CsvReader* reader,
+               DroneTelemetry* telemetry, std::string* error) {
   Layout layout;
-  if (!FindColumns(path, reader, columns, &layout, error)) return false;
+  if (!FindColumns(path, *reader, columns, &layout, error)) return false;
   const LocalFrame frame(*network.origin);
   std::vector<std::string_view> fields;
   int line = 0;
-  while (reader.Next(&fields, &line, error)) {
+  while (reader->Next(&fields, &line, error)) {
     TelemetryFix fix;
     fix.line = line;
     std::string why;
@@ -174,6 +170,34 @@ bool ReadDroneLog(const std::string& path, const TelemetryColumns& columns,
     return false;
   }
   return true;
+}
+
+bool HasOrigin(const std::string& path, const Network& network,
+               std::string* error) {
+  if (network.origin) return true;
+  *error = path + ": a drone log needs the network's origin (network.json)";
+  return false;
+}
+
+}  // namespace
+
+bool ReadDroneLog(const std::string& path, const TelemetryColumns& columns,
+                  const Network& network, DroneTelemetry* telemetry,
+                  std::string* error) {
+  *telemetry = DroneTelemetry();
+  CsvReader reader;
+  return HasOrigin(path, network, error) && reader.Open(path, error) &&
+         ReadFixes(path, columns, network, &reader, telemetry, error);
+}
+
+bool ParseDroneLog(std::string_view text, const std::string& name,
+                   const TelemetryColumns& columns, const Network& network,
+                   DroneTelemetry* telemetry, std::string* error) {
+  *telemetry = DroneTelemetry();
+  CsvReader reader;
+  return HasOrigin(name, network, error) &&
+         reader.OpenText(text, name, error) &&
+         ReadFixes(name, columns, network, &reader, telemetry, error);
 }
 
 std::string DroneLogToCsv(const DroneTelemetry& telemetry,

@@ -90,11 +90,10 @@ bool CellOrNaN(const CsvRow& row, int column, double* value) {
   return column < 0 || ParseFiniteDouble(row.fields[column], value);
 }
 
-bool ReadRouteCsv(const std::string& path, const Network& network,
-                  const RouteReadOptions& options, Route* route,
-                  std::string* error) {
-  CsvTable table;
-  if (!ReadCsv(path, &table, error)) return false;
+// route.csv read into `table`; `path` names it in messages.
+bool RouteFromCsv(const std::string& path, const CsvTable& table,
+                  const Network& network, const RouteReadOptions& options,
+                  Route* route, std::string* error) {
   const int east = table.Column("east_m"), north = table.Column("north_m"),
             up = table.Column("up_m"), lat = table.Column("lat_deg"),
             lon = table.Column("lon_deg"), height = table.Column("height_m"),
@@ -129,11 +128,18 @@ bool ReadRouteCsv(const std::string& path, const Network& network,
     p.time_s = v[6];
     if (enu) {
       p.enu_m = {v[0], v[1], v[2]};
+    } else if (!(std::abs(v[3]) <= 90.0 && std::abs(v[4]) <= 180.0)) {
+      return (*error = InputError(path, row.line,
+                                  "lat_deg must lie in [-90, 90] and lon_deg "
+                                  "in [-180, 180]")),
+             false;
     } else {
       p.enu_m = frame->ToEnu({v[3], v[4], std::isfinite(v[5]) ? v[5] : 0.0});
       if (!std::isfinite(v[5])) p.enu_m.z() = kNaN;
     }
-    if (p.enu_m.head<2>().lpNorm<Eigen::Infinity>() > limits::kMaxHorizontalM ||
+    // Written to refuse a NaN too.
+    if (!(p.enu_m.head<2>().lpNorm<Eigen::Infinity>() <=
+          limits::kMaxHorizontalM) ||
         std::abs(p.enu_m.z()) > limits::kMaxAbsHeightM) {
       return (*error = InputError(path, row.line,
                                   "waypoint too far from the network origin")),
@@ -365,11 +371,11 @@ void ReadMissionItems(const std::string& path, const nlohmann::json& items,
   }
 }
 
-bool ReadMissionPlan(const std::string& path, const Network& network,
-                     const RouteReadOptions& options, Route* route,
-                     std::string* error) {
-  nlohmann::json json;
-  if (!ReadJsonFile(path, &json, error)) return false;
+// mission.plan parsed into `json`; `path` names it in messages.
+bool RouteFromMissionPlan(const std::string& path, const nlohmann::json& json,
+                          const Network& network,
+                          const RouteReadOptions& options, Route* route,
+                          std::string* error) {
   if (!network.origin) {
     return (*error = InputError(path, 0,
                                 "a mission plan needs the network's origin")),
@@ -405,17 +411,39 @@ bool ReadMissionPlan(const std::string& path, const Network& network,
   return FinishRoute(path, waypoints, speed_mps, options, route, error);
 }
 
+// A name ending in .plan is a mission plan, any other a route.csv.
+bool IsMissionPlanName(const std::string& path) {
+  const std::string suffix = ".plan";
+  return path.size() >= suffix.size() &&
+         path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 }  // namespace
 
 bool ReadRouteFile(const std::string& path, const Network& network,
                    const RouteReadOptions& options, Route* route,
                    std::string* error) {
-  const std::string suffix = ".plan";
-  const bool is_plan =
-      path.size() >= suffix.size() &&
-      path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
-  return is_plan ? ReadMissionPlan(path, network, options, route, error)
-                 : ReadRouteCsv(path, network, options, route, error);
+  if (IsMissionPlanName(path)) {
+    nlohmann::json json;
+    return ReadJsonFile(path, &json, error) &&
+           RouteFromMissionPlan(path, json, network, options, route, error);
+  }
+  CsvTable table;
+  return ReadCsv(path, &table, error) &&
+         RouteFromCsv(path, table, network, options, route, error);
+}
+
+bool ParseRouteText(std::string text, const std::string& name,
+                    const Network& network, const RouteReadOptions& options,
+                    Route* route, std::string* error) {
+  if (IsMissionPlanName(name)) {
+    nlohmann::json json;
+    return ParseJsonText(std::move(text), name, &json, error) &&
+           RouteFromMissionPlan(name, json, network, options, route, error);
+  }
+  CsvTable table;
+  return ParseCsv(text, name, &table, error) &&
+         RouteFromCsv(name, table, network, options, route, error);
 }
 
 namespace {

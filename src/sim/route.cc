@@ -26,6 +26,12 @@ bool CheckWaypoints(const Route& route, std::string* error) {
       return false;
     }
   }
+  for (size_t i = 0; i < n; ++i) {
+    if (!w[i].allFinite()) {
+      *error = "route: waypoint " + std::to_string(i) + " is not finite";
+      return false;
+    }
+  }
   for (size_t i = 0; i + 1 < n; ++i) {
     if ((w[i + 1] - w[i]).norm() < 1e-6) {
       *error = "route: waypoints " + std::to_string(i) + " and " +

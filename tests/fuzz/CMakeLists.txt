@@ -9,11 +9,12 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # The readers alone: core, io and sim (layers 1-3 depend on nothing below
-# them), compiled with coverage for libFuzzer, ASan and UBSan.
+# them) and the route files of plan (which need only those), compiled with coverage for libFuzzer, ASan and UBSan.
 set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all
                -fno-omit-frame-pointer -O2 -g)
 get_target_property(reader_sources radarcal SOURCES)
-list(FILTER reader_sources INCLUDE REGEX "^src/(core|io|sim)/")
+list(FILTER reader_sources INCLUDE REGEX
+     "^src/(core|io|sim)/|^src/plan/route_files.cc")
 list(TRANSFORM reader_sources PREPEND ${PROJECT_SOURCE_DIR}/)
 add_library(radarcal_readers_fuzz STATIC ${reader_sources})
 target_include_directories(radarcal_readers_fuzz
@@ -26,10 +27,10 @@ target_link_libraries(radarcal_readers_fuzz
 target_compile_options(radarcal_readers_fuzz PRIVATE
   ${fuzz_flags} -fsanitize=fuzzer-no-link)
 
-# One harness per reader. The drone telemetry CSV and the `crlb --route`
-# input get theirs here (telemetry, route) when their readers land.
+# One harness per reader.
 set(RADARCAL_FUZZ_HARNESSES
-  network measurements calibration problem sapient asterix pcap)
+  network measurements calibration problem sapient asterix pcap telemetry
+  route)
 foreach(name IN LISTS RADARCAL_FUZZ_HARNESSES)
   add_executable(${name}_fuzz ${name}_fuzz.cc)
   target_link_libraries(${name}_fuzz PRIVATE radarcal_readers_fuzz)

@@ -21,3 +21,14 @@ cp "$work/sapient/flight.sapient" "$here/corpus/sapient/sim_tiny.sapient"
 cp "$work/asterix048/flight.ast" "$here/corpus/asterix/sim_tiny.ast"
 cp "$work/asterix048/flight.pcap" "$here/corpus/asterix/sim_tiny.pcap"
 cp "$work/asterix048/flight.pcap" "$here/corpus/pcap/sim_tiny.pcap"
+# The drone log and the route inputs: a log of the same flight (its first 8
+# fixes), and the plan of that network as route.csv and mission.plan, each
+# behind the route harness's format byte (0: csv, 1: plan).
+"$radarcal" simulate --problem="$here/corpus/problem/tiny.json" --seed=1 \
+  --drone_log_sigma_m=3 --output_dir="$work/log" >/dev/null
+head -9 "$work/log/drone_log.csv" > "$here/corpus/telemetry/sim_tiny.csv"
+"$radarcal" plan --problem="$here/corpus/problem/tiny.json" \
+  --target_sigma_deg=1 --output_dir="$work/plan" >/dev/null
+{ printf '0'; cat "$work/plan/route.csv"; } > "$here/corpus/route/sim_route.csv"
+{ printf '1'; cat "$work/plan/mission.plan"; } \
+  > "$here/corpus/route/sim_mission.plan"

@@ -86,6 +86,9 @@ struct CsvTable {
 // Reads all of `path` with CsvReader's rules. Also fails on a missing or empty
 // file.
 bool ReadCsv(const std::string& path, CsvTable* table, std::string* error);
+// ReadCsv on a text in memory; `name` stands for the path in messages.
+bool ParseCsv(std::string_view text, const std::string& name, CsvTable* table,
+              std::string* error);
 
 // Parses a finite decimal number, the whole field. Rejects "", "nan", "inf",
 // "1.5x", hexadecimal and numbers that overflow a double.

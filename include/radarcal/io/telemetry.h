@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include "radarcal/core/types.h"
 
@@ -37,6 +38,11 @@ struct TelemetryColumns {
 bool ReadDroneLog(const std::string& path, const TelemetryColumns& columns,
                   const Network& network, DroneTelemetry* telemetry,
                   std::string* error);
+
+// ReadDroneLog on a text in memory; `name` stands for the path in messages.
+bool ParseDroneLog(std::string_view text, const std::string& name,
+                   const TelemetryColumns& columns, const Network& network,
+                   DroneTelemetry* telemetry, std::string* error);
 
 // The log as CSV (time_s, lat_deg, lon_deg, height_ellipsoid_m and, when the
 // fixes have them, sigma_east_m, sigma_north_m, sigma_up_m).

@@ -50,6 +50,12 @@ bool ReadRouteFile(const std::string& path, const Network& network,
                    const RouteReadOptions& options, Route* route,
                    std::string* error);
 
+// ReadRouteFile on a text in memory; `name` stands for the path in messages
+// and, by its ending, says which format the text is.
+bool ParseRouteText(std::string text, const std::string& name,
+                    const Network& network, const RouteReadOptions& options,
+                    Route* route, std::string* error);
+
 // Keep-out areas of a GeoJSON file (a FeatureCollection, Feature or geometry
 // of Polygons and MultiPolygons; outer rings, [lon, lat]) as ENU polygons
 // about `origin`. Errors "path:/json/pointer: reason".
