@@ -372,6 +372,44 @@ TEST(Planner, CommonCoverageFliesPetalsNearTheFloor) {
   EXPECT_LT(plan.bound.radars[0].azimuth_bias_sigma_rad, DegToRad(0.08));
 }
 
+// With a bearing harmonic in the model the petals cannot separate it from the
+// bias (each radar sees a quarter of its bearings); the planner flies an
+// orbit about each radar, and one loop of them brings every bound under tau
+// where the petals' bound stays many times above it.
+TEST(Planner, HarmonicModelFliesAnOrbitAboutEachRadar) {
+  std::vector<NominalRadar> nominal;
+  const Network network = NetworkAt(
+      {{-1000, -1000}, {1000, -1000}, {1000, 1000}, {-1000, 1000}}, &nominal);
+  PlanOptions options = Target(0.1);
+  std::string why;
+  ASSERT_TRUE(ParseAzimuthModelOption("harmonic", &options.model, &why));
+  const Plan plan = PlanCalibrationFlight(network, nominal, options);
+  ExpectReachesTarget(plan, 0.1);
+  ASSERT_EQ(plan.clusters.size(), 1u);
+  EXPECT_EQ(plan.clusters[0].shape, "orbits");
+  // Each radar sees the drone at every bearing: no gap of 90 deg or more.
+  const FlightPath path = PathOf(plan.route);
+  for (const RadarSite& radar : network.radars) {
+    std::vector<double> bearings;
+    for (double t = 0.0; t < path.duration_s(); t += 2.0) {
+      const Eigen::Vector3d d = path.Position(t) - radar.position_enu_m;
+      if (d.norm() < 2500.0) bearings.push_back(std::atan2(d.x(), d.y()));
+    }
+    std::sort(bearings.begin(), bearings.end());
+    double gap = bearings.front() + 2.0 * M_PI - bearings.back();
+    for (size_t i = 1; i < bearings.size(); ++i)
+      gap = std::max(gap, bearings[i] - bearings[i - 1]);
+    EXPECT_LT(RadToDeg(gap), 90.0) << radar.id;
+  }
+  // The constant model's plan, petals, leaves the harmonic unseparated.
+  const Plan petals = PlanCalibrationFlight(network, nominal, Target(0.1));
+  ASSERT_EQ(petals.status, PlanStatus::kOk);
+  const ExpectedBound bound = ComputeExpectedBound(
+      network, nominal, PathOf(petals.route), options.model);
+  for (const ExpectedRadarBound& b : bound.radars)
+    EXPECT_GT(b.azimuth_bias_sigma_rad, DegToRad(0.3));
+}
+
 TEST(Planner, SeparatePairsAreVisitedInTurn) {
   std::vector<NominalRadar> nominal;
   const Network network =

@@ -201,6 +201,85 @@ bool PetalLoop(const Planner& planner, const PlanCluster& cluster,
   return loop->size() >= 6;
 }
 
+// True when p is seen by radar r and by at least `others` more of `radars`,
+// and is not kept out: a point of r's orbit whose position the other radars'
+// ranges still fix.
+bool OrbitPointSeen(const Planner& planner, const std::vector<int>& radars,
+                    int r, const Eigen::Vector2d& p, int others) {
+  if (planner.Blocked(p) || planner.Slack(r, p) < 0.0) return false;
+  int seen = 0;
+  for (int q : radars) seen += q != r && planner.Slack(q, p) >= 0.0;
+  return seen >= others;
+}
+
+// How many more radars must see each point of an orbit: two, one in a
+// 2-radar cluster.
+int OrbitWitnesses(const PlanCluster& cluster) {
+  return std::min<int>(2, static_cast<int>(cluster.radars.size()) - 1);
+}
+
+// The orbit of radar r: kOrbitVertices points on a circle about it, counter-
+// clockwise from the side that faces `from`, of the smallest radius in
+// [min_radar_distance_m, 2 min_radar_distance_m] (25 m steps; a short loop
+// lets the flight be short) whose every
+// point (sampled every 10 m) is seen by r and `others` more radars; false when
+// none is.
+constexpr int kOrbitVertices = 12;
+bool RadarOrbit(const Planner& planner, const std::vector<int>& radars, int r,
+                const Eigen::Vector2d& from, int others,
+                std::vector<Eigen::Vector2d>* orbit) {
+  const Eigen::Vector2d q = planner.network.radars[r].position_enu_m.head<2>();
+  const Eigen::Vector2d d = from - q;
+  const double start = std::atan2(d.y(), d.x());
+  const double low = planner.options.min_radar_distance_m;
+  for (double radius = low; radius <= 2.0 * low; radius += 25.0) {
+    bool seen = true;
+    const int samples =
+        std::max(36, static_cast<int>(2.0 * M_PI * radius / 10));
+    for (int k = 0; k < samples && seen; ++k) {
+      const double a = start + 2.0 * M_PI * k / samples;
+      seen = OrbitPointSeen(
+          planner, radars, r,
+          q + radius * Eigen::Vector2d(std::cos(a), std::sin(a)), others);
+    }
+    if (!seen) continue;
+    orbit->clear();
+    for (int k = 0; k <= kOrbitVertices; ++k) {
+      const double a = start + 2.0 * M_PI * k / kOrbitVertices;
+      orbit->push_back(q + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+    return true;
+  }
+  return false;
+}
+
+// With bearing-harmonic azimuth terms a radar's harmonic is told apart from
+// its bias only by bearings all around it (README, "Observability"): one loop
+// of orbits, a full circle about each radar the cluster is planned for, in
+// turn (in angle order about the centre), each seen by two more radars (one in
+// a 2-radar cluster) so that their ranges fix the drone; false when a radar has
+// no such orbit.
+bool OrbitLoop(const Planner& planner, const PlanCluster& cluster,
+               std::vector<Eigen::Vector2d>* loop) {
+  const Eigen::Vector2d c = cluster.centre_enu_m;
+  std::vector<std::pair<double, int>> by_angle;
+  for (int r : cluster.owned) {
+    const Eigen::Vector2d d =
+        planner.network.radars[r].position_enu_m.head<2>() - c;
+    by_angle.push_back({std::atan2(d.y(), d.x()), r});
+  }
+  std::sort(by_angle.begin(), by_angle.end());
+  const int others = OrbitWitnesses(cluster);
+  loop->clear();
+  for (const auto& [angle, r] : by_angle) {
+    std::vector<Eigen::Vector2d> orbit;
+    if (!RadarOrbit(planner, cluster.radars, r, c, others, &orbit))
+      return false;
+    loop->insert(loop->end(), orbit.begin(), orbit.end());
+  }
+  return true;
+}
+
 // A diamond about the centre across the line to the cluster's first two
 // radars (or towards its first radar): corners on that line, a radar's
 // min_radar_distance_m short of it, and off it by half the baseline, where the
@@ -346,11 +425,19 @@ Route BuildRoute(const Planner& planner,
 }
 
 // The time from take-off until the drone first enters the first cluster's
-// common coverage (sampled every second).
+// common coverage (with orbits: a point of an orbit's region) (sampled every
+// second).
 double TimeToCoverage(const Planner& planner, const FlightPath& path,
                       const PlanCluster& first) {
+  const bool orbits = first.shape == "orbits";
   for (double t = 0.0; t < path.duration_s(); t += 1.0) {
-    if (planner.InRegion(first.radars, path.Position(t).head<2>())) return t;
+    const Eigen::Vector2d p = path.Position(t).head<2>();
+    if (!orbits && planner.InRegion(first.radars, p)) return t;
+    for (int r : first.owned) {
+      if (orbits &&
+          OrbitPointSeen(planner, first.radars, r, p, OrbitWitnesses(first)))
+        return t;
+    }
   }
   return path.duration_s();
 }
@@ -363,6 +450,17 @@ std::string Names(const Network& network, const std::vector<int>& radars) {
   return names;
 }
 
+// True when a radar of the cluster has a bearing-harmonic azimuth term.
+bool NeedsOrbits(const BatchModel& model, const PlanCluster& cluster) {
+  for (int r : cluster.radars) {
+    const auto& terms = model.AzimuthTermsOf(r);
+    if (terms[kHarmonic1Cos] || terms[kHarmonic1Sin] || terms[kHarmonic2Cos] ||
+        terms[kHarmonic2Sin])
+      return true;
+  }
+  return false;
+}
+
 // The clusters' loops; false with a message when a cluster's common coverage
 // has no room for a pattern.
 bool BuildLoops(const Planner& planner, std::vector<PlanCluster>* clusters,
@@ -371,8 +469,19 @@ bool BuildLoops(const Planner& planner, std::vector<PlanCluster>* clusters,
   loops->assign(clusters->size(), {});
   for (size_t c = 0; c < clusters->size(); ++c) {
     PlanCluster& cluster = (*clusters)[c];
-    if (cluster.radars.size() >= 3 &&
-        PetalLoop(planner, cluster, &(*loops)[c])) {
+    if (NeedsOrbits(planner.options.model, cluster)) {
+      if (!OrbitLoop(planner, cluster, &(*loops)[c])) {
+        *why =
+            "with bearing-harmonic azimuth terms every radar needs an "
+            "orbit seen by other radars, and the common coverage of " +
+            Names(planner.network, cluster.radars) +
+            " (outside the keep-out areas) has no room for one of radius " +
+            "--min_radar_distance_m or more";
+        return false;
+      }
+      cluster.shape = "orbits";
+    } else if (cluster.radars.size() >= 3 &&
+               PetalLoop(planner, cluster, &(*loops)[c])) {
       cluster.shape = "petals";
     } else if (DiamondLoop(planner, cluster, &(*loops)[c])) {
       cluster.shape = "diamond";
@@ -398,8 +507,19 @@ std::vector<double> FloorTimes(const std::vector<NominalRadar>& nominal,
   return floor_s;
 }
 
+// The least time a cluster flies: kMinFloorShare of its radars' floor times,
+// and with orbits one whole loop (a radar not circled has its harmonic
+// unseparated).
+double LeastTime(const PlanCluster& cluster,
+                 const std::vector<double>& floor_s) {
+  double least = cluster.shape == "orbits" ? cluster.loop_s : 0.0;
+  for (int r : cluster.owned)
+    least = std::max(least, kMinFloorShare * floor_s[r]);
+  return least;
+}
+
 // Rescales each cluster's time by the worst (bound / tau)^2 of its owned
-// radars, never below kMinFloorShare of their floor time; returns the worst
+// radars, never below its LeastTime; returns the worst
 // ratio bound / tau over all radars.
 double RescaleTimes(const ExpectedBound& bound, double tau_rad,
                     const std::vector<double>& floor_s,
@@ -414,8 +534,7 @@ double RescaleTimes(const ExpectedBound& bound, double tau_rad,
       scale = std::max(scale, ratio * ratio * kTimeSafety);
     }
     cluster.time_s *= std::clamp(scale, 0.5, 4.0);
-    for (int r : cluster.owned)
-      cluster.time_s = std::max(cluster.time_s, kMinFloorShare * floor_s[r]);
+    cluster.time_s = std::max(cluster.time_s, LeastTime(cluster, floor_s));
   }
   return worst;
 }
@@ -463,6 +582,11 @@ void Explain(const Planner& planner, Plan* plan) {
       << (c.shape == "petals"
               ? "legs run radially to and from each radar (high radial speed), "
                 "tips stay clear of the radar"
+          : c.shape == "orbits"
+              ? "a full circle about each radar in turn, so that every radar "
+                "sees the drone at all bearings (a bearing harmonic is told "
+                "apart from the bias only so), each circle seen by other "
+                "radars whose ranges fix the drone"
               : "crosses the baseline, so both mirror sides of the two range "
                 "circles are flown, with the lines of sight near right angles");
     why.push_back(s.str());
@@ -500,14 +624,13 @@ double Evaluate(const Planner& planner,
   return worst;
 }
 
-// Every cluster's time times `m`, never below half its radars' floor times.
+// Every cluster's time times `m`, never below its LeastTime.
 std::vector<PlanCluster> Scaled(const std::vector<PlanCluster>& clusters,
                                 const std::vector<double>& floor_s, double m) {
   std::vector<PlanCluster> scaled = clusters;
   for (PlanCluster& c : scaled) {
     c.time_s *= m;
-    for (int r : c.owned)
-      c.time_s = std::max(c.time_s, kMinFloorShare * floor_s[r]);
+    c.time_s = std::max(c.time_s, LeastTime(c, floor_s));
   }
   return scaled;
 }
@@ -620,6 +743,7 @@ Plan PlanCalibrationFlight(const Network& network,
   plan.floor_s = *std::max_element(floor_s.begin(), floor_s.end());
   for (PlanCluster& c : plan.clusters) {
     for (int r : c.owned) c.time_s = std::max(c.time_s, floor_s[r]);
+    c.time_s = std::max(c.time_s, LeastTime(c, floor_s));
   }
   if (!FitDurations(planner, loops, floor_s, &plan) ||
       plan.flight_s > options.max_flight_s) {
