@@ -1,15 +1,19 @@
 // The drone log: the reader refuses bad input with path:line, the batch
-// problem recovers the log's clock offset, and a log of another flight is
-// refused with a warning.
+// problem recovers the log's clock offset, a log of another flight is refused
+// with a warning, the fixes' sigma is estimated when the log states none, and
+// one radar with a log is calibrated (exactly on a noise-free flight) and
+// bounded, while one radar without a log is a clear error.
 #include "radarcal/estimators/telemetry.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/io/telemetry.h"
 #include "radarcal/sim/telemetry_sim.h"
+#include "radarcal/study/simulated_crlb.h"
 #include "test_util.h"
 
 namespace radarcal {
@@ -144,6 +148,119 @@ TEST(Telemetry, ALateLogIsUsedWithAWarning) {
   EXPECT_TRUE(check.usable);
   ASSERT_EQ(check.warnings.size(), 1u);
   EXPECT_NE(check.warnings[0].find("covers only"), std::string::npos);
+}
+
+// One radar (R1 of the paper's square) and a straight leg, linear in time as
+// the knots model it, flown with a drone log whose clock is 10 s late; radar
+// and log noise-free unless `sigma` says otherwise.
+SimulatedFlight OneRadarFlight(double bias_deg, double log_sigma_m = 0.0) {
+  Problem problem = testing::SquareNetworkProblem("one_radar");
+  problem.radars.resize(1);
+  SensorModel& sensor = problem.radars[0].sensor;
+  sensor.range_sigma_m = Distribution::Fixed(0.0);
+  sensor.azimuth_sigma_deg = Distribution::Fixed(0.0);
+  sensor.azimuth_bias_deg = Distribution::Fixed(bias_deg);
+  problem.route.waypoints_enu_m = {{-700.0, -500.0}, {500.0, 650.0}};
+  problem.route.height_m = 20.0;
+  TelemetrySimOptions log;
+  log.sigma_h_m = log.sigma_v_m = log_sigma_m;
+  log.clock_offset_s = 10.0;
+  log.write_sigmas = false;
+  problem.drone_log = log;
+  return SimulateOrFail(problem, 3);
+}
+
+TEST(Telemetry, OneRadarWithANoiseFreeLogIsExact) {
+  for (double bias_deg : {14.9, -175.0, 180.0}) {
+    const SimulatedFlight flight = OneRadarFlight(bias_deg);
+    ASSERT_EQ(flight.log.RadarsSeen(), 1);
+    BatchOptions options;
+    options.model.target_height_m = 20.0;
+    const BatchResult result = CalibrateBatch(flight.log, options);
+    ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+    const double error_deg =
+        RadToDeg(WrapToPi(result.calibration.radars[0].azimuth_correction_rad +
+                          flight.truth.radars[0].azimuth_bias_rad));
+    EXPECT_NEAR(error_deg, 0.0, 1e-6) << "bias " << bias_deg;
+    EXPECT_NEAR(result.calibration.telemetry_clock_offset_s, 10.0, 1e-6);
+    EXPECT_EQ(result.calibration.radars[0].outliers, 0);
+  }
+}
+
+TEST(Telemetry, OneRadarWithoutALogIsAClearError) {
+  SimulatedFlight flight = OneRadarFlight(5.0);
+  flight.log.telemetry = DroneTelemetry();
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  EXPECT_FALSE(result.calibration.IsUsable());
+  EXPECT_NE(result.calibration.message.find("--drone_log"), std::string::npos)
+      << result.calibration.message;
+}
+
+// The single-radar problem's log moved 125 m: at a clock offset of 17 s it
+// still explains a third of the radar's ranges, but not those it covers.
+TEST(Telemetry, OneRadarWithALogOfAnotherFlightFailsSayingSo) {
+  SimulatedFlight flight = SimulateOrFail(LoadProblem("single_radar_log"), 5);
+  for (TelemetryFix& fix : flight.log.telemetry.fixes)
+    fix.position_enu_m += Eigen::Vector3d(100.0, -75.0, 0.0);
+  const TelemetryCheck check = CheckTelemetry(flight.log, TelemetryModel());
+  EXPECT_GT(check.range_share, 0.3);
+  EXPECT_FALSE(check.usable);
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  EXPECT_FALSE(result.calibration.IsUsable());
+  EXPECT_NE(result.calibration.message.find("not usable"), std::string::npos)
+      << result.calibration.message;
+}
+
+// A 5 Hz log of the paper's route (its turns included) without sigmas.
+TEST(Telemetry, EstimatesTheFixSigmaTheLogDoesNotState) {
+  const SimulatedFlight flight =
+      SimulateOrFail(LoadProblem("paper_4radar"), 11);
+  TelemetrySimOptions options;
+  options.sigma_h_m = 3.0;
+  options.sigma_v_m = 1.5;
+  options.write_sigmas = false;
+  const DroneTelemetry log = SimulateTelemetry(flight.path, 11, options);
+  double sigma_h = 0.0, sigma_v = 0.0;
+  ASSERT_TRUE(EstimateFixSigma(log, &sigma_h, &sigma_v));
+  // About 6400 (3200) second differences: sd of the estimate ~1.5%.
+  EXPECT_NEAR(sigma_h, 3.0, 0.15);
+  EXPECT_NEAR(sigma_v, 1.5, 0.075);
+  DroneTelemetry few;
+  few.fixes.assign(log.fixes.begin(), log.fixes.begin() + kMinFixTriples);
+  EXPECT_FALSE(EstimateFixSigma(few, &sigma_h, &sigma_v));
+
+  FlightLog with_log = flight.log;
+  with_log.telemetry = log;
+  const BatchResult result = CalibrateBatch(with_log, BatchOptions());
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  EXPECT_TRUE(result.calibration.telemetry_fix_sigma_estimated);
+  EXPECT_NEAR(result.calibration.telemetry_fix_sigma_m.x(), 3.0, 0.15);
+  EXPECT_NEAR(result.calibration.telemetry_fix_sigma_m.y(), 1.5, 0.075);
+  BatchOptions stated;
+  stated.model.telemetry.estimate_sigma = false;
+  const BatchResult by_default = CalibrateBatch(with_log, stated);
+  EXPECT_FALSE(by_default.calibration.telemetry_fix_sigma_estimated);
+  EXPECT_EQ(by_default.calibration.telemetry_fix_sigma_m.x(),
+            stated.model.telemetry.default_sigma_m);
+}
+
+// The bound of the single-radar problem at its truth: with the log near the
+// azimuth-only floor sigma_A / sqrt(N) (the log's 3 m fixes cost a little);
+// without it the bias turns the whole path about the radar, held only by the
+// motion and height priors: ~94 floors on this flight.
+TEST(Telemetry, TheBoundKnowsOneRadarWithALog) {
+  SimulatedFlight flight = SimulateOrFail(LoadProblem("single_radar_log"), 5);
+  const double floor_rad = flight.truth.radars[0].azimuth_sigma_rad /
+                           std::sqrt(flight.log.measurements.size());
+  const CrlbResult with_log = CrlbAtTruth(flight, BatchModel());
+  ASSERT_FALSE(with_log.singular);
+  EXPECT_GE(with_log.azimuth_bias_sigma_rad[0], 0.999 * floor_rad);
+  EXPECT_LE(with_log.azimuth_bias_sigma_rad[0], 1.2 * floor_rad);
+  flight.log.telemetry = DroneTelemetry();
+  const CrlbResult without = CrlbAtTruth(flight, BatchModel());
+  EXPECT_TRUE(without.singular ||
+              !(without.azimuth_bias_sigma_rad[0] < 20 * floor_rad))
+      << without.azimuth_bias_sigma_rad[0] / floor_rad;
 }
 
 }  // namespace

@@ -330,7 +330,8 @@ bool SelectRows(const FlightLog& log, const BatchModel& model, BatchFit* fit,
       fit->working.measurements.push_back(log.measurements[i]);
     fit->log = &fit->working;
   }
-  if (fit->log->RadarsSeen() < 2) {
+  if (fit->log->RadarsSeen() < 2 &&
+      !OneRadarWithDroneLog(*fit->log, model.telemetry, why)) {
     *why = "no stretch of the flight (between gaps longer than " +
            FormatSeconds(model.segment_gap_s) +
            ") holds 10 measurements of 2 radars or more";
@@ -348,13 +349,17 @@ bool Initialize(const BatchModel& model, BatchFit* fit, std::string* why) {
   fit->knot_dim = KnotDim(log, model);
   const double height_guess =
       model.target_height_m.value_or(HeightPriorMean(log.network, model));
-  if (!InitializeBatch(log, series, fit->grid, height_guess, &fit->guess,
-                       why)) {
+  double clock_offset_s = kNaN;
+  const std::vector<Eigen::Vector3d> known =
+      KnotsFromDroneLog(log, model.telemetry, fit->grid, &clock_offset_s);
+  if (!InitializeBatch(log, series, fit->grid, height_guess, &fit->guess, why,
+                       known)) {
     *why = "initialisation failed: " + *why;
     return false;
   }
   BatchParameters& p = fit->parameters;
   p = BatchParameters(fit->grid.count, fit->knot_dim, fit->num_radars());
+  p.telemetry()[0] = clock_offset_s;  // NaN: AddTelemetry searches
   for (int k = 0; k < fit->grid.count; ++k) {
     for (int c = 0; c < fit->knot_dim; ++c)
       p.knot(k)[c] = fit->guess.knots[k][c];
@@ -790,6 +795,8 @@ void ReportTelemetry(const BatchOptions& options, const BatchFit& fit,
     c->telemetry_clock_offset_sigma_s = ReportedSigma(options, information, x);
   if (options.model.telemetry.estimate_position_offset)
     c->telemetry_offset_enu_m = Eigen::Vector3d(x[1], x[2], x[3]);
+  c->telemetry_fix_sigma_m = Eigen::Vector2d(x[5], x[6]);
+  c->telemetry_fix_sigma_estimated = x[7] == 1.0;
 }
 
 // Step 8: what concerns the whole flight: the height, the trajectory and its
@@ -944,8 +951,9 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
                         : "per radar";
   std::string why;
   if (!options.Check(&why)) return fail("invalid options: " + why);
-  if (log.RadarsSeen() < 2)
-    return fail("fewer than 2 radars have measurements");
+  if (log.RadarsSeen() < 2 &&
+      !OneRadarWithDroneLog(log, options.model.telemetry, &why))
+    return fail(why);
 
   BatchFit fit;
   if (!SelectRows(log, options.model, &fit, &why) ||

@@ -385,18 +385,33 @@ std::vector<int> ResolveMirrorImages(
   return chosen;
 }
 
+namespace {
+
+// Step 3b: knots the ranges left unfixed, at their known positions.
+void UseKnownKnots(const std::vector<Eigen::Vector3d>& known,
+                   std::vector<KnotReadings>* at,
+                   std::vector<std::vector<MultilaterationFix>>* candidates) {
+  for (size_t k = 0; k < known.size() && k < at->size(); ++k) {
+    if (!(*candidates)[k].empty() || !known[k].allFinite()) continue;
+    (*candidates)[k] = {MultilaterationFix{known[k].head<2>(), 0.0}};
+    if (!(*at)[k].height_measured) (*at)[k].height_m = known[k].z();
+  }
+}
+
+}  // namespace
+
 bool InitializeBatch(const FlightLog& log,
                      const std::vector<RadarSeries>& series,
                      const KnotGrid& grid, double height_m, InitialGuess* guess,
-                     std::string* error) {
+                     std::string* error,
+                     const std::vector<Eigen::Vector3d>& known_knots) {
   const std::vector<RadarSite>& radars = log.network.radars;
   *guess = InitialGuess();
   guess->knots.assign(grid.count, Eigen::Vector3d::Zero());
   guess->azimuth_bias_rad.assign(radars.size(), 0.0);
   guess->bias_observed.assign(radars.size(), false);
 
-  const std::vector<KnotReadings> at =
-      ReadingsAtKnots(log, series, grid, height_m);
+  std::vector<KnotReadings> at = ReadingsAtKnots(log, series, grid, height_m);
   std::vector<double> measured_heights;
   for (const KnotReadings& kr : at) {
     if (kr.height_measured) measured_heights.push_back(kr.height_m);
@@ -406,6 +421,7 @@ bool InitializeBatch(const FlightLog& log,
   std::vector<std::vector<MultilaterationFix>> candidates =
       RangeFixes(radars, at);
   KeepTrueImages(radars, at, &candidates);
+  UseKnownKnots(known_knots, &at, &candidates);
   std::vector<bool> fixed(grid.count, false);
   if (!AssignFixesAndBiases(radars, at, candidates, guess, &fixed, error))
     return false;

@@ -186,8 +186,13 @@ OptionTable<BatchOptions> MakeBatchTable() {
               [](O& o) -> double& {
                 return o.model.time_offset_prior_sigma_s; }),
     Double<O>("telemetry_sigma_m", "batch with --drone_log: sigma of a fix's "
-              "east, north and up where the log gives none, metres",
+              "east, north and up where the log gives none and it is not "
+              "estimated, metres",
               [](O& o) -> double& { return o.model.telemetry.default_sigma_m; }),
+    Bool<O>("telemetry_estimate_sigma", "batch with --drone_log: estimate "
+            "the sigma of fixes the log gives none from the log's own "
+            "second differences (else --telemetry_sigma_m)",
+            [](O& o) -> bool& { return o.model.telemetry.estimate_sigma; }),
     Bool<O>("telemetry_estimate_clock_offset", "batch with --drone_log: "
             "estimate the log's clock offset (else held at the search's)",
             [](O& o) -> bool& {

@@ -223,6 +223,12 @@ OrderedJson CalibrationToJson(const Calibration& c) {
                            c.telemetry_offset_enu_m.y(),
                            c.telemetry_offset_enu_m.z()};
     }
+    if (std::isfinite(c.telemetry_fix_sigma_m.x())) {
+      t["fix_sigma_h_m"] = c.telemetry_fix_sigma_m.x();
+      t["fix_sigma_v_m"] = c.telemetry_fix_sigma_m.y();
+      t["fix_sigma_source"] =
+          c.telemetry_fix_sigma_estimated ? "estimated" : "default";
+    }
     j["drone_log"] = t;
   }
   j["warnings"] = c.warnings;

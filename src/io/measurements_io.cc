@@ -184,7 +184,8 @@ bool ReadMeasurementRows(const std::string& path, CsvReader* reader,
         path, 0,
         "the measurements name only " + std::to_string(radars) + " radar ('" +
             network.radars[measurements->front().radar].id +
-            "'); calibration needs at least 2 radars seeing the drone");
+            "'); calibration needs at least 2 radars seeing the drone, or one "
+            "and the drone's own log (--drone_log)");
     return false;
   }
   measurements->shrink_to_fit();
@@ -215,11 +216,11 @@ bool ParseMeasurements(std::string_view text, const std::string& name,
 
 bool ReadFlightLog(const std::string& network_path,
                    const std::string& measurements_path, FlightLog* log,
-                   std::string* error) {
+                   std::string* error, int min_radars) {
   *log = FlightLog();
   return ReadNetwork(network_path, &log->network, error) &&
          ReadMeasurements(measurements_path, log->network, &log->measurements,
-                          error);
+                          error, min_radars);
 }
 
 std::string FormatAzimuthDeg(double azimuth_rad) {

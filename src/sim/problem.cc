@@ -420,6 +420,26 @@ void ReadRouteFields(JsonFields* f, Route* route) { ReadRoute(f, route); }
 
 namespace {
 
+// The optional "drone_log" object (sim/telemetry_sim.h).
+bool ReadDroneLogModel(const std::string& path, const nlohmann::json& json,
+                       TelemetrySimOptions* log, std::string* error) {
+  JsonFields f(path, "/drone_log", json);
+  f.OnlyKeys({"sigma_h_m", "sigma_v_m", "rate_hz", "clock_offset_s",
+              "sigmas_in_log", "comment"});
+  f.OptionalNumberIn("sigma_h_m", 0.0, 1000.0, &log->sigma_h_m);
+  log->sigma_v_m = log->sigma_h_m;
+  f.OptionalNumberIn("sigma_v_m", 0.0, 1000.0, &log->sigma_v_m);
+  f.OptionalNumberIn("rate_hz", 0.01, 1000.0, &log->rate_hz);
+  f.OptionalNumberIn("clock_offset_s", -3600.0, 3600.0, &log->clock_offset_s);
+  f.OptionalBool("sigmas_in_log", &log->write_sigmas);
+  if (!f.ok()) *error = f.error();
+  return f.ok();
+}
+
+}  // namespace
+
+namespace {
+
 // A "sensor" object at `pointer`: its keys over the model `s` holds.
 bool ReadSensorObject(const std::string& path, const std::string& pointer,
                       const nlohmann::json& json, SensorModel* s,
@@ -532,7 +552,7 @@ bool ProblemFromJson(const std::string& path, const nlohmann::json& json,
   *problem = Problem();
   JsonFields f(path, "", json);
   f.OnlyKeys({"name", "description", "origin", "radars", "sensor", "route",
-              "faults", "scene", "comment"});
+              "faults", "scene", "drone_log", "comment"});
   f.String("name", &problem->name);
   f.OptionalString("description", &problem->description);
   const nlohmann::json* radars = f.Array("radars", true);
@@ -545,6 +565,11 @@ bool ProblemFromJson(const std::string& path, const nlohmann::json& json,
   if (const nlohmann::json* origin = f.Object("origin", false)) {
     if (!ReadProblemOrigin(path, *origin, problem, error)) return false;
   }
+  if (const nlohmann::json* drone_log = f.Object("drone_log", false)) {
+    problem->drone_log.emplace();
+    if (!ReadDroneLogModel(path, *drone_log, &*problem->drone_log, error))
+      return false;
+  }
   if (!f.ok()) {
     *error = f.error();
     return false;
@@ -552,8 +577,10 @@ bool ProblemFromJson(const std::string& path, const nlohmann::json& json,
   SensorModel base;
   if (!ReadModelAndRoute(path, sensor, faults, *route, &base, problem, error))
     return false;
-  if (radars->size() < 2) {
-    *error = JsonError(path, "/radars", "a network needs at least 2 radars");
+  if (radars->size() < (problem->drone_log ? 1u : 2u)) {
+    *error = JsonError(path, "/radars",
+                       "a network needs at least 2 radars (1 with a "
+                       "\"drone_log\")");
     return false;
   }
   std::set<std::string> ids;

@@ -281,6 +281,8 @@ bool Simulate(const Problem& problem, std::uint64_t seed,
     flight->clutter.push_back(clutter);
   }
   if (problem.scene.enabled) AddScene(problem, seed, flight);
+  if (problem.drone_log)
+    flight->log.telemetry = SimulateTelemetry(path, seed, *problem.drone_log);
   return true;
 }
 

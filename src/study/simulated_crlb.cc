@@ -19,6 +19,7 @@ double StudentTBoundFactor(double dof) {
 CrlbResult CrlbAtTruth(const SimulatedFlight& flight, const BatchModel& model) {
   FlightLog clean;
   clean.network = flight.log.network;
+  clean.telemetry = flight.log.telemetry;  // a problem's drone log counts too
   for (size_t i = 0; i < flight.log.measurements.size(); ++i) {
     if (!flight.clutter[i])
       clean.measurements.push_back(flight.log.measurements[i]);

@@ -18,6 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
       ParseProblem(std::string(reinterpret_cast<const char*>(data), size), name,
                    &problem, &error);
   CheckOutcome(ok, error, name);
-  if (ok) FuzzAssert(problem.radars.size() >= 2, "fewer than 2 radars");
+  if (ok)
+    FuzzAssert(problem.radars.size() >= 2 || problem.drone_log,
+               "fewer than 2 radars without a drone log");
   return 0;
 }

@@ -41,7 +41,8 @@ int RunCalibrate() {
   }
   FlightLog log;
   std::string error;
-  if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
+  if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error,
+                     RadarsNeededFromFlags()))
     return BadInput(error);
   if (!FilterTrack(FLAGS_track_id, &log, &error) ||
       !ReadDroneLogFromFlags(&log, &error)) {

@@ -98,7 +98,8 @@ int RunCrlb() {
     return BadInput("crlb: " + error);
   if (from_log) {
     FlightLog log;
-    if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error))
+    if (!ReadFlightLog(FLAGS_network, FLAGS_measurements, &log, &error,
+                       RadarsNeededFromFlags()))
       return BadInput(error);
     if (!FilterTrack(FLAGS_track_id, &log, &error) ||
         !ReadDroneLogFromFlags(&log, &error)) {

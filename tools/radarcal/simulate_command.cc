@@ -120,14 +120,14 @@ int RunSimulate() {
     return BadInput(
         InputError(FLAGS_route.empty() ? path : FLAGS_route, 0, error));
   }
-  if (flight.log.RadarsSeen() < 2) {
+  if (flight.log.RadarsSeen() < (SimulatesDroneLog(flight) ? 1 : 2)) {
     return BadInput(
         InputError(FLAGS_route.empty() ? path : FLAGS_route, 0,
                    "fewer than 2 radars detect the drone in this flight"));
   }
   // A drone log is geodetic: the network gets the default origin if it has
   // none.
-  if (FLAGS_drone_log_sigma_m > 0.0 && !flight.log.network.origin)
+  if (SimulatesDroneLog(flight) && !flight.log.network.origin)
     flight.log.network.origin = kDefaultOrigin;
   const std::string& dir = FLAGS_output_dir;
   OutputFolder out(dir);

@@ -23,6 +23,9 @@ DEFINE_string(drone_log_time_zero_utc, "",
 DEFINE_double(drone_log_sigma_m, 0.0,
               "simulate: > 0 writes drone_log.csv, a GNSS log of the true "
               "path at 5 Hz with this noise sigma per axis (m)");
+DEFINE_bool(drone_log_write_sigmas, true,
+            "simulate: the drone log states each fix's sigma (false: no "
+            "sigma columns; calibrate estimates it)");
 DEFINE_double(drone_log_clock_offset_s, 0.0,
               "simulate: the drone log's clock offset (stamped = true + "
               "this), seconds");
@@ -32,7 +35,9 @@ namespace radarcal::cli {
 const std::vector<std::string> kDroneLogFlags = {
     "drone_log", "drone_log_columns", "drone_log_time_zero_utc"};
 const std::vector<std::string> kSimulateDroneLogFlags = {
-    "drone_log_sigma_m", "drone_log_clock_offset_s"};
+    "drone_log_sigma_m", "drone_log_clock_offset_s", "drone_log_write_sigmas"};
+
+int RadarsNeededFromFlags() { return FLAGS_drone_log.empty() ? 2 : 1; }
 
 bool ReadDroneLogFromFlags(FlightLog* log, std::string* error) {
   if (FLAGS_drone_log.empty()) return true;
@@ -52,14 +57,23 @@ bool ReadDroneLogFromFlags(FlightLog* log, std::string* error) {
                       error);
 }
 
+bool SimulatesDroneLog(const SimulatedFlight& flight) {
+  return FLAGS_drone_log_sigma_m > 0.0 || !flight.log.telemetry.empty();
+}
+
 bool WriteSimulatedDroneLog(const SimulatedFlight& flight, OutputFolder* out,
                             std::string* error) {
-  if (!(FLAGS_drone_log_sigma_m > 0.0)) return true;
-  TelemetrySimOptions options;
-  options.sigma_h_m = options.sigma_v_m = FLAGS_drone_log_sigma_m;
-  options.clock_offset_s = FLAGS_drone_log_clock_offset_s;
-  const DroneTelemetry log =
-      SimulateTelemetry(flight.path, flight.truth.seed, options);
+  if (!SimulatesDroneLog(flight)) return true;
+  // The problem's own log (problems/README.md, "drone_log") unless the flags
+  // ask for one.
+  DroneTelemetry log = flight.log.telemetry;
+  if (FLAGS_drone_log_sigma_m > 0.0) {
+    TelemetrySimOptions options;
+    options.sigma_h_m = options.sigma_v_m = FLAGS_drone_log_sigma_m;
+    options.clock_offset_s = FLAGS_drone_log_clock_offset_s;
+    options.write_sigmas = FLAGS_drone_log_write_sigmas;
+    log = SimulateTelemetry(flight.path, flight.truth.seed, options);
+  }
   const GeodeticPoint origin =
       flight.log.network.origin.value_or(GeodeticPoint{54.3520, 18.6466, 0.0});
   return out->Write("drone_log.csv", DroneLogToCsv(log, origin), error);

@@ -24,7 +24,16 @@ extern const std::vector<std::string> kSimulateDroneLogFlags;
 // reason".
 bool ReadDroneLogFromFlags(FlightLog* log, std::string* error);
 
-// With --drone_log_sigma_m > 0: writes drone_log.csv of the simulated flight.
+// The radars a flight log needs: 1 with --drone_log (the log places the
+// drone), else 2.
+int RadarsNeededFromFlags();
+
+// Whether simulate writes drone_log.csv: --drone_log_sigma_m > 0, or the
+// problem's own "drone_log".
+bool SimulatesDroneLog(const SimulatedFlight& flight);
+
+// Writes drone_log.csv of the simulated flight when SimulatesDroneLog: the
+// flags' log, else the problem's.
 bool WriteSimulatedDroneLog(const SimulatedFlight& flight, OutputFolder* out,
                             std::string* error);
 

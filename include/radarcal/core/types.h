@@ -250,6 +250,11 @@ struct Calibration {
   double telemetry_clock_offset_s = kNaN;
   double telemetry_clock_offset_sigma_s = kNaN;
   Eigen::Vector3d telemetry_offset_enu_m = Eigen::Vector3d::Constant(kNaN);
+  // The horizontal and vertical sigma given to the fixes whose log states
+  // none (NaN: every fix states its own), estimated from the log or the
+  // default.
+  Eigen::Vector2d telemetry_fix_sigma_m = Eigen::Vector2d::Constant(kNaN);
+  bool telemetry_fix_sigma_estimated = false;
 
   bool IsUsable() const { return status == CalibrationStatus::kConverged; }
 };

@@ -68,7 +68,9 @@ class BatchParameters {
   }
   // The drone log's unknowns (estimators/telemetry.cc): [0] clock offset (s,
   // NaN until the clock search set it), [1..3] position offset east, north,
-  // up (m), [4] the number of fixes in the problem.
+  // up (m), [4] the number of fixes in the problem, [5], [6] the horizontal
+  // and vertical sigma of the fixes that state none (m; NaN: all do), [7] 1
+  // when that sigma was estimated from the log, 0 when it is the default.
   double* telemetry() { return telemetry_; }
   const double* telemetry() const { return telemetry_; }
 
@@ -88,8 +90,14 @@ class BatchParameters {
   int knot_dim_ = 2;
   int num_radars_ = 0;
   std::vector<double> values_;
-  double telemetry_[5] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0,
-                          0.0, 0.0};
+  double telemetry_[8] = {std::numeric_limits<double>::quiet_NaN(),
+                          0.0,
+                          0.0,
+                          0.0,
+                          0.0,
+                          std::numeric_limits<double>::quiet_NaN(),
+                          std::numeric_limits<double>::quiet_NaN(),
+                          0.0};
 };
 
 // Residual block ids of a built problem, for evaluation and bookkeeping.

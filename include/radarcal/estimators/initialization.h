@@ -53,12 +53,16 @@ struct InitialGuess {
 };
 
 // Builds the guess on `grid`. `height_m` is the known or assumed drone height
-// for 2D radars; 3D radars' elevations override it. Fails when no knot can be
-// fixed (never two radars seeing the drone at once).
+// for 2D radars; 3D radars' elevations override it. `known_knots` (empty, or
+// one per knot, NaN where unknown) are positions known beforehand, a drone
+// log's: they place the knots the ranges do not fix, so one radar is enough.
+// Fails when no knot can be fixed (never two radars seeing the drone at once,
+// and nothing known).
 bool InitializeBatch(const FlightLog& log,
                      const std::vector<RadarSeries>& series,
                      const KnotGrid& grid, double height_m, InitialGuess* guess,
-                     std::string* error);
+                     std::string* error,
+                     const std::vector<Eigen::Vector3d>& known_knots = {});
 
 }  // namespace radarcal
 

@@ -8,8 +8,8 @@
 // Cramer-Rao bound all see them. Before the solve a search over
 // +- max_clock_offset_s finds dt_log from the radars' bias-free ranges alone
 // (the share of ranges that the log's positions explain), which also tells a
-// log of another flight (no offset explains them) or one that covers only
-// part of the flight.
+// log of another flight (no offset explains them, or the radars' azimuths
+// disagree with its bearings) or one that covers only part of the flight.
 #ifndef RADARCAL_ESTIMATORS_TELEMETRY_H_
 #define RADARCAL_ESTIMATORS_TELEMETRY_H_
 
@@ -26,17 +26,51 @@ struct TelemetryCheck {
   bool usable = false;        // the log explains the radars' ranges
   double clock_offset_s = 0;  // its best clock offset (stamped - true)
   double range_share = 0.0;   // share of tested ranges within the gate there
-  double coverage = 0.0;      // share of the radars' time span the log covers
+  // Share of those whose azimuths agree with the log's bearings up to one
+  // bias per radar (a log of another flight may fit one radar's ranges).
+  double azimuth_share = 0.0;
+  double coverage = 0.0;  // share of the radars' time span the log covers
   std::vector<std::string> warnings;
 };
 
 TelemetryCheck CheckTelemetry(const FlightLog& log,
                               const TelemetryModel& model);
 
+// Whether a flight that fewer than 2 radars see can be calibrated: with a
+// drone log that CheckTelemetry finds usable, one radar's bias is observable
+// on its own (its azimuths against the log's positions). Else false, and
+// `why` says so.
+bool OneRadarWithDroneLog(const FlightLog& log, const TelemetryModel& model,
+                          std::string* why);
+
+// The log's positions at the knots of `grid` (true time + the searched clock
+// offset), NaN where the log has none; empty without a usable log. Sets
+// `clock_offset_s` to the search's offset when the log is usable.
+std::vector<Eigen::Vector3d> KnotsFromDroneLog(const FlightLog& log,
+                                               const TelemetryModel& model,
+                                               const KnotGrid& grid,
+                                               double* clock_offset_s);
+
 // The log's position at its own stamped time, linear between fixes at most
 // 5 s apart; false outside.
 bool DroneLogPosition(const DroneTelemetry& log, double stamp_s,
                       Eigen::Vector3d* position);
+
+// The per-axis sigma of the log's fixes, horizontal and vertical, from the
+// log alone: for three consecutive fixes at most 5 s apart, the middle one
+// minus the line through the outer two, e = p1 - (a p0 + b p2), a + b = 1,
+// has variance sigma^2 (1 + a^2 + b^2) when fix errors are independent,
+// while the flight's own curvature adds only acc * dt^2 / 2 (centimetres at
+// 5 Hz); RobustSigma of e / sqrt(1 + a^2 + b^2) over east and north (up)
+// gives sigma_h (sigma_v), floored at kMinFixSigmaM. False (outputs
+// untouched) with fewer than kMinFixTriples triples. Errors that drift
+// slowly (a real receiver's multipath, ionosphere) do not show in second
+// differences: give such a log's sigma in its columns or by
+// --telemetry_sigma_m.
+inline constexpr int kMinFixTriples = 20;
+inline constexpr double kMinFixSigmaM = 0.01;
+bool EstimateFixSigma(const DroneTelemetry& log, double* sigma_h_m,
+                      double* sigma_v_m);
 
 // Cost of one fix on 2D knots: knot a, knot b (east, north), the height, the
 // clock offset and the position offset east, north, up (1 each).

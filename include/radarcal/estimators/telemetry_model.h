@@ -7,8 +7,13 @@
 namespace radarcal {
 
 struct TelemetryModel {
-  // Per-axis sigma of a fix whose log gives none (m).
+  // Per-axis sigma of a fix whose log gives none (m): where the log has
+  // too few fixes to estimate it, or estimate_sigma is off.
   double default_sigma_m = 3.0;
+  // The sigma of fixes without one, estimated from the log itself: the
+  // robust scatter of its second differences, horizontal and vertical apart
+  // (EstimateFixSigma, estimators/telemetry.h).
+  bool estimate_sigma = true;
   // The log's clock offset (stamped = true + offset): estimated from this
   // first guess's neighbourhood (a search of +- max_clock_offset_s on the
   // radars' ranges finds it), else held at the search's value.

@@ -27,10 +27,11 @@ bool ParseMeasurements(std::string_view text, const std::string& name,
                        std::vector<Measurement>* measurements,
                        std::string* error, int min_radars = 2);
 
-// Reads network.json and measurements.csv into one flight log.
+// Reads network.json and measurements.csv into one flight log (1 radar is
+// enough with a drone log: min_radars 1).
 bool ReadFlightLog(const std::string& network_path,
                    const std::string& measurements_path, FlightLog* log,
-                   std::string* error);
+                   std::string* error, int min_radars = 2);
 
 // The CSV text of the measurements: elevation_deg only when some row has one,
 // track_id only when some row has one. Fixed decimals, so output is

@@ -14,6 +14,7 @@
 #include "radarcal/sim/random.h"
 #include "radarcal/sim/route.h"
 #include "radarcal/sim/scene.h"
+#include "radarcal/sim/telemetry_sim.h"
 
 namespace radarcal {
 
@@ -94,6 +95,9 @@ struct Problem {
   Route route;
   FaultModel faults;
   Scene scene;  // other targets, false tracks, track breaks; off by default
+  // The drone's own GNSS log (FlightLog::telemetry), simulated with the
+  // flight; none by default. With one, a network of 1 radar is a problem.
+  std::optional<TelemetrySimOptions> drone_log;
 };
 
 class JsonFields;
