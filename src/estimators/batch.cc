@@ -756,6 +756,7 @@ void Diagnose(const BatchOptions& options, const BatchFit& fit,
     if (!std::isnan(stated)) d.sigmas[r].azimuth_rad = stated;
   }
   d.model = options.model;
+  if (p.telemetry()[4] > 0) d.telemetry = p.telemetry();
   // An estimate held at its bound is not free to absorb a height error.
   d.height_free =
       fit.knot_dim == 2 && !options.model.target_height_m &&

@@ -13,6 +13,7 @@
 #include "radarcal/core/distributions.h"
 #include "radarcal/core/number_text.h"
 #include "radarcal/estimators/band_matrix.h"
+#include "radarcal/estimators/telemetry.h"
 
 namespace radarcal {
 namespace {
@@ -527,6 +528,7 @@ class Diagnoser {
   int MakeRows(int i, bool with_tests, Row* rows) const;
   void MakeAllRows();
   void AddPriors(NuisanceInformation* info) const;
+  void AddTelemetryPriors(NuisanceInformation* info) const;
   bool Eliminate(const NuisanceInformation& rows,
                  const NuisanceInformation& priors);
   double Footprint(const Row& row, const Eigen::VectorXd& knot_part,
@@ -800,6 +802,40 @@ void Diagnoser::MakeAllRows() {
   }
 }
 
+// The drone log's fixes (estimators/telemetry.h) as priors on the knots
+// (and a 2D fit's height), at the fitted clock and position offsets, which
+// the linearised fit holds fixed.
+void Diagnoser::AddTelemetryPriors(NuisanceInformation* info) const {
+  if (fit_.telemetry == nullptr) return;
+  const double* x = fit_.telemetry;
+  const int dim = layout_.knot_dim;
+  for (const TelemetryRow& row :
+       TelemetryRows(fit_.log->telemetry, *fit_.grid, x)) {
+    const int a = row.knot_a;
+    const double w[2] = {1.0 - row.weight_b, row.weight_b};
+    for (int c = 0; c < 3; ++c) {
+      const double s = row.sigma_m[c];
+      const double model =
+          (c < dim ? w[0] * fit_.knots[a][c] + w[1] * fit_.knots[a + 1][c]
+                   : fit_.knots[a][c]) +
+          x[1 + c];
+      const double r = (model - row.fix->position_enu_m[c]) / s;
+      if (c == dim) {  // 2D knots: the up axis measures the height
+        if (layout_.height < 0) continue;
+        info->global(layout_.height, layout_.height) += 1.0 / (s * s);
+        info->global_gradient(layout_.height) -= r / s;
+        continue;
+      }
+      const int column[2] = {a * dim + c, (a + 1) * dim + c};
+      for (int p = 0; p < 2; ++p) {
+        info->knot_gradient(column[p]) -= w[p] / s * r;
+        for (int q = 0; q <= p; ++q)
+          info->knots.at(column[p], column[q]) += w[p] * w[q] / (s * s);
+      }
+    }
+  }
+}
+
 // The fit's priors, as rows of the linearised problem: their information and
 // their part of the gradient, -j r for each prior residual r at the fit.
 void Diagnoser::AddPriors(NuisanceInformation* info) const {
@@ -834,6 +870,7 @@ void Diagnoser::AddPriors(NuisanceInformation* info) const {
       }
     }
   }
+  AddTelemetryPriors(info);
   auto prior = [info](int index, double value, double mean, double sigma) {
     if (index < 0) return;
     info->global(index, index) += 1.0 / (sigma * sigma);

@@ -291,6 +291,29 @@ void AddTelemetryBlocks(const TelemetryModel& model, int knot_dim, double* x,
 
 }  // namespace
 
+std::vector<TelemetryRow> TelemetryRows(const DroneTelemetry& log,
+                                        const KnotGrid& grid, const double* x) {
+  std::vector<TelemetryRow> rows;
+  if (grid.count < 2 || std::isnan(x[0])) return rows;
+  for (const TelemetryFix& fix : log.fixes) {
+    const double t = fix.time_s - x[0];
+    const int a = grid.Bracket(t);
+    const KnotGrid::Segment& s = grid.segments[grid.SegmentOf(a)];
+    if (t < grid.Time(s.first_knot) ||
+        t > grid.Time(s.first_knot + s.count - 1)) {
+      continue;  // no knots there
+    }
+    TelemetryRow row;
+    row.fix = &fix;
+    row.knot_a = a;
+    row.weight_b = (t - grid.Time(a)) / grid.interval_s;
+    row.sigma_m = Eigen::Vector3d(FixSigma(fix, 0, x), FixSigma(fix, 1, x),
+                                  FixSigma(fix, 2, x));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
                   const KnotGrid& grid, BatchParameters* parameters,
                   ceres::Problem* problem, BatchBlocks* blocks) {
@@ -304,25 +327,20 @@ void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
   AddTelemetryBlocks(model, parameters->knot_dim(), x, problem, blocks);
   MissingFixSigma(log.telemetry, model, x);
   int used = 0;
-  for (const TelemetryFix& fix : log.telemetry.fixes) {
-    const double t = fix.time_s - x[0];
-    const int a = grid.Bracket(t);
-    const KnotGrid::Segment& s = grid.segments[grid.SegmentOf(a)];
-    if (t < grid.Time(s.first_knot) ||
-        t > grid.Time(s.first_knot + s.count - 1)) {
-      continue;  // no knots there
-    }
-    const Eigen::Vector3d sigma(FixSigma(fix, 0, x), FixSigma(fix, 1, x),
-                                FixSigma(fix, 2, x));
+  for (const TelemetryRow& row : TelemetryRows(log.telemetry, grid, x)) {
+    const TelemetryFix& fix = *row.fix;
+    const int a = row.knot_a;
     ceres::ResidualBlockId id;
     if (parameters->knot_dim() == 2) {
       id = problem->AddResidualBlock(
-          TelemetryError2d::Create(fix, grid.Time(a), grid.interval_s, sigma),
+          TelemetryError2d::Create(fix, grid.Time(a), grid.interval_s,
+                                   row.sigma_m),
           nullptr, parameters->knot(a), parameters->knot(a + 1),
           parameters->height(), x, x + 1, x + 2, x + 3);
     } else {
       id = problem->AddResidualBlock(
-          TelemetryError3d::Create(fix, grid.Time(a), grid.interval_s, sigma),
+          TelemetryError3d::Create(fix, grid.Time(a), grid.interval_s,
+                                   row.sigma_m),
           nullptr, parameters->knot(a), parameters->knot(a + 1), x, x + 1,
           x + 2, x + 3);
     }

@@ -98,6 +98,9 @@ struct FitForDiagnostics {
   bool height_free = true;
   std::vector<double> time_offsets_s;  // per radar, fitted (0: not estimated)
   std::vector<double> range_biases_m;  // per radar, fitted (0: not estimated)
+  // The drone log's fitted unknowns (BatchParameters::telemetry()); null
+  // without a log in the fit. Its fixes are priors on the knots.
+  const double* telemetry = nullptr;
 };
 
 // The diagnostics of every radar of fit.log->network, in network order.

@@ -72,6 +72,20 @@ inline constexpr double kMinFixSigmaM = 0.01;
 bool EstimateFixSigma(const DroneTelemetry& log, double* sigma_h_m,
                       double* sigma_v_m);
 
+// One fix of the batch problem's telemetry terms at the log's unknowns `x`
+// (BatchParameters::telemetry(), clock offset set): it measures knot a and
+// a + 1, weighted 1 - weight_b and weight_b, with these per-axis sigmas.
+struct TelemetryRow {
+  const TelemetryFix* fix = nullptr;
+  int knot_a = 0;
+  double weight_b = 0.0;
+  Eigen::Vector3d sigma_m = Eigen::Vector3d::Zero();
+};
+// The fixes inside the knots' segments (AddTelemetry's terms; the
+// diagnostics' linearised fit holds them too).
+std::vector<TelemetryRow> TelemetryRows(const DroneTelemetry& log,
+                                        const KnotGrid& grid, const double* x);
+
 // Cost of one fix on 2D knots: knot a, knot b (east, north), the height, the
 // clock offset and the position offset east, north, up (1 each).
 struct TelemetryError2d {
