@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "radarcal/core/angles.h"
@@ -209,6 +210,27 @@ TEST(Telemetry, OneRadarWithALogOfAnotherFlightFailsSayingSo) {
   EXPECT_FALSE(result.calibration.IsUsable());
   EXPECT_NE(result.calibration.message.find("not usable"), std::string::npos)
       << result.calibration.message;
+}
+
+TEST(Telemetry, OneRadarWithALateLogIsCalibratedWithWarnings) {
+  SimulatedFlight flight = SimulateOrFail(LoadProblem("single_radar_log"), 5);
+  std::vector<TelemetryFix>& fixes = flight.log.telemetry.fixes;
+  fixes.erase(fixes.begin(), fixes.begin() + fixes.size() / 2);
+  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
+  const std::vector<std::string>& w = result.calibration.warnings;
+  auto warns = [&](const std::string& text) {
+    return std::any_of(w.begin(), w.end(), [&](const std::string& s) {
+      return s.find(text) != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(warns("covers only"));
+  EXPECT_TRUE(warns("clock is off by about 10"));
+  // Half the log still fixes the bias to a few of its sigmas.
+  const RadarCalibration& r = result.calibration.radars[0];
+  EXPECT_LT(std::abs(WrapToPi(r.azimuth_correction_rad +
+                              flight.truth.radars[0].azimuth_bias_rad)),
+            4.0 * r.azimuth_correction_sigma_rad);
 }
 
 // A 5 Hz log of the paper's route (its turns included) without sigmas.

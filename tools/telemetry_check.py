@@ -7,7 +7,7 @@ fixes' sigmas out of it, for calibrate to estimate), then `radarcal
 calibrate` with and without `--drone_log`. Prints, per mode, the flights
 calibrated and refused, the RMS over radars and flights of error /
 (sigma_A / sqrt(N_radar)) (the azimuth-only floor, with the drawn sigma and
-the radar's detections), the NEES of the reported sigma, the recovered clock
+the radar's detections) and that RMS per radar, the NEES of the reported sigma, the recovered clock
 offset's mean and standard deviation and, when calibrate estimated the
 fixes' sigma, its mean and standard deviation.
 
@@ -74,7 +74,8 @@ def one_flight(exe, problem, seed, out, opts):
             err = (rc["azimuth_correction_deg"] -
                    rt["expected_correction_deg"] + 180) % 360 - 180
             floor = rt["azimuth_sigma_deg"] / math.sqrt(counts[rt["radar_id"]])
-            rows.append(dict(seed=seed, mode=mode, refused=False, err=err,
+            rows.append(dict(seed=seed, mode=mode, refused=False,
+                             radar=rt["radar_id"], err=err,
                              floor=floor,
                              sigma=rc["azimuth_correction_sigma_deg"],
                              clock=log.get("clock_offset_s", math.nan),
@@ -103,6 +104,10 @@ def main():
                      f", NEES {((g.err / g.sigma) ** 2).mean():.3f}"
                      f", clock offset {per_flight.clock.mean():.4f} +- "
                      f"{per_flight.clock.std():.4f} s")
+            per_radar = g.groupby("radar").apply(
+                lambda r: ((r.err / r.floor) ** 2).mean() ** 0.5)
+            line += ", per radar " + " ".join(
+                f"{k} {v:.3f}" for k, v in per_radar.items())
             if per_flight.fix_sigma_h.notna().any():
                 line += (f", fix sigma h {per_flight.fix_sigma_h.mean():.4f} +- "
                          f"{per_flight.fix_sigma_h.std():.4f} m, v "

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/angles_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/angles_test[1]_tests.cmake")
-else()
-  add_test(angles_test_NOT_BUILT angles_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/association_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/association_test[1]_tests.cmake")
-else()
-  add_test(association_test_NOT_BUILT association_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/clutter_mixture_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/clutter_mixture_test[1]_tests.cmake")
-else()
-  add_test(clutter_mixture_test_NOT_BUILT clutter_mixture_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/cost_functions_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/cost_functions_test[1]_tests.cmake")
-else()
-  add_test(cost_functions_test_NOT_BUILT cost_functions_test_NOT_BUILT)
-endif()

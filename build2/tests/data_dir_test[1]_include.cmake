@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/data_dir_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/data_dir_test[1]_tests.cmake")
-else()
-  add_test(data_dir_test_NOT_BUILT data_dir_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/epoch_average_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/epoch_average_test[1]_tests.cmake")
-else()
-  add_test(epoch_average_test_NOT_BUILT epoch_average_test_NOT_BUILT)
-endif()

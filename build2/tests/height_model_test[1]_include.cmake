@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/height_model_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/height_model_test[1]_tests.cmake")
-else()
-  add_test(height_model_test_NOT_BUILT height_model_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/information_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/information_test[1]_tests.cmake")
-else()
-  add_test(information_test_NOT_BUILT information_test_NOT_BUILT)
-endif()

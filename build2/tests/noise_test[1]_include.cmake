@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/noise_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/noise_test[1]_tests.cmake")
-else()
-  add_test(noise_test_NOT_BUILT noise_test_NOT_BUILT)
-endif()

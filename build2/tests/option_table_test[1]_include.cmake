@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/option_table_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/option_table_test[1]_tests.cmake")
-else()
-  add_test(option_table_test_NOT_BUILT option_table_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/scene_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/scene_test[1]_tests.cmake")
-else()
-  add_test(scene_test_NOT_BUILT scene_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/sim_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/sim_test[1]_tests.cmake")
-else()
-  add_test(sim_test_NOT_BUILT sim_test_NOT_BUILT)
-endif()

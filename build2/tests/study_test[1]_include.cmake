@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt/telemetry/build2/tests/study_test[1]_tests.cmake")
-  include("/work/wt/telemetry/build2/tests/study_test[1]_tests.cmake")
-else()
-  add_test(study_test_NOT_BUILT study_test_NOT_BUILT)
-endif()
