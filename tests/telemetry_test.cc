@@ -188,13 +188,18 @@ TEST(Telemetry, OneRadarWithANoiseFreeLogIsExact) {
   }
 }
 
+// The batch calibration of `log` fails with a message containing `text`.
+void ExpectFailureSaying(const FlightLog& log, const std::string& text) {
+  const BatchResult result = CalibrateBatch(log, BatchOptions());
+  EXPECT_FALSE(result.calibration.IsUsable());
+  EXPECT_NE(result.calibration.message.find(text), std::string::npos)
+      << result.calibration.message;
+}
+
 TEST(Telemetry, OneRadarWithoutALogIsAClearError) {
   SimulatedFlight flight = OneRadarFlight(5.0);
   flight.log.telemetry = DroneTelemetry();
-  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
-  EXPECT_FALSE(result.calibration.IsUsable());
-  EXPECT_NE(result.calibration.message.find("--drone_log"), std::string::npos)
-      << result.calibration.message;
+  ExpectFailureSaying(flight.log, "--drone_log");
 }
 
 // The single-radar problem's log moved 125 m: at a clock offset of 17 s it
@@ -206,10 +211,7 @@ TEST(Telemetry, OneRadarWithALogOfAnotherFlightFailsSayingSo) {
   const TelemetryCheck check = CheckTelemetry(flight.log, TelemetryModel());
   EXPECT_GT(check.range_share, 0.3);
   EXPECT_FALSE(check.usable);
-  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
-  EXPECT_FALSE(result.calibration.IsUsable());
-  EXPECT_NE(result.calibration.message.find("not usable"), std::string::npos)
-      << result.calibration.message;
+  ExpectFailureSaying(flight.log, "not usable");
 }
 
 TEST(Telemetry, OneRadarWithALateLogIsCalibratedWithWarnings) {
