@@ -64,6 +64,7 @@ add_test(NAME code_structure
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_structure_check.py
           --layers --function_length 80 ${PROJECT_SOURCE_DIR})
 radarcal_test(azimuth_model_test)
+radarcal_test(azimuth_tilt_test)
 radarcal_test(height_model_test)
 
 # tools/bench_reference: its argument checks (the comparison is run by hand).

@@ -143,13 +143,13 @@ TEST(AzimuthModel, NoiseFreeFlightsRecoverEveryTermExactly) {
                                     flight.truth.radars[r].azimuth_bias_rad)),
                   0.0, 1e-6)
           << "3d " << three_d << " radar " << r;
-      const double truth[kNumAzimuthTerms] = {
+      const double truth[kRangeSlope + 1] = {
           sensor.azimuth_harmonic1_cos_deg.Min(),
           sensor.azimuth_harmonic1_sin_deg.Min(),
           sensor.azimuth_harmonic2_cos_deg.Min(),
           sensor.azimuth_harmonic2_sin_deg.Min(),
           sensor.azimuth_range_slope_deg_per_km.Min()};
-      for (int k = 0; k < kNumAzimuthTerms; ++k) {
+      for (int k = 0; k <= kRangeSlope; ++k) {
         // Degrees (harmonics) and degrees per km (slope): 1e-6 deg either
         // way over the leg's few km.
         EXPECT_NEAR(rc.azimuth_terms[k] * AzimuthTermUnitScale(k), truth[k],

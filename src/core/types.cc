@@ -2,6 +2,7 @@
 #include "radarcal/core/types.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "radarcal/core/angles.h"
 
@@ -103,6 +104,8 @@ AzimuthTerms RadarTruth::Terms() const {
   terms[kHarmonic2Cos] = azimuth_harmonic2_cos_rad;
   terms[kHarmonic2Sin] = azimuth_harmonic2_sin_rad;
   terms[kRangeSlope] = azimuth_range_slope_rad_per_m;
+  terms[kTiltEast] = tilt_rad * std::sin(tilt_direction_rad);
+  terms[kTiltNorth] = tilt_rad * std::cos(tilt_direction_rad);
   return terms;
 }
 

@@ -32,6 +32,9 @@ std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c) {
       if (t.name == kTestBearingHarmonic2)
         terms[kHarmonic2Cos] = terms[kHarmonic2Sin] = true;
       if (t.name == kTestAzimuthRangeSlope) terms[kRangeSlope] = true;
+      // Both apply to 3D radars only.
+      if (t.name == kTestElevationHarmonic1 || t.name == kTestAzimuthElevation)
+        terms[kTiltEast] = terms[kTiltNorth] = true;
     }
   }
   return chosen;

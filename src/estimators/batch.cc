@@ -923,8 +923,11 @@ bool BatchOptions::Check(std::string* why) const {
 namespace {
 
 // One fit of the model `options` states (CalibrateBatch's steps 1-8).
-BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
+BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& stated) {
   const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> no_tilt;
+  BatchOptions options = stated;
+  options.model = TiltOnlyWithElevations(log, stated.model, &no_tilt);
   BatchResult result;
   Calibration& c = result.calibration;
   auto fail = [&](const std::string& message) {
@@ -939,8 +942,8 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   c.estimator = "batch";
   if (!log.HasElevation()) c.height_model = HeightModelName(options.model);
   c.height_profile = HeightProfileFor(log, options.model);
-  c.azimuth_model = options.model.radar_azimuth_terms.empty()
-                        ? AzimuthModelName(options.model.azimuth_terms)
+  c.azimuth_model = stated.model.radar_azimuth_terms.empty()
+                        ? AzimuthModelName(stated.model.azimuth_terms)
                         : "per radar";
   std::string why;
   if (!options.Check(&why)) return fail("invalid options: " + why);
@@ -971,6 +974,11 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   const bool have_uncertainty = ComputeUncertainty(options, fit, &information);
   c.status = CalibrationStatus::kConverged;
   ReportRadars(options, fit, information, result.residuals, &c);
+  for (const std::string& id : no_tilt) {
+    c.warnings.push_back("radar " + id +
+                         ": no elevations, so no tilt (--azimuth_model=tilt "
+                         "is for 3D radars); left out of its model");
+  }
   const double before_diagnostics_s = SecondsSince(start);
   Diagnose(options, fit, result.residuals, &c);
   timings.diagnostics_s = SecondsSince(start) - before_diagnostics_s;

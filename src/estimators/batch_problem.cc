@@ -58,6 +58,10 @@ bool BatchModel::Check(std::string* why) const {
     return fail(
         "azimuth_range_slope_prior_sigma_deg_per_km must lie in (0, 60]");
   }
+  if (!(azimuth_tilt_prior_sigma_deg > 0.0 &&
+        azimuth_tilt_prior_sigma_deg <= 30.0)) {
+    return fail("azimuth_tilt_prior_sigma_deg must lie in (0, 30]");
+  }
   if (!telemetry.Check(why)) return false;
   return true;
 }
@@ -111,10 +115,12 @@ bool ParseAzimuthModel(const std::string& text,
         (*terms)[kHarmonic2Cos] = (*terms)[kHarmonic2Sin] = true;
     } else if (part == "range") {
       (*terms)[kRangeSlope] = true;
+    } else if (part == "tilt") {
+      (*terms)[kTiltEast] = (*terms)[kTiltNorth] = true;
     } else {
       *why = "azimuth_model: unknown term '" + part +
              "' (constant, or a comma-separated list of harmonic, harmonic2, "
-             "range)";
+             "range, tilt)";
       return false;
     }
     start = end + 1;
@@ -133,7 +139,28 @@ std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms) {
     add("harmonic");
   }
   if (terms[kRangeSlope]) add("range");
+  if (terms[kTiltEast]) add("tilt");
   return name.empty() ? "constant" : name;
+}
+
+BatchModel TiltOnlyWithElevations(const FlightLog& log, const BatchModel& model,
+                                  std::vector<std::string>* left_out) {
+  left_out->clear();
+  const int n = static_cast<int>(log.network.radars.size());
+  std::vector<bool> elevations(n, false);
+  for (const Measurement& m : log.measurements) {
+    if (m.HasElevation()) elevations[m.radar] = true;
+  }
+  BatchModel adjusted = model;
+  std::vector<std::array<bool, kNumAzimuthTerms>> terms;
+  for (int r = 0; r < n; ++r) {
+    terms.push_back(model.AzimuthTermsOf(r));
+    if (!terms[r][kTiltEast] || elevations[r]) continue;
+    terms[r][kTiltEast] = terms[r][kTiltNorth] = false;
+    left_out->push_back(log.network.radars[r].id);
+  }
+  if (!left_out->empty()) adjusted.radar_azimuth_terms = terms;
+  return adjusted;
 }
 
 bool ParseHeightModelOption(const std::string& text, BatchModel* model,
@@ -378,11 +405,11 @@ void AddAzimuthTerms(BuildContext& b) {
       double* x = b.p->azimuth_term(r, term);
       b.problem->AddParameterBlock(x, 1);
       const double sigma =
-          term == kRangeSlope
-              ? b.model.azimuth_range_slope_prior_sigma_deg_per_km /
-                    AzimuthTermUnitScale(kRangeSlope)
-              : b.model.azimuth_harmonic_prior_sigma_deg /
-                    AzimuthTermUnitScale(term);
+          (term == kRangeSlope
+               ? b.model.azimuth_range_slope_prior_sigma_deg_per_km
+           : IsTiltTerm(term) ? b.model.azimuth_tilt_prior_sigma_deg
+                              : b.model.azimuth_harmonic_prior_sigma_deg) /
+          AzimuthTermUnitScale(term);
       b.blocks->priors.push_back(b.problem->AddResidualBlock(
           ScalarPriorError::Create(0.0, sigma), nullptr, x));
       b.blocks->variable_parameters.push_back(x);

@@ -12,9 +12,11 @@
 
 namespace radarcal {
 
-CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
+CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& stated,
                        const std::vector<NoiseSigmas>& sigmas,
                        const BatchState& state) {
+  std::vector<std::string> no_tilt;  // the batch fit's warning says so
+  const BatchModel model = TiltOnlyWithElevations(log, stated, &no_tilt);
   const int num_radars = static_cast<int>(log.network.radars.size());
   CrlbResult result;
   result.azimuth_bias_sigma_rad.assign(num_radars, kNaN);

@@ -224,6 +224,9 @@ std::string NotApplicable(const EffectTest& test, const TestSetup& s) {
     return "modelled (--azimuth_model=harmonic2)";
   if (name == kTestAzimuthRangeSlope && s.modelled[kRangeSlope])
     return "modelled (--azimuth_model=range)";
+  if ((name == kTestAzimuthElevation || name == kTestElevationHarmonic1) &&
+      s.modelled[kTiltEast])
+    return "modelled (--azimuth_model=tilt)";
   if (name == kTestHeightChange && s.knot_dim == 3)
     return "3D knots: the height is estimated at every knot";
   return "";
@@ -1479,12 +1482,14 @@ std::string EffectWarning(const DiagnosticTest& t) {
            "compass settle before the flight)";
   if (t.name == kTestAzimuthElevation)
     return "azimuth error changes with elevation (" + Size(t, 3) + p +
-           "a tilted antenna? not modelled yet; level the antenna";
+           "a tilted antenna? add --azimuth_model=tilt, or level the "
+           "antenna";
   if (t.name == kTestElevationHarmonic1)
     return "elevation error varies with bearing (amplitude " +
            Size(t, 2, false) + p +
-           "the antenna leans by about that much; not modelled yet: level "
-           "the antenna, or fly a route that circles the radar";
+           "the antenna leans by about that much; add --azimuth_model=tilt "
+           "(it needs bearings spread around the radar), or level the "
+           "antenna";
   if (t.name == kTestRangeOffset)
     return "range residuals are offset (" + Size(t, 2) + p +
            "a range bias; add --estimate_range_bias";

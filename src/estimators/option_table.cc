@@ -15,7 +15,7 @@ namespace {
 // terms, derived by the caller; auto_azimuth_model is set by azimuth_model,
 // height_profile and auto_height_model by height_model). A
 // new field changes the size: add it to its table, then update the size here.
-static_assert(sizeof(BatchModel) == 152 + sizeof(TelemetryModel),
+static_assert(sizeof(BatchModel) == 168 + sizeof(TelemetryModel),
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
@@ -220,8 +220,10 @@ OptionTable<BatchOptions> MakeBatchTable() {
              "and the route can separate) | constant "
              "(one bias) | a comma-separated list of harmonic (+ first "
              "bearing harmonic, a1 cos b + b1 sin b), harmonic2 (+ first and "
-             "second), range (+ a slope in slant range); each term is "
-             "reported with its sigma and used by apply",
+             "second), range (+ a slope in slant range), tilt (3D radars: "
+             "the antenna's levelling error, its lean east and north; left "
+             "out with a warning for radars without elevations); each term "
+             "is reported with its sigma and used by apply",
              [](const O& o) {
                return o.model.auto_azimuth_model
                           ? std::string("auto")
@@ -238,6 +240,10 @@ OptionTable<BatchOptions> MakeBatchTable() {
               "sigma of the azimuth's range slope, degrees per km",
               [](O& o) -> double& {
                 return o.model.azimuth_range_slope_prior_sigma_deg_per_km; }),
+    Double<O>("azimuth_tilt_prior_sigma_deg", "batch: prior sigma of each "
+              "component (east, north) of an antenna's tilt, degrees",
+              [](O& o) -> double& {
+                return o.model.azimuth_tilt_prior_sigma_deg; }),
     Named<O>("loss", "batch: robust loss mixture (each radar's inliers and "
              "clutter fitted by EM, then the maximum-likelihood fit) | none | "
              "huber | cauchy | quad_log (quadratic within the scale, "

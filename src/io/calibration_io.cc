@@ -245,7 +245,7 @@ void ReadAzimuthModel(const std::string& path, const std::string& pointer,
     if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
       f.Fail(nullptr, "unknown key \"" + Printable(it.key()) +
                           "\" (azimuth model terms: " + TermKey(0, false) +
-                          " ... " + TermKey(kRangeSlope, true) + ")");
+                          " ... " + TermKey(kNumAzimuthTerms - 1, true) + ")");
       break;
     }
   }

@@ -280,22 +280,29 @@ std::string CorrectedMeasurementsCsv(
   const int radar_column = table.Column("radar_id");
   const int azimuth_column = table.Column("azimuth_deg");
   const int range_column = table.Column("range_m");
+  const int elevation_column = table.Column("elevation_deg");
   std::string csv = CsvHeader(table.header);
   for (const CsvRow& row : table.rows) {
     std::vector<std::string> fields = row.fields;
     const RadarCalibration& c = radars[network.FindRadar(fields[radar_column])];
-    double azimuth_deg = 0.0, range_m = 0.0;
+    double azimuth_deg = 0.0, range_m = 0.0, elevation_deg = kNaN;
     ParseFiniteDouble(fields[azimuth_column], &azimuth_deg);
     ParseFiniteDouble(fields[range_column], &range_m);
+    if (elevation_column >= 0 && !fields[elevation_column].empty())
+      ParseFiniteDouble(fields[elevation_column], &elevation_deg);
     // Eq. (24): corrected azimuth = measured + correction; with error terms,
-    // the bearing the whole model puts behind the measurement.
+    // the bearing the whole model puts behind the measurement (with tilt, and
+    // the elevation).
     double corrected_rad = DegToRad(azimuth_deg) + c.azimuth_correction_rad;
     if (c.HasAzimuthTerms()) {
       const double slant_m =
           range_m - (std::isnan(c.range_bias_m) ? 0.0 : c.range_bias_m);
-      corrected_rad =
-          TrueBearing(DegToRad(azimuth_deg), -c.azimuth_correction_rad,
-                      c.azimuth_terms, slant_m);
+      double elevation_rad = DegToRad(elevation_deg);
+      TrueBearingElevation(DegToRad(azimuth_deg), elevation_rad,
+                           -c.azimuth_correction_rad, c.azimuth_terms, slant_m,
+                           &corrected_rad, &elevation_rad);
+      if (HasTilt(c.azimuth_terms) && !std::isnan(elevation_rad))
+        fields[elevation_column] = FormatFixed(RadToDeg(elevation_rad), 9);
     }
     fields[azimuth_column] = FormatAzimuthDeg(corrected_rad);
     csv += CsvHeader(fields);

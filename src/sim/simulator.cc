@@ -100,17 +100,13 @@ double AzimuthDistortionRad(const RadarTruth& t, double bearing_rad,
 void TiltedAzimuthElevation(const Eigen::Vector3d& line_of_sight_enu,
                             double tilt_rad, double tilt_direction_rad,
                             double* azimuth_rad, double* elevation_rad) {
-  // The antenna frame is ENU turned by tilt about the horizontal axis
-  // k = (-cos d, sin d, 0), which takes up to (sin t sin d, sin t cos d, cos t)
-  // without a twist about up. Coordinates in it: R^T v, by Rodrigues' formula
-  // with angle -tilt. Zero tilt gives v exactly.
-  const Eigen::Vector3d k(-std::cos(tilt_direction_rad),
-                          std::sin(tilt_direction_rad), 0.0);
-  const Eigen::Vector3d& v = line_of_sight_enu;
-  const double c = std::cos(tilt_rad), s = std::sin(tilt_rad);
-  const Eigen::Vector3d a = v * c - k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
-  *azimuth_rad = std::atan2(a.x(), a.y());
-  *elevation_rad = std::atan2(a.z(), a.head<2>().norm());
+  // The estimator's geometry (core/azimuth_model.h), with the lean as the
+  // vector the batch fits.
+  const double v[3] = {line_of_sight_enu.x(), line_of_sight_enu.y(),
+                       line_of_sight_enu.z()};
+  TiltedAzimuthElevation(tilt_rad * std::sin(tilt_direction_rad),
+                         tilt_rad * std::cos(tilt_direction_rad), v,
+                         azimuth_rad, elevation_rad);
 }
 
 namespace {

@@ -194,7 +194,8 @@ struct RadarCalibration {
   RadarDiagnostics diagnostics;  // residual tests (batch)
   // The azimuth error terms beyond the bias (core/azimuth_model.h) and their
   // sigmas; NaN for a term not in the model. The correction of a measurement
-  // is then TrueBearing(measured, -correction, terms, range) - measured.
+  // is then TrueBearing(measured, -correction, terms, range) - measured (with
+  // tilt, TrueBearingElevation, which corrects the elevation too).
   AzimuthTerms azimuth_terms = NoAzimuthTerms();
   AzimuthTerms azimuth_term_sigmas = NoAzimuthTerms();
   // The bias's model sigma over what it would be with the terms known: how
@@ -318,12 +319,12 @@ struct RadarTruth {
   double azimuth_harmonic1_cos_rad = 0.0, azimuth_harmonic1_sin_rad = 0.0;
   double azimuth_harmonic2_cos_rad = 0.0, azimuth_harmonic2_sin_rad = 0.0;
   double azimuth_range_slope_rad_per_m = 0.0;
-  // The five above as core/azimuth_model.h terms.
-  AzimuthTerms Terms() const;
   // Levelling error: the antenna's up axis leans by tilt_rad toward the
   // azimuth tilt_direction_rad (clockwise from north).
   double tilt_rad = 0.0;
   double tilt_direction_rad = 0.0;
+  // The five above and the tilt as core/azimuth_model.h terms.
+  AzimuthTerms Terms() const;
 };
 
 // The truth behind one simulated flight.

@@ -57,7 +57,9 @@ struct BatchModel {
   // Azimuth error terms estimated beyond each radar's constant bias
   // (core/azimuth_model.h), each with a zero-mean Gaussian prior: the
   // harmonic coefficients with sigma azimuth_harmonic_prior_sigma_deg, the
-  // range slope with azimuth_range_slope_prior_sigma_deg_per_km. None: the
+  // range slope with azimuth_range_slope_prior_sigma_deg_per_km, each
+  // component of the tilt (3D radars only, TiltOnlyWithElevations) with
+  // azimuth_tilt_prior_sigma_deg. None: the
   // constant model, built exactly as before these terms existed.
   std::array<bool, kNumAzimuthTerms> azimuth_terms{};
   // --azimuth_model=auto: start from the constant model and add, radar by
@@ -68,6 +70,7 @@ struct BatchModel {
   std::vector<std::array<bool, kNumAzimuthTerms>> radar_azimuth_terms;
   double azimuth_harmonic_prior_sigma_deg = 5.0;
   double azimuth_range_slope_prior_sigma_deg_per_km = 2.0;
+  double azimuth_tilt_prior_sigma_deg = 3.0;
   // The drone log's terms, used when the log carries one.
   TelemetryModel telemetry;
 
@@ -80,8 +83,9 @@ struct BatchModel {
 };
 
 // Parses a list of azimuth terms: "constant", or a comma-separated list of
-// "harmonic" (first bearing harmonic), "harmonic2" (first and second) and
-// "range" (a slope in range); false with a reason otherwise.
+// "harmonic" (first bearing harmonic), "harmonic2" (first and second),
+// "range" (a slope in range) and "tilt" (the antenna's levelling error, 3D
+// radars); false with a reason otherwise.
 bool ParseAzimuthModel(const std::string& text,
                        std::array<bool, kNumAzimuthTerms>* terms,
                        std::string* why);
@@ -90,6 +94,12 @@ bool ParseAzimuthModelOption(const std::string& text, BatchModel* model,
                              std::string* why);
 // The inverse: "constant" or the list.
 std::string AzimuthModelName(const std::array<bool, kNumAzimuthTerms>& terms);
+
+// `model` with the tilt left out for every radar of `log` without an
+// elevation (a 2D radar: the tilt's signature is in the elevations, and its
+// azimuth lever tan(E) needs them); their ids in `left_out`.
+BatchModel TiltOnlyWithElevations(const FlightLog& log, const BatchModel& model,
+                                  std::vector<std::string>* left_out);
 
 // --height_model: "constant", "profile" or "auto", into `model`.
 bool ParseHeightModelOption(const std::string& text, BatchModel* model,

@@ -149,13 +149,16 @@ class RangeAzimuthElevationError {
 
 // The measurement model with azimuth error terms beyond the constant bias
 // (core/azimuth_model.h, BatchModel::azimuth_terms):
-//   azimuth = bearing + azimuth_bias + sum_k c_k f_k(bearing, slant),
-// bearing and slant the geometric ones (the slant without the range bias);
-// range and elevation as above. Used only when a term is estimated, so the
-// constant model keeps its own functors. Parameter blocks: knot_a[D],
-// knot_b[D], height[1] (D = 2 only), azimuth_bias[1], range_bias[1],
-// time_offset[1], then one block [1] per term in `terms`. Residuals:
-// [range, azimuth] (D = 2) or [range, azimuth, elevation] (D = 3).
+//   azimuth   = az'(d) + azimuth_bias + sum_k c_k f_k(bearing, slant),
+//   elevation = el'(d),
+// d the line of sight, bearing and slant the geometric ones (the slant
+// without the range bias), az' and el' its azimuth and elevation in the
+// antenna frame (TiltedAzimuthElevation with the tilt terms; the bearing and
+// elevation of d without them); range as above. Used only when a term is
+// estimated, so the constant model keeps its own functors. Parameter blocks:
+// knot_a[D], knot_b[D], height[1] (D = 2 only), azimuth_bias[1],
+// range_bias[1], time_offset[1], then one block [1] per term in `terms`.
+// Residuals: [range, azimuth] (D = 2) or [range, azimuth, elevation] (D = 3).
 class AzimuthModelError {
  public:
   AzimuthModelError(const MeasurementSample& s, int knot_dim,
@@ -180,18 +183,29 @@ class AzimuthModelError {
     residual[0] =
         (slant + p[scalars + 1][0] - T(s_.range_m)) / T(s_.sigma->range_m);
     const T bearing = ceres::atan2(d[0], d[1]);
-    T azimuth = bearing + azimuth_bias[0];
+    T tilt[2] = {T(0.0), T(0.0)};  // east, north
+    bool tilted = false;
+    T azimuth = azimuth_bias[0];
     for (size_t t = 0; t < terms_.size(); ++t) {
-      azimuth +=
-          p[scalars + 3 + t][0] * AzimuthTermBasis(terms_[t], bearing, slant);
+      const T& c = p[scalars + 3 + t][0];
+      if (IsTiltTerm(terms_[t])) {
+        tilt[terms_[t] == kTiltEast ? 0 : 1] = c;
+        tilted = true;
+      } else {
+        azimuth += c * AzimuthTermBasis(terms_[t], bearing, slant);
+      }
     }
+    T elevation = ceres::atan2(d[2], horizontal);
+    T antenna_azimuth = bearing;
+    if (tilted)
+      TiltedAzimuthElevation(tilt[0], tilt[1], d, &antenna_azimuth, &elevation);
     residual[1] =
-        NormalizeAngle(azimuth - T(s_.azimuth_rad)) / T(s_.sigma->azimuth_rad);
+        NormalizeAngle(antenna_azimuth + azimuth - T(s_.azimuth_rad)) /
+        T(s_.sigma->azimuth_rad);
     if (dim == 3) {
       residual[2] = std::isnan(s_.elevation_rad)
                         ? T(0.0)
-                        : NormalizeAngle(ceres::atan2(d[2], horizontal) -
-                                         T(s_.elevation_rad)) /
+                        : NormalizeAngle(elevation - T(s_.elevation_rad)) /
                               T(s_.sigma->elevation_rad);
     }
     return true;

@@ -49,7 +49,8 @@ std::string CorrectedMeasurementsCsv(const CsvTable& table,
 // The same with each radar's full azimuth model (`radars` indexed like
 // `network.radars`): with azimuth error terms the corrected azimuth is the
 // true bearing the model puts behind the measured one at its slant range
-// (TrueBearing, core/azimuth_model.h; the range less any range bias).
+// (TrueBearing, core/azimuth_model.h; the range less any range bias); with
+// tilt, the elevation column is corrected too (TrueBearingElevation).
 std::string CorrectedMeasurementsCsv(
     const CsvTable& table, const Network& network,
     const std::vector<RadarCalibration>& radars);
