@@ -11,6 +11,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/azimuth_model.h"
+#include "radarcal/estimators/azimuth_model_choice.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/cost_functions.h"
 #include "radarcal/estimators/diagnostics.h"
@@ -148,6 +149,26 @@ BatchOptions ConvergedOptions(const std::string& model) {
   return options;
 }
 
+// Each radar's bias error (deg) and every term in `terms` against the truth
+// (deg, deg/km for the slope) to 1e-6.
+void ExpectExact(const Calibration& c, const SimulationTruth& truth,
+                 const std::vector<int>& terms) {
+  for (int r = 0; r < 4; ++r) {
+    const RadarCalibration& rc = c.radars[r];
+    const AzimuthTerms values = truth.radars[r].Terms();
+    EXPECT_NEAR(RadToDeg(WrapToPi(rc.azimuth_correction_rad +
+                                  truth.radars[r].azimuth_bias_rad)),
+                0.0, 1e-6)
+        << "radar " << r;
+    for (int k : terms) {
+      EXPECT_NEAR((rc.azimuth_terms[k] - values[k]) * AzimuthTermUnitScale(k),
+                  0.0, 1e-6)
+          << "radar " << r << " " << AzimuthTermName(k);
+      EXPECT_GT(rc.azimuth_term_sigmas[k], 0.0);
+    }
+  }
+}
+
 TEST(AzimuthTilt, NoiseFreeFlightRecoversBiasAndTiltExactly) {
   const Problem problem = NoiseFreeTiltProblem();
   const SimulatedFlight flight = testing::SimulateOrFail(problem, 4);
@@ -155,20 +176,9 @@ TEST(AzimuthTilt, NoiseFreeFlightRecoversBiasAndTiltExactly) {
       CalibrateBatch(flight.log, ConvergedOptions("tilt"));
   ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
   EXPECT_EQ(result.calibration.azimuth_model, "tilt");
-  for (int r = 0; r < 4; ++r) {
-    const RadarCalibration& rc = result.calibration.radars[r];
-    const AzimuthTerms truth = flight.truth.radars[r].Terms();
-    EXPECT_NEAR(RadToDeg(WrapToPi(rc.azimuth_correction_rad +
-                                  flight.truth.radars[r].azimuth_bias_rad)),
-                0.0, 1e-6)
-        << "radar " << r;
-    for (int k : {kTiltEast, kTiltNorth}) {
-      EXPECT_NEAR(RadToDeg(rc.azimuth_terms[k] - truth[k]), 0.0, 1e-6)
-          << "radar " << r << " " << AzimuthTermName(k);
-      EXPECT_GT(rc.azimuth_term_sigmas[k], 0.0);
-    }
+  ExpectExact(result.calibration, flight.truth, {kTiltEast, kTiltNorth});
+  for (const RadarCalibration& rc : result.calibration.radars)
     EXPECT_TRUE(std::isnan(rc.azimuth_terms[kHarmonic1Cos]));
-  }
   // The constant model cannot: the tilt is several times its tolerance.
   const Calibration constant =
       CalibrateBatch(flight.log, ConvergedOptions("constant")).calibration;
@@ -195,21 +205,9 @@ TEST(AzimuthTilt, NoiseFreeFlightRecoversTiltWithTheOtherTerms) {
   const BatchResult result =
       CalibrateBatch(flight.log, ConvergedOptions("harmonic,range,tilt"));
   ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
-  for (int r = 0; r < 4; ++r) {
-    const RadarCalibration& rc = result.calibration.radars[r];
-    const AzimuthTerms truth = flight.truth.radars[r].Terms();
-    EXPECT_NEAR(RadToDeg(WrapToPi(rc.azimuth_correction_rad +
-                                  flight.truth.radars[r].azimuth_bias_rad)),
-                0.0, 1e-6)
-        << "radar " << r;
-    for (int k :
-         {kHarmonic1Cos, kHarmonic1Sin, kRangeSlope, kTiltEast, kTiltNorth}) {
-      // Degrees, and degrees per km for the slope.
-      EXPECT_NEAR((rc.azimuth_terms[k] - truth[k]) * AzimuthTermUnitScale(k),
-                  0.0, 1e-6)
-          << "radar " << r << " " << AzimuthTermName(k);
-    }
-  }
+  ExpectExact(
+      result.calibration, flight.truth,
+      {kHarmonic1Cos, kHarmonic1Sin, kRangeSlope, kTiltEast, kTiltNorth});
 }
 
 // apply with tilt: the corrected azimuth and elevation are the true bearing
@@ -315,6 +313,31 @@ TEST(AzimuthTilt, LeftOutForRadarsWithoutElevations) {
     EXPECT_EQ(a.radars[r].azimuth_correction_rad,
               b.radars[r].azimuth_correction_rad);
   }
+}
+
+// The automatic choice's rule: a failed tilt test calls for the tilt, alone
+// even when the range-slope test failed too (the tilt's azimuth error shows
+// there); without it the range slope is called for.
+TEST(AzimuthTilt, TiltTestsCallForTheTiltAlone) {
+  Calibration c;
+  c.estimator = "batch";
+  c.status = CalibrationStatus::kConverged;
+  c.radars.resize(2);
+  for (RadarCalibration& rc : c.radars) {
+    rc.azimuth_correction_rad = 0.0;
+    DiagnosticTest slope;
+    slope.name = kTestAzimuthRangeSlope;
+    slope.failed = true;
+    rc.diagnostics.tests.push_back(slope);
+  }
+  DiagnosticTest lean;
+  lean.name = kTestElevationHarmonic1;
+  lean.failed = true;
+  c.radars[0].diagnostics.tests.push_back(lean);
+  const std::vector<AzimuthTermSet> chosen = TermsCalledFor(c);
+  ASSERT_EQ(chosen.size(), 2u);
+  EXPECT_EQ(AzimuthModelName(chosen[0]), "tilt");
+  EXPECT_EQ(AzimuthModelName(chosen[1]), "range");
 }
 
 // --azimuth_model=auto on stress_tilt (R3 leans 1 deg): R3's elevation

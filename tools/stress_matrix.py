@@ -63,6 +63,7 @@ ROWS = [
     ("stress_bearing_harmonic", "default", [], "unmodelled"),
     ("stress_range_slope", "default", [], "unmodelled"),
     ("stress_tilt", "default", [], "unmodelled"),
+    ("stress_tilt", "--azimuth_model=tilt", ["--azimuth_model=tilt"], None),
 ]
 
 TARGET_EFFICIENCY = 1.15

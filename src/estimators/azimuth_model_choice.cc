@@ -36,6 +36,14 @@ std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c) {
       if (t.name == kTestElevationHarmonic1 || t.name == kTestAzimuthElevation)
         terms[kTiltEast] = terms[kTiltNorth] = true;
     }
+    // The tilt's azimuth error tilt tan(E) sin(b - d) is in none of the
+    // azimuth tests' regressors exactly: with tan(E) ~ height / range it
+    // shows as a range slope or a harmonic too. A radar that calls for the
+    // tilt gets the tilt alone; what it leaves is in that fit's diagnostics.
+    if (terms[kTiltEast]) {
+      terms.fill(false);
+      terms[kTiltEast] = terms[kTiltNorth] = true;
+    }
   }
   return chosen;
 }

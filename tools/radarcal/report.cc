@@ -95,6 +95,13 @@ std::string CalibrationTable(const Network& network,
                       rc.azimuth_term_sigmas[k] * scale) +
                (k == kRangeSlope ? " deg/km" : " deg");
       }
+      if (HasTilt(rc.azimuth_terms)) {
+        const double east = rc.azimuth_terms[kTiltEast];
+        const double north = rc.azimuth_terms[kTiltNorth];
+        out += Printf(" (tilt %.4f deg toward %.1f deg)",
+                      RadToDeg(std::hypot(east, north)),
+                      RadToDeg(WrapToTwoPi(std::atan2(east, north))));
+      }
       out += "\n";
     }
   }

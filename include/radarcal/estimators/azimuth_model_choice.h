@@ -3,7 +3,9 @@
 // model; each radar whose residual diagnostics find a bearing harmonic or a
 // range slope (a failed test, diagnostics.h) gets that term, a 3D radar whose
 // elevation varies with bearing or azimuth with elevation (the signatures of
-// an antenna that is not level) the tilt, and the flight is fitted again. A
+// an antenna that is not level) the tilt alone (the tilt's azimuth error also
+// shows in the range-slope and harmonic tests), and the flight is fitted
+// again. A
 // radar keeps its terms when
 //  - they are supported: sum (term / sigma)^2 against chi-square with one dof
 //    per term at the diagnostics' p threshold (a Wald test, the terms taken
