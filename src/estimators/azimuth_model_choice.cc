@@ -22,11 +22,13 @@ bool Any(const AzimuthTermSet& terms) {
   return false;
 }
 
-// The terms of the bearing (the harmonics), and of the range.
+// The harmonics of the bearing among `terms`. (A tilt's lean also shows in
+// the elevations, which separate it without bearings all around: it gets no
+// idealised arc.)
 std::vector<int> BearingTerms(const AzimuthTerms& terms) {
   std::vector<int> list;
-  for (int k = 0; k < kNumAzimuthTerms; ++k) {
-    if (k != kRangeSlope && !std::isnan(terms[k])) list.push_back(k);
+  for (int k : {kHarmonic1Cos, kHarmonic1Sin, kHarmonic2Cos, kHarmonic2Sin}) {
+    if (!std::isnan(terms[k])) list.push_back(k);
   }
   return list;
 }
@@ -93,7 +95,10 @@ std::string SpreadNeededText(const RadarCalibration& rc) {
             FixedText(s.range_sd_m, 0) + " m about " +
             FixedText(s.range_mean_m, 0) + " m; fly toward and away from it)";
   }
-  if (text.empty()) return "";
+  if (text.empty()) {
+    return "a tilt is separated by bearings spread around the radar at "
+           "elevations that change (circle it at more than one height)";
+  }
   return text + " would separate the terms to " +
          FixedText(kAutoTermInflationLimit, 1) + "x";
 }

@@ -61,7 +61,8 @@ void AddSpreadNeeded(const AzimuthTerms& terms, RouteSpread* spread);
 double ArcInflation(const AzimuthTerms& terms, double span_rad);
 
 // "bearings spread over at least 222 deg would separate it (they span 72
-// deg)", and likewise for ranges: what the route of `rc` lacks.
+// deg)", and likewise for ranges: what the route of `rc` lacks (for a tilt
+// alone, in words).
 std::string SpreadNeededText(const RadarCalibration& rc);
 
 // "auto: R1 harmonic, R3 range; the others constant" (or "auto: constant for
