@@ -82,6 +82,7 @@ add_library(radarcal
   src/estimators/crlb.cc
   src/estimators/epoch_average.cc
   src/estimators/azimuth_model_choice.cc
+  src/estimators/model_choice.cc
   src/estimators/batch.cc
   src/estimators/band_matrix.cc
   src/estimators/batch_problem.cc

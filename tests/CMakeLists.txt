@@ -65,6 +65,7 @@ add_test(NAME code_structure
           --layers --function_length 80 ${PROJECT_SOURCE_DIR})
 radarcal_test(azimuth_model_test)
 radarcal_test(height_model_test)
+radarcal_test(model_choice_test)
 
 # tools/bench_reference: its argument checks (the comparison is run by hand).
 add_test(NAME bench_reference_args

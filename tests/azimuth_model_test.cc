@@ -122,7 +122,7 @@ TEST(AzimuthModel, NoiseFreeFlightsRecoverEveryTermExactly) {
   for (bool three_d : {false, true}) {
     const Problem problem = NoiseFreeTermsProblem(three_d);
     const SimulatedFlight flight = testing::SimulateOrFail(problem, 4);
-    BatchOptions options;
+    BatchOptions options = testing::ConstantModelOptions();
     std::string why;
     ASSERT_TRUE(ParseAzimuthModel("harmonic2,range",
                                   &options.model.azimuth_terms, &why));

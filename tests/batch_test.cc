@@ -469,12 +469,14 @@ TEST(Batch, ReportsEachRadarsClutterShareAndBothSigmas) {
 // A drone climbing 20 -> 120 m seen by 2D radars (a height the model holds
 // constant): its range residuals look like dense clutter near the track, and
 // on this flight the mixture's solve does not converge. The calibration falls
-// back to quad_log and says so instead of failing.
+// back to quad_log and says so instead of failing (the constant model:
+// --model=auto fits the climb's profile instead).
 TEST(Batch, FallsBackToQuadLogWhenTheMixtureDoesNotSettle) {
   const Problem problem = testing::LoadProblem("stress_climb");
   const SimulatedFlight flight =
       SimulateOrFail(problem, 17797511264756998531ULL);
-  const BatchResult result = CalibrateBatch(flight.log, BatchOptions());
+  const BatchResult result =
+      CalibrateBatch(flight.log, testing::ConstantModelOptions());
   ASSERT_TRUE(result.calibration.IsUsable()) << result.calibration.message;
   bool warned = false;
   for (const std::string& w : result.calibration.warnings)

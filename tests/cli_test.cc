@@ -526,12 +526,14 @@ class TwoEstimatorExitTest : public CliTest {
   testing::CliResult Calibrate(const std::string& folder,
                                const std::string& estimator,
                                const std::string& out,
-                               const std::string& extra = "") {
+                               const std::string& extra = "",
+                               const std::string& more = "") {
     std::vector<std::string> args = {
         "calibrate", "--network=" + Dir(folder) + "/network.json",
         "--measurements=" + Dir(folder) + "/measurements.csv",
         "--output_dir=" + Dir(out), "--estimator=" + estimator};
     if (!extra.empty()) args.push_back(extra);
+    if (!more.empty()) args.push_back(more);
     return Run(args);
   }
 
@@ -578,8 +580,8 @@ TEST_F(TwoEstimatorExitTest, BaselineThatCannotRunExitsZeroWhenBatchWorks) {
 TEST_F(TwoEstimatorExitTest, BatchFailureExitsThreeEvenWhenTheBaselineWorks) {
   WriteFlight("full", false);
   // One Levenberg-Marquardt iteration cannot converge on this flight.
-  const testing::CliResult both =
-      Calibrate("full", "both", "out", "--max_iterations=1");
+  const testing::CliResult both = Calibrate(
+      "full", "both", "out", "--max_iterations=1", "--model=constant");
   EXPECT_EQ(both.code, 3) << both.out << both.err;
   EXPECT_EQ(both.err.rfind("radarcal: batch failed: ", 0), 0u) << both.err;
   EXPECT_EQ(both.err.find("epoch_average failed"), std::string::npos)

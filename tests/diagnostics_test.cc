@@ -102,9 +102,10 @@ TEST(BandMatrix, MatchesDenseCholesky) {
 // ---- end to end
 // --------------------------------------------------------------
 
-Calibration Calibrate(const Problem& problem, std::uint64_t seed,
-                      const BatchOptions& options = BatchOptions(),
-                      bool write_sigmas = false) {
+Calibration Calibrate(
+    const Problem& problem, std::uint64_t seed,
+    const BatchOptions& options = testing::ConstantModelOptions(),
+    bool write_sigmas = false) {
   SimulatedFlight flight;
   std::string error;
   SimulateOptions simulate;
@@ -170,7 +171,8 @@ TEST(Diagnostics, SigmaTestsNeedStatedSigmas) {
   EXPECT_FALSE(range.tested);
   EXPECT_NE(range.note.find("not testable"), std::string::npos);
   // The true sigmas stated: tested, close to 1, quiet.
-  const Calibration stated = Calibrate(problem, 3, BatchOptions(), true);
+  const Calibration stated =
+      Calibrate(problem, 3, testing::ConstantModelOptions(), true);
   for (int r = 0; r < 4; ++r) {
     for (const char* name : {kTestRangeSigma, kTestAzimuthSigma}) {
       const DiagnosticTest& t = TestOf(stated, r, name);
@@ -204,7 +206,7 @@ TEST(Diagnostics, NamesTheRadarWithARangeBias) {
   EXPECT_TRUE(AnyWarningHas(c, "radar R2: range residuals are offset"));
   EXPECT_TRUE(AnyWarningHas(c, "--estimate_range_bias"));
   // Estimated, the range bias is no longer a test.
-  BatchOptions options;
+  BatchOptions options = testing::ConstantModelOptions();
   options.model.estimate_range_bias = true;
   const Calibration fixed = Calibrate(problem, 4, options);
   EXPECT_FALSE(TestOf(fixed, 1, kTestRangeOffset).tested);
@@ -232,7 +234,7 @@ TEST(Diagnostics, TellsAClimbFromARangeBias) {
 }
 
 TEST(Diagnostics, FindsAWrongGivenHeight) {
-  BatchOptions options;
+  BatchOptions options = testing::ConstantModelOptions();
   options.model.target_height_m = 60.0;  // the drone flies at 20 m
   const Calibration c = Calibrate(LoadProblem("paper_4radar"), 7, options);
   EXPECT_EQ(Failed(c), std::set<std::string>{kTestHeightChange});
@@ -267,7 +269,8 @@ Calibration CalibrateEdited(std::uint64_t seed,
   SimulatedFlight flight =
       testing::SimulateOrFail(LoadProblem("paper_4radar"), seed);
   for (Measurement& m : flight.log.measurements) edit(&m);
-  return CalibrateBatch(flight.log, BatchOptions()).calibration;
+  return CalibrateBatch(flight.log, testing::ConstantModelOptions())
+      .calibration;
 }
 
 TEST(Diagnostics, NamesAnAzimuthDrift) {

@@ -238,7 +238,8 @@ TEST(HeightModel, AutoTakesTheProfileOnlyWhenTheTestCallsForIt) {
   const SimulatedFlight clean =
       testing::SimulateOrFail(testing::LoadProblem("paper_4radar"), 2);
   const BatchResult kept = CalibrateBatch(clean.log, automatic);
-  const BatchResult stated = CalibrateBatch(clean.log, BatchOptions());
+  const BatchResult stated =
+      CalibrateBatch(clean.log, testing::ConstantModelOptions());
   ASSERT_TRUE(kept.calibration.IsUsable());
   EXPECT_EQ(kept.calibration.height_model, "auto: constant");
   EXPECT_EQ(stated.calibration.height_model, "constant");

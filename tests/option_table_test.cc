@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "radarcal/study/study.h"
@@ -37,6 +38,7 @@ std::string OtherValue(OptionType type, const std::string& text,
         return text == "constant" ? "harmonic,range" : "constant";
       if (name == "height_model")
         return text == "constant" ? "profile" : "constant";
+      if (name == "model") return text == "auto" ? "constant" : "auto";
       break;
   }
   ADD_FAILURE() << "no other value for " << name;
@@ -57,9 +59,12 @@ void ExpectEveryFieldReadsAndWritesItsMember(
     const std::string other = OtherValue(field.type, text, field.name);
     ASSERT_TRUE(field.set(other, &options, &why)) << why;
     EXPECT_EQ(field.get(options), other);
-    // Only this field moved.
+    // Only this field moved (model sets the components that have a
+    // setting of their own: it is applied first, they override it).
+    const std::set<std::string> components = {"height_model", "azimuth_model"};
     for (const OptionField<Options>& rest : table) {
-      if (rest.name != field.name) {
+      if (rest.name != field.name &&
+          !(field.name == "model" && components.count(rest.name) > 0)) {
         EXPECT_EQ(rest.get(options), rest.get(defaults)) << rest.name;
       }
     }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -128,7 +129,11 @@ TEST_F(StudyTest, StatisticsOfASmallStudy) {
               number("detections"))
         << line;
     EXPECT_EQ(f[column["azimuth_model"]], "constant");
-    EXPECT_EQ(f[column["height_model"]], "constant");
+    EXPECT_EQ(f[column["height_model"]], "auto: constant");  // the default
+    EXPECT_TRUE(std::set<std::string>({"constant", "range_bias", "clock_offset",
+                                       "range_bias+clock_offset"})
+                    .count(f[column["nuisance_model"]]))
+        << line;
     const double after = number("error_deg");
     sum2 += after * after;
     ++rows;

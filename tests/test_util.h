@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "radarcal/estimators/batch.h"
+#include "radarcal/estimators/model_choice.h"
 #include "radarcal/sim/simulator.h"
 
 extern char** environ;
@@ -71,6 +73,15 @@ inline SimulatedFlight SimulateOrFail(const Problem& problem,
   EXPECT_TRUE(Simulate(problem, seed, SimulateOptions(), &flight, &error))
       << error;
   return flight;
+}
+
+// The batch estimator with every model component held (--model=constant):
+// for tests of one stated model, or of the estimator before --model=auto.
+inline BatchOptions ConstantModelOptions() {
+  BatchOptions options;
+  std::string why;
+  EXPECT_TRUE(ParseModelOption("constant", &options.model, &why)) << why;
+  return options;
 }
 
 struct CliResult {

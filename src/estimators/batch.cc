@@ -21,6 +21,7 @@
 #include "radarcal/estimators/diagnostics.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/initialization.h"
+#include "radarcal/estimators/model_choice.h"
 #include "radarcal/estimators/noise.h"
 #include "radarcal/estimators/radar_series.h"
 #include "radarcal/estimators/telemetry.h"
@@ -391,10 +392,10 @@ void Solve(const BatchOptions& options, BatchFit* fit,
     for (int r = 0; r < fit->num_radars(); ++r) {
       if (fit->counts[r] == 0) continue;
       converged.Watch(p.azimuth_bias(r), kBiasToleranceRad);
-      if (model.estimate_range_bias) {
+      if (model.EstimatesRangeBias(r)) {
         converged.Watch(p.range_bias(r), kRangeBiasToleranceM);
       }
-      if (model.estimate_time_offset) {
+      if (model.EstimatesTimeOffset(r)) {
         converged.Watch(p.time_offset(r), kTimeOffsetToleranceS);
       }
       // Azimuth error terms like the bias, a range slope by its effect at
@@ -697,12 +698,12 @@ void ReportRadars(const BatchOptions& options, const BatchFit& fit,
         information.Sigma(p.azimuth_bias(r));
     rc.azimuth_correction_sandwich_sigma_rad =
         information.SandwichSigma(p.azimuth_bias(r));
-    if (model.estimate_range_bias) {
+    if (model.EstimatesRangeBias(r)) {
       rc.range_bias_m = *p.range_bias(r);
       rc.range_bias_sigma_m =
           ReportedSigma(options, information, p.range_bias(r));
     }
-    if (model.estimate_time_offset) {
+    if (model.EstimatesTimeOffset(r)) {
       rc.time_offset_s = *p.time_offset(r);
       rc.time_offset_sigma_s =
           ReportedSigma(options, information, p.time_offset(r));
@@ -759,9 +760,9 @@ void Diagnose(const BatchOptions& options, const BatchFit& fit,
   for (int r = 0; r < fit.num_radars(); ++r) {
     const bool seen = fit.counts[r] > 0;
     d.time_offsets_s.push_back(
-        options.model.estimate_time_offset && seen ? *p.time_offset(r) : 0.0);
+        options.model.EstimatesTimeOffset(r) && seen ? *p.time_offset(r) : 0.0);
     d.range_biases_m.push_back(
-        options.model.estimate_range_bias && seen ? *p.range_bias(r) : 0.0);
+        options.model.EstimatesRangeBias(r) && seen ? *p.range_bias(r) : 0.0);
   }
   const std::vector<RadarDiagnostics> diagnostics =
       DiagnoseResiduals(d, options.diagnostics);
@@ -801,11 +802,15 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
   const KnotGrid& grid = fit.grid;
   const BatchParameters& p = fit.parameters;
   Calibration& c = result->calibration;
-  if (model.estimate_time_offset) {
+  if (model.AnyTimeOffset()) {
     c.warnings.push_back(
-        "clock offsets are relative: an offset common to all radars only "
-        "shifts the drone's track in time and is not observable, so their "
-        "mean is held at 0 s and the track's times carry that common offset");
+        std::string("clock offsets are relative: an offset common to all "
+                    "radars only shifts the drone's track in time and is not "
+                    "observable, so ") +
+        (model.radar_time_offset.empty()
+             ? "their mean is held at 0 s"
+             : "the radars without one (0 s) are the reference") +
+        " and the track's times carry that common offset");
   }
   if (have_uncertainty && information.marginal().singular) {
     c.warnings.push_back(
@@ -942,6 +947,14 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   c.azimuth_model = options.model.radar_azimuth_terms.empty()
                         ? AzimuthModelName(options.model.azimuth_terms)
                         : "per radar";
+  const BatchModel& model = options.model;
+  if (model.AnyRangeBias() || model.AnyTimeOffset()) {
+    c.nuisance_model =
+        model.radar_range_bias.empty() && model.radar_time_offset.empty()
+            ? NuisanceModelName(
+                  {model.estimate_range_bias, model.estimate_time_offset})
+            : "per radar";
+  }
   std::string why;
   if (!options.Check(&why)) return fail("invalid options: " + why);
   if (log.RadarsSeen() < 2)
@@ -991,6 +1004,163 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& options) {
   return result;
 }
 
+// The terms radar r estimates whatever the automatic choice finds: the
+// explicit ones (an automatic component starts without its term).
+std::vector<NuisanceTerms> StatedNuisanceTerms(const FlightLog& log,
+                                               const BatchModel& model) {
+  std::vector<NuisanceTerms> stated(log.network.radars.size());
+  for (size_t r = 0; r < stated.size(); ++r) {
+    const int i = static_cast<int>(r);
+    stated[r].range_bias = model.EstimatesRangeBias(i);
+    stated[r].clock_offset = model.EstimatesTimeOffset(i);
+  }
+  return stated;
+}
+
+// The terms to try beyond `stated`: those the fit's failed tests call for, of
+// the components chosen automatically; when the solve failed (not the input
+// or the start: c.knots says it got that far), a clock offset on every radar
+// (one beyond the knot interval can keep the fit from settling).
+std::vector<NuisanceTerms> NuisanceToTry(
+    const BatchModel& model, const Calibration& c,
+    const std::vector<NuisanceTerms>& stated) {
+  std::vector<NuisanceTerms> tried = stated;
+  const std::vector<NuisanceTerms> called = NuisanceCalledFor(c);
+  for (size_t r = 0; r < tried.size(); ++r) {
+    const bool failed = !c.IsUsable() && c.knots > 0;
+    if (ChoosesRangeBias(model) && called[r].range_bias)
+      tried[r].range_bias = true;
+    if (ChoosesTimeOffset(model) && (called[r].clock_offset || failed))
+      tried[r].clock_offset = true;
+  }
+  return tried;
+}
+
+// Of `tried`, the terms the fit `with` supports (model_choice.h), with a test
+// appended to `tests` per term beyond `stated`.
+std::vector<NuisanceTerms> SupportedNuisance(
+    const BatchOptions& options, const Calibration& without,
+    const Calibration& with, const std::vector<NuisanceTerms>& stated,
+    const std::vector<NuisanceTerms>& tried, std::vector<ModelTest>* tests) {
+  std::vector<NuisanceTerms> kept = stated;
+  for (size_t r = 0; r < tried.size(); ++r) {
+    const NuisanceTerms added{tried[r].range_bias && !stated[r].range_bias,
+                              tried[r].clock_offset && !stated[r].clock_offset};
+    if (added == NuisanceTerms{}) continue;
+    const NuisanceTerms supported =
+        TestNuisanceTerms(without, with, static_cast<int>(r), added,
+                          options.diagnostics.p_threshold, tests);
+    kept[r].range_bias = kept[r].range_bias || supported.range_bias;
+    kept[r].clock_offset = kept[r].clock_offset || supported.clock_offset;
+  }
+  return kept;
+}
+
+// The range-bias and clock-offset choice fits the flight at most this many
+// times beyond the fit without them (each round adds what the last one's
+// tests call for: a range bias on one radar can hide another's).
+constexpr int kMaxNuisanceFits = 4;
+
+// What the range-bias and clock-offset choice did: the model, the tests (those
+// dropped on the way, then the final fit's) and a warning per dropped term.
+void ReportNuisanceChoice(const Network& network,
+                          const std::vector<ModelTest>& dropped,
+                          const std::vector<ModelTest>& final_tests,
+                          const std::string& note, Calibration* c) {
+  const std::vector<NuisanceTerms> fitted = NuisanceFitted(*c);
+  c->nuisance_model = DescribeNuisanceChoice(network, fitted);
+  for (const ModelTest& t : dropped) {
+    const int r = network.FindRadar(t.radar);
+    const bool still = r >= 0 && c->IsUsable() &&
+                       (t.term == "range_bias" ? fitted[r].range_bias
+                                               : fitted[r].clock_offset);
+    c->warnings.push_back(
+        "model: radar " + t.radar + ": " + t.term + " " + t.reason +
+        (still ? "; estimated all the same: the fit without it failed"
+               : "; not estimated"));
+  }
+  if (!note.empty()) c->warnings.push_back("model: " + note);
+  c->model_tests = dropped;
+  double height_growth = 0.0;
+  for (const ModelTest& t : final_tests) {
+    if (!t.kept) continue;
+    c->model_tests.push_back(t);
+    if (t.height_inflation > height_growth) height_growth = t.height_inflation;
+  }
+  if (height_growth > kTermInflationLimit) {
+    c->warnings.push_back(
+        "model: the terms added trade against the drone height (its sigma "
+        "grew " +
+        FixedText(height_growth, 1) +
+        "x with them); the corrections' sigmas include it, the height itself "
+        "is weakly determined");
+  }
+}
+
+// --model=auto's range bias and clock offset (model_choice.h): the fit
+// without them, then at most two more, with the terms the tests (or the
+// failure) call for and without those that are not kept.
+BatchResult FitChosenNuisanceModel(const FlightLog& log,
+                                   const BatchOptions& options) {
+  const std::vector<NuisanceTerms> stated =
+      StatedNuisanceTerms(log, options.model);
+  BatchOptions fitted = options;
+  fitted.model = WithNuisanceTerms(options.model, stated);
+  BatchResult result = FitBatchOnce(log, fitted);
+  const Calibration without = result.calibration;
+  std::vector<NuisanceTerms> tried =
+      NuisanceToTry(options.model, without, stated);
+  std::vector<ModelTest> tests, dropped;
+  std::string note;
+  std::vector<NuisanceTerms> accepted = stated, banned(stated.size());
+  for (int round = 0; round < kMaxNuisanceFits && tried != accepted; ++round) {
+    fitted.model = WithNuisanceTerms(options.model, tried);
+    BatchResult with = FitBatchOnce(log, fitted);
+    if (!with.calibration.IsUsable()) {
+      if (accepted == stated && without.IsUsable()) {
+        note = "the fit with " + DescribeNuisanceChoice(log.network, tried) +
+               " failed (" + with.calibration.message + "); kept without";
+      }
+      break;
+    }
+    tests.clear();
+    const std::vector<NuisanceTerms> kept = SupportedNuisance(
+        options, without, with.calibration, stated, tried, &tests);
+    for (const ModelTest& t : tests) {
+      if (t.kept) continue;
+      dropped.push_back(t);
+      const int r = log.network.FindRadar(t.radar);
+      (t.term == "range_bias" ? banned[r].range_bias : banned[r].clock_offset) =
+          true;
+    }
+    // Removing one fault can reveal the next: the refit's tests of the
+    // radars still without a term call for more (never one dropped before).
+    std::vector<NuisanceTerms> next =
+        NuisanceToTry(options.model, with.calibration, kept);
+    // A fit that failed without the terms keeps its last usable one.
+    if (kept == tried || !result.calibration.IsUsable()) {
+      result = std::move(with);
+      accepted = tried;
+    }
+    tried = std::move(next);
+    for (size_t r = 0; r < tried.size(); ++r) {
+      tried[r].range_bias = tried[r].range_bias && !banned[r].range_bias;
+      tried[r].clock_offset = tried[r].clock_offset && !banned[r].clock_offset;
+    }
+  }
+  ReportNuisanceChoice(log.network, dropped, tests, note, &result.calibration);
+  return result;
+}
+
+// One fit with the azimuth, height and explicit terms `options` states: its
+// range bias and clock offset chosen (--model=auto) or as stated.
+BatchResult FitStatedAzimuthModel(const FlightLog& log,
+                                  const BatchOptions& options) {
+  if (!ChoosesRangeBias(options.model) && !ChoosesTimeOffset(options.model))
+    return FitBatchOnce(log, options);
+  return FitChosenNuisanceModel(log, options);
+}
+
 // --azimuth_model=auto (azimuth_model_choice.h): the constant fit, then at
 // most two more, with the terms the diagnostics call for and without those
 // that are not kept.
@@ -1000,13 +1170,13 @@ BatchResult FitChosenAzimuthModel(const FlightLog& log,
   stated.model.auto_azimuth_model = false;
   stated.model.azimuth_terms.fill(false);
   stated.model.radar_azimuth_terms.clear();
-  BatchResult result = FitBatchOnce(log, stated);
+  BatchResult result = FitStatedAzimuthModel(log, stated);
   std::vector<AzimuthTermSet> chosen = TermsCalledFor(result.calibration);
   const std::vector<AzimuthTermSet> none(chosen.size(), AzimuthTermSet{});
   std::vector<std::string> notes;
   for (int round = 0; round < 2 && chosen != none; ++round) {
     stated.model.radar_azimuth_terms = chosen;
-    BatchResult with = FitBatchOnce(log, stated);
+    BatchResult with = FitStatedAzimuthModel(log, stated);
     if (!with.calibration.IsUsable()) {
       notes.push_back(
           "the fit with the terms the diagnostics call for failed "
@@ -1042,7 +1212,8 @@ BatchResult FitChosenAzimuthModel(const FlightLog& log,
 // (--azimuth_model=auto) or as stated.
 BatchResult FitStatedHeightModel(const FlightLog& log,
                                  const BatchOptions& options) {
-  if (!options.model.auto_azimuth_model) return FitBatchOnce(log, options);
+  if (!ChoosesAzimuthModel(options.model))
+    return FitStatedAzimuthModel(log, options);
   return FitChosenAzimuthModel(log, options);
 }
 
@@ -1068,9 +1239,13 @@ BatchResult FitChosenHeightModel(const FlightLog& log,
   stated.model.auto_height_model = false;
   stated.model.height_profile = false;
   BatchResult constant = FitStatedHeightModel(log, stated);
-  if (log.HasElevation()) return constant;
+  // 3D knots carry the height; a stated height leaves nothing to choose.
+  if (log.HasElevation() || options.model.target_height_m) return constant;
   const DiagnosticTest* test = FailedHeightTest(constant.calibration);
   const bool failed = !constant.calibration.IsUsable();
+  // A fit that failed before its solve (input, start: no knots) is not the
+  // height's doing.
+  if (failed && constant.calibration.knots <= 0) return constant;
   if (test == nullptr && !failed) {
     constant.calibration.height_model = "auto: constant";
     return constant;
@@ -1100,15 +1275,27 @@ BatchResult FitChosenHeightModel(const FlightLog& log,
 
 BatchModel FittedModel(const BatchModel& model, const Calibration& c) {
   BatchModel fitted = model;
-  if (model.auto_height_model) {
+  if (ChoosesHeightModel(model)) {
     fitted.auto_height_model = false;
     fitted.height_profile = c.height_profile;
   }
+  if (!c.IsUsable()) return fitted;
+  if (ChoosesAzimuthModel(model)) {
+    fitted.auto_azimuth_model = false;
+    fitted.radar_azimuth_terms.assign(c.radars.size(), {});
+    for (size_t r = 0; r < c.radars.size(); ++r) {
+      for (int k = 0; k < kNumAzimuthTerms; ++k)
+        fitted.radar_azimuth_terms[r][k] =
+            !std::isnan(c.radars[r].azimuth_terms[k]);
+    }
+  }
+  if (ChoosesRangeBias(model) || ChoosesTimeOffset(model))
+    fitted = WithNuisanceTerms(fitted, NuisanceFitted(c));
   return fitted;
 }
 
 BatchResult CalibrateBatch(const FlightLog& log, const BatchOptions& options) {
-  BatchResult result = options.model.auto_height_model
+  BatchResult result = ChoosesHeightModel(options.model)
                            ? FitChosenHeightModel(log, options)
                            : FitStatedHeightModel(log, options);
   Calibration& c = result.calibration;

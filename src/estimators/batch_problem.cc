@@ -35,7 +35,8 @@ bool BatchModel::Check(std::string* why) const {
         vertical_motion_sigma_mps2 <= 1e3)) {
     return fail("vertical_motion_sigma_mps2 must lie in (0, 1000]");
   }
-  if ((height_profile || auto_height_model) && target_height_m) {
+  // auto with a known height has nothing to choose: the height is held.
+  if (height_profile && target_height_m) {
     return fail("height_model=" + HeightModelName(*this) +
                 " estimates the drone height; it cannot be combined with "
                 "target_height_m");
@@ -391,17 +392,21 @@ void AddAzimuthTerms(BuildContext& b) {
 }
 
 // One scalar nuisance per radar (a range bias, a clock offset): estimated with
-// a zero-mean prior of `prior_sigma`, or held at zero. Returns the estimated
-// blocks, which are also appended to the variable blocks.
+// a zero-mean prior of `prior_sigma` where `estimate` says so, else held at
+// zero. Returns the estimated blocks, which are also appended to the variable
+// blocks; `all` tells whether every radar with data estimates one.
 std::vector<double*> AddRadarScalars(BuildContext& b,
                                      double* (*block)(BatchParameters*, int),
-                                     bool estimate, double prior_sigma) {
+                                     bool (BatchModel::*estimate)(int) const,
+                                     double prior_sigma, bool* all = nullptr) {
   std::vector<double*> estimated;
+  if (all != nullptr) *all = true;
   for (int r = 0; r < b.num_radars(); ++r) {
     if (!b.HasData(r)) continue;
     double* x = block(b.p, r);
     b.problem->AddParameterBlock(x, 1);
-    if (!estimate) {
+    if (!(b.model.*estimate)(r)) {
+      if (all != nullptr) *all = false;
       b.problem->SetParameterBlockConstant(x);
       continue;
     }
@@ -418,16 +423,19 @@ std::vector<double*> AddRadarScalars(BuildContext& b,
 void AddRangeBiases(BuildContext& b) {
   AddRadarScalars(
       b, [](BatchParameters* p, int r) { return p->range_bias(r); },
-      b.model.estimate_range_bias, b.model.range_bias_prior_sigma_m);
+      &BatchModel::EstimatesRangeBias, b.model.range_bias_prior_sigma_m);
 }
 
-// Each radar's clock offset, their mean held at zero: only differences are
-// observable.
+// Each radar's clock offset. Only differences are observable: when every
+// radar estimates one their mean is held at zero, else the radars held at 0 s
+// are the reference.
 void AddClockOffsets(BuildContext& b) {
+  bool all = true;
   const std::vector<double*> offsets = AddRadarScalars(
       b, [](BatchParameters* p, int r) { return p->time_offset(r); },
-      b.model.estimate_time_offset, b.model.time_offset_prior_sigma_s);
-  if (offsets.empty()) return;
+      &BatchModel::EstimatesTimeOffset, b.model.time_offset_prior_sigma_s,
+      &all);
+  if (offsets.empty() || !all) return;
   b.blocks->priors.push_back(b.problem->AddResidualBlock(
       new MeanClockOffsetError(static_cast<int>(offsets.size()),
                                kMeanClockOffsetSigmaS),

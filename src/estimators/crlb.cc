@@ -65,10 +65,10 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& model,
   for (int r = 0; r < num_radars; ++r) {
     result.azimuth_bias_sigma_rad[r] =
         information.Sigma(parameters.azimuth_bias(r));
-    if (model.estimate_range_bias)
+    if (model.EstimatesRangeBias(r))
       result.range_bias_sigma_m[r] =
           information.Sigma(parameters.range_bias(r));
-    if (model.estimate_time_offset) {
+    if (model.EstimatesTimeOffset(r)) {
       result.time_offset_sigma_s[r] =
           information.Sigma(parameters.time_offset(r));
     }

@@ -599,15 +599,16 @@ void Diagnoser::PlanLayout() {
       ++l.inliers[m.radar];
   }
   if (fit_.knot_dim == 2 && fit_.height_free) l.height = l.num_globals++;
-  auto globals = [&](bool estimated, std::vector<int>* index) {
+  auto globals = [&](auto estimated, std::vector<int>* index) {
     index->assign(n, -1);
     for (int r = 0; r < n; ++r) {
-      if (estimated && l.inliers[r] > 0) (*index)[r] = l.num_globals++;
+      if (estimated(r) && l.inliers[r] > 0) (*index)[r] = l.num_globals++;
     }
   };
-  globals(true, &l.bias);
-  globals(fit_.model.estimate_range_bias, &l.range_bias);
-  globals(fit_.model.estimate_time_offset, &l.time_offset);
+  const BatchModel& model = fit_.model;
+  globals([](int) { return true; }, &l.bias);
+  globals([&](int r) { return model.EstimatesRangeBias(r); }, &l.range_bias);
+  globals([&](int r) { return model.EstimatesTimeOffset(r); }, &l.time_offset);
   l.tests.assign(n, {});
   l.offsets.assign(n, {});
   for (int r = 0; r < n; ++r) {
@@ -615,8 +616,8 @@ void Diagnoser::PlanLayout() {
     setup.knot_dim = fit_.knot_dim;
     setup.height_free = fit_.height_free;
     setup.height_order = options_.height_change_order;
-    setup.estimate_range_bias = fit_.model.estimate_range_bias;
-    setup.estimate_time_offset = fit_.model.estimate_time_offset;
+    setup.estimate_range_bias = model.EstimatesRangeBias(r);
+    setup.estimate_time_offset = model.EstimatesTimeOffset(r);
     setup.modelled = fit_.model.AzimuthTermsOf(r);
     int size = 0;
     if (l.inliers[r] >= options_.min_residuals) {
@@ -846,16 +847,22 @@ void Diagnoser::AddPriors(NuisanceInformation* info) const {
   }
   double offset_sum = 0.0;
   std::vector<int> offsets;
+  bool all = true;  // every tested radar estimates a clock offset
   for (int r = 0; r < num_radars(); ++r) {
     prior(layout_.range_bias[r], fit_.range_biases_m[r], 0.0,
           model.range_bias_prior_sigma_m);
     prior(layout_.time_offset[r], fit_.time_offsets_s[r], 0.0,
           model.time_offset_prior_sigma_s);
-    if (layout_.time_offset[r] < 0) continue;
+    if (layout_.time_offset[r] < 0) {
+      all = all && layout_.bias[r] < 0;
+      continue;
+    }
     offsets.push_back(layout_.time_offset[r]);
     offset_sum += fit_.time_offsets_s[r];
   }
-  // The clock offsets' mean, held at 0 (MeanClockOffsetError).
+  // The clock offsets' mean, held at 0 (MeanClockOffsetError) when every
+  // radar has one; else the radars held at 0 s are the reference.
+  if (!all) return;
   const double scale = 1.0 / (offsets.size() * kMeanClockOffsetSigmaS);
   for (int a : offsets) {
     info->global_gradient(a) -= scale * scale * offset_sum;

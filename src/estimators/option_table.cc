@@ -7,15 +7,19 @@
 #include <cmath>
 #include <limits>
 
+#include "radarcal/estimators/model_choice.h"
+
 namespace radarcal {
 namespace {
 
 // Every field of these structs is a setting in a table below (or, for the
 // baseline's target height and start radar and batch's per-radar azimuth
-// terms, derived by the caller; auto_azimuth_model is set by azimuth_model,
-// height_profile and auto_height_model by height_model). A
+// terms, range biases and clock offsets, derived by the caller;
+// auto_azimuth_model is set by azimuth_model, height_profile and
+// auto_height_model by height_model, auto_range_bias and auto_time_offset by
+// model and the estimate_ switches). A
 // new field changes the size: add it to its table, then update the size here.
-static_assert(sizeof(BatchModel) == 152 + sizeof(TelemetryModel),
+static_assert(sizeof(BatchModel) == 272 + sizeof(TelemetryModel),
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
                                           sizeof(ceres::Solver::Options) + 32 +
@@ -98,15 +102,17 @@ OptionField<Options> Int(const char* name, const char* help,
           }};
 }
 
+// `also` runs after each set (an explicit switch that overrides --model).
 template <typename Options>
 OptionField<Options> Bool(const char* name, const char* help,
-                          std::function<bool&(Options&)> field) {
+                          std::function<bool&(Options&)> field,
+                          std::function<void(Options&)> also = nullptr) {
   return {name, help, OptionType::kBool,
           [field](const Options& o) {
             Options copy = o;
             return std::string(field(copy) ? "true" : "false");
           },
-          [field](const std::string& text, Options* o, std::string* why) {
+          [field, also](const std::string& text, Options* o, std::string* why) {
             if (text == "true" || text == "1") {
               field(*o) = true;
             } else if (text == "false" || text == "0") {
@@ -115,6 +121,7 @@ OptionField<Options> Bool(const char* name, const char* help,
               *why = "'" + text + "' is not true or false";
               return false;
             }
+            if (also) also(*o);
             return true;
           }};
 }
@@ -138,6 +145,24 @@ OptionTable<BatchOptions> MakeBatchTable() {
   using O = BatchOptions;
   // clang-format off
   return {
+    // First: the per-component settings below, set after it, override it.
+    Named<O>("model", "batch: the whole model: auto (every component chosen "
+             "from the residual tests: --height_model=auto, "
+             "--azimuth_model=auto, and per radar a range bias and a clock "
+             "offset where its range_offset / clock_offset test fails and a "
+             "refit supports it) | constant (one height, one azimuth bias per "
+             "radar, nothing else: the estimator before auto) | a "
+             "comma-separated list of profile, harmonic, harmonic2, range, "
+             "range_bias, clock_offset (estimated, range_bias and "
+             "clock_offset on every radar; the components not listed "
+             "constant), plus auto (the components not listed chosen). "
+             "--height_model, --azimuth_model, --estimate_range_bias and "
+             "--estimate_time_offset, when given, override it for their "
+             "component",
+             [](const O& o) { return o.model.model; },
+             [](const std::string& text, O* o, std::string* why) {
+               return ParseModelOption(text, &o->model, why);
+             }),
     Double<O>("knot_interval_s", "batch: trajectory knot spacing, seconds",
               [](O& o) -> double& { return o.model.knot_interval_s; }),
     Double<O>("segment_gap_s", "batch: a gap longer than this, seconds, in "
@@ -172,15 +197,25 @@ OptionTable<BatchOptions> MakeBatchTable() {
               "acceleration averaged over one knot interval, m/s^2",
               [](O& o) -> double& {
                 return o.model.vertical_motion_sigma_mps2; }),
-    Bool<O>("estimate_range_bias", "batch: estimate a constant range bias per "
-            "radar",
-            [](O& o) -> bool& { return o.model.estimate_range_bias; }),
+    Bool<O>("estimate_range_bias", "batch: estimate a constant range bias on "
+            "every radar (true) or on none (false); overrides --model's "
+            "choice of it",
+            [](O& o) -> bool& { return o.model.estimate_range_bias; },
+            [](O& o) {
+              o.model.auto_range_bias = false;
+              o.model.radar_range_bias.clear();
+            }),
     Double<O>("range_bias_prior_sigma_m", "batch: prior sigma of a range "
               "bias, metres",
               [](O& o) -> double& { return o.model.range_bias_prior_sigma_m; }),
-    Bool<O>("estimate_time_offset", "batch: estimate a clock offset per radar "
-            "(stamp = true time + offset); keep it below the knot interval",
-            [](O& o) -> bool& { return o.model.estimate_time_offset; }),
+    Bool<O>("estimate_time_offset", "batch: estimate a clock offset on every "
+            "radar (stamp = true time + offset; true) or on none (false); "
+            "overrides --model's choice of it",
+            [](O& o) -> bool& { return o.model.estimate_time_offset; },
+            [](O& o) {
+              o.model.auto_time_offset = false;
+              o.model.radar_time_offset.clear();
+            }),
     Double<O>("time_offset_prior_sigma_s", "batch: prior sigma of a clock "
               "offset, seconds",
               [](O& o) -> double& {

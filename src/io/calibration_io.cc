@@ -177,6 +177,21 @@ OrderedJson CalibrationToJson(const Calibration& c) {
   if (!c.message.empty()) j["message"] = c.message;
   if (!c.azimuth_model.empty()) j["azimuth_model"] = c.azimuth_model;
   if (!c.height_model.empty()) j["height_model"] = c.height_model;
+  if (!c.nuisance_model.empty()) j["nuisance_model"] = c.nuisance_model;
+  if (!c.model_tests.empty()) {
+    j["model_tests"] = OrderedJson::array();
+    for (const ModelTest& t : c.model_tests) {
+      j["model_tests"].push_back(
+          {{"term", t.term},
+           {"radar_id", t.radar},
+           {"wald_statistic", JsonNumberOrNull(t.statistic)},
+           {"p_value", JsonNumberOrNull(t.p_value)},
+           {"bias_sigma_growth", JsonNumberOrNull(t.inflation)},
+           {"height_sigma_growth", JsonNumberOrNull(t.height_inflation)},
+           {"kept", t.kept},
+           {"reason", t.reason}});
+    }
+  }
   j["radars"] = OrderedJson::array();
   for (const RadarCalibration& r : c.radars)
     j["radars"].push_back(RadarToJson(r, usable));
@@ -353,6 +368,7 @@ bool CalibrationsFromJson(const std::string& path, const nlohmann::json& json,
     f.OptionalString("message", &c.message);
     f.OptionalString("azimuth_model", &c.azimuth_model);
     f.OptionalString("height_model", &c.height_model);
+    f.OptionalString("nuisance_model", &c.nuisance_model);
     const nlohmann::json* radars = f.Array("radars", true);
     if (!f.ok()) {
       *error = f.error();

@@ -105,6 +105,7 @@ nlohmann::ordered_json OutcomeToJson(const EstimatorOutcome& o) {
   e["outliers"] = o.outliers;
   if (!o.azimuth_models.empty()) e["azimuth_models"] = o.azimuth_models;
   if (!o.height_model.empty()) e["height_model"] = o.height_model;
+  if (!o.nuisance_models.empty()) e["nuisance_models"] = o.nuisance_models;
   if (!o.diagnostics.empty())
     e["diagnostics"] = DiagnosticsToJson(o.diagnostics);
   return e;
@@ -135,6 +136,9 @@ EstimatorOutcome OutcomeFromJson(const nlohmann::json& e, size_t radars,
     o.azimuth_models = e.at("azimuth_models").get<std::vector<std::string>>();
   if (e.contains("height_model"))
     o.height_model = e.at("height_model").get<std::string>();
+  if (e.contains("nuisance_models")) {
+    o.nuisance_models = e.at("nuisance_models").get<std::vector<std::string>>();
+  }
   const auto sized = [radars](size_t n) { return n == radars; };
   *complete = o.iterations_key != "iterations" &&
               sized(o.azimuth_correction_deg.size()) &&
@@ -143,7 +147,8 @@ EstimatorOutcome OutcomeFromJson(const nlohmann::json& e, size_t radars,
               sized(o.detections.size()) && sized(o.detections_used.size()) &&
               sized(o.outliers.size()) &&
               (o.diagnostics.empty() || sized(o.diagnostics.size())) &&
-              (o.azimuth_models.empty() || sized(o.azimuth_models.size()));
+              (o.azimuth_models.empty() || sized(o.azimuth_models.size())) &&
+              (o.nuisance_models.empty() || sized(o.nuisance_models.size()));
   return o;
 }
 
@@ -229,7 +234,8 @@ const std::vector<std::string>& RunsColumns() {
       "lm_iterations",
       "gauss_newton_iterations",
       "azimuth_model",
-      "height_model"};
+      "height_model",
+      "nuisance_model"};
   return columns;
 }
 
@@ -277,6 +283,7 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
         IterationCells(o, &line);
         line.Text(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
             .Text(o.height_model)
+            .Text(o.nuisance_models.empty() ? "" : o.nuisance_models[r])
             .AppendTo(&csv);
       }
     }

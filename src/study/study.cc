@@ -15,6 +15,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/number_text.h"
+#include "radarcal/estimators/model_choice.h"
 #include "radarcal/estimators/option_table.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/json.h"
@@ -99,6 +100,8 @@ EstimatorOutcome Outcome(const Calibration& c, const SimulationTruth& truth) {
       for (int k = 0; k < kNumAzimuthTerms; ++k)
         terms[k] = !std::isnan(rc.azimuth_terms[k]);
       o.azimuth_models.push_back(AzimuthModelName(terms));
+      o.nuisance_models.push_back(NuisanceModelName(
+          {std::isfinite(rc.range_bias_m), std::isfinite(rc.time_offset_s)}));
     }
   }
   // The residual tests that ran, per radar (none: no list at all).
@@ -214,7 +217,7 @@ RunRecord RunOneFlight(const Problem& problem, const StudyOptions& options,
   record.crlb_deg.assign(problem.radars.size(), kNaN);
   const Calibration batch =
       CalibrateBatch(flight.log, options.batch).calibration;
-  // The bound of the model fitted (--height_model=auto: the one it chose).
+  // The bound of the model fitted (auto: the one it chose; FittedModel).
   if (simulated && options.with_crlb) {
     const std::vector<double> bound =
         CrlbAtTruth(flight, FittedModel(options.batch.model, batch))

@@ -142,9 +142,14 @@ bool SetOption(const OptionTable<T>& table, const std::string& name,
 Options OptionsFromKeywords(const py::kwargs& kwargs, const Network& network,
                             double known_height_m) {
   Options o;
+  // model first: a per-component keyword given with it overrides it.
+  std::vector<std::pair<std::string, std::string>> keywords;
   for (const auto& [key, value] : kwargs) {
     const std::string name = py::str(key).cast<std::string>();
-    const std::string text = OptionText(value);
+    const auto at = name == "model" ? keywords.begin() : keywords.end();
+    keywords.insert(at, {name, OptionText(value)});
+  }
+  for (const auto& [name, text] : keywords) {
     if (name == "approximation_radar") {
       o.approximation_radar = text;
       continue;
@@ -419,7 +424,8 @@ py::object Crlb(const py::object& flight_or_simulation,
     py::gil_scoped_release release;
     const BatchResult result = CalibrateBatch(flight.log, o.batch);
     if (result.calibration.IsUsable()) {
-      crlb = CrlbAtEstimate(flight.log, o.batch.model, result);
+      crlb = CrlbAtEstimate(
+          flight.log, FittedModel(o.batch.model, result.calibration), result);
     } else {
       failure = result.calibration.message;
     }

@@ -91,13 +91,17 @@ std::vector<std::string> RegisterTable(const OptionTable<Options>& table) {
   return names;
 }
 
-// Sets every field of `table` from its flag.
+// Sets the fields of `table` whose flag was given, in table order (a flag
+// left at its default leaves the struct's default, which is the same value):
+// --model comes first, so a per-component flag given with it overrides it.
 template <typename Options>
 bool FromFlags(const OptionTable<Options>& table, Options* options,
                std::string* why) {
   for (const OptionField<Options>& field : table) {
-    std::string text;
-    CHECK(gflags::GetCommandLineOption(field.name.c_str(), &text));
+    gflags::CommandLineFlagInfo info;
+    CHECK(gflags::GetCommandLineFlagInfo(field.name.c_str(), &info));
+    if (info.is_default) continue;
+    const std::string& text = info.current_value;
     if (!field.set(text, options, why)) {
       *why = "--" + field.name + ": " + *why;
       return false;

@@ -84,6 +84,18 @@ std::string CalibrationTable(const Network& network,
       out += c.estimator + " azimuth model: " + c.azimuth_model + "\n";
     if (c.height_model != "constant" && !c.height_model.empty())
       out += c.estimator + " height model: " + c.height_model + "\n";
+    if (c.nuisance_model != "constant" && !c.nuisance_model.empty()) {
+      out += c.estimator + " range bias and clock offset: " + c.nuisance_model +
+             "\n";
+    }
+    for (const ModelTest& t : c.model_tests) {
+      out += c.estimator + " " + t.radar + " " + t.term +
+             Printf(": Wald %.1f, p = %.2g", t.statistic, t.p_value) +
+             (std::isfinite(t.inflation)
+                  ? Printf(", sigma growth %.2fx", t.inflation)
+                  : std::string()) +
+             (t.kept ? ": kept" : ": dropped, " + t.reason) + "\n";
+    }
     for (const RadarCalibration& rc : c.radars) {
       if (!rc.HasAzimuthTerms()) continue;
       out += c.estimator + " " + rc.id + " azimuth model:";

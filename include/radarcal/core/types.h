@@ -203,6 +203,21 @@ struct RadarCalibration {
   bool HasAzimuthTerms() const;
 };
 
+// One test of the automatic model choice (batch, --model=auto): a term added
+// to a radar, its Wald test and separation, and whether it was kept.
+struct ModelTest {
+  std::string term;         // "range_bias", "clock_offset"
+  std::string radar;        // the radar's id
+  double statistic = kNaN;  // Wald: (estimate / sigma)^2, chi-square 1 dof
+  double p_value = kNaN;    // of the statistic
+  // The growth of its radar's bias sigma and of the drone height's sigma over
+  // the fit without it (NaN: no such fit, or no estimated height).
+  double inflation = kNaN;
+  double height_inflation = kNaN;
+  bool kept = false;
+  std::string reason;  // why it was dropped ("" when kept)
+};
+
 // What an estimator returns: one entry per radar of the network, in network
 // order.
 struct Calibration {
@@ -220,6 +235,12 @@ struct Calibration {
   std::string height_model;
   // True when that model put the height at every knot (a 2D profile).
   bool height_profile = false;
+  // Each radar's range bias and clock offset ("constant", a list, or "auto:
+  // ..." with what the automatic choice did per radar); empty for the
+  // baseline.
+  std::string nuisance_model;
+  // The tests of the automatic choice of range bias and clock offset.
+  std::vector<ModelTest> model_tests;
 
   // Solver report. `iterations` counts what `iterations_key` names, the key
   // it has in the files: "lm_iterations" (batch: Levenberg-Marquardt

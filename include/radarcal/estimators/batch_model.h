@@ -19,6 +19,10 @@ namespace radarcal {
 
 // What is estimated and what is held fixed (kept apart from how it is solved).
 struct BatchModel {
+  // --model as given (model_choice.h): it set the height, azimuth, range-bias
+  // and clock-offset fields below, which explicit per-component flags may
+  // then override. The default, auto, chooses every component.
+  std::string model = "auto";
   double knot_interval_s = 1.0;  // spacing of the trajectory knots
   // A gap longer than this with no measurement from any radar splits the
   // trajectory into independent segments (the biases stay shared).
@@ -45,12 +49,24 @@ struct BatchModel {
   bool height_profile = false;
   // --height_model=auto: the constant height, or the profile when the constant
   // fit's height-change diagnostic fails (batch.h).
-  bool auto_height_model = false;
+  bool auto_height_model = true;
   double vertical_motion_sigma_mps2 = 0.1;
   bool estimate_range_bias = false;
   double range_bias_prior_sigma_m = 10.0;
   bool estimate_time_offset = false;
   double time_offset_prior_sigma_s = 1.0;
+  // --model=auto's range bias and clock offset (model_choice.h): start
+  // without them and add them per radar where the residual tests call for
+  // them and a refit supports them. An explicit --estimate_range_bias or
+  // --estimate_time_offset clears its flag.
+  bool auto_range_bias = true;
+  bool auto_time_offset = true;
+  // Per radar, whether it estimates a range bias / clock offset (set by the
+  // automatic choice; empty: estimate_range_bias / estimate_time_offset for
+  // every radar). Clock offsets are held to a zero mean only when every radar
+  // with data estimates one; otherwise those held at 0 s are the reference.
+  std::vector<bool> radar_range_bias;
+  std::vector<bool> radar_time_offset;
   // Use the hand-written Jacobian for 2D knots (same model as the autodiff
   // functor).
   bool analytic_derivatives = true;
@@ -62,7 +78,7 @@ struct BatchModel {
   std::array<bool, kNumAzimuthTerms> azimuth_terms{};
   // --azimuth_model=auto: start from the constant model and add, radar by
   // radar, the terms its residual diagnostics call for (batch.h).
-  bool auto_azimuth_model = false;
+  bool auto_azimuth_model = true;
   // Per radar, the terms that radar gets (set by the automatic choice; empty:
   // azimuth_terms for every radar).
   std::vector<std::array<bool, kNumAzimuthTerms>> radar_azimuth_terms;
@@ -77,6 +93,13 @@ struct BatchModel {
   const std::array<bool, kNumAzimuthTerms>& AzimuthTermsOf(int r) const;
   // True when some radar estimates a term.
   bool HasAzimuthTerms() const;
+  // Whether radar r estimates a range bias / a clock offset
+  // (model_choice.cc).
+  bool EstimatesRangeBias(int r) const;
+  bool EstimatesTimeOffset(int r) const;
+  // True when some radar does.
+  bool AnyRangeBias() const;
+  bool AnyTimeOffset() const;
 };
 
 // Parses a list of azimuth terms: "constant", or a comma-separated list of

@@ -51,6 +51,10 @@ struct EstimatorOutcome {
   // The drone height model it was fitted with (Calibration::height_model:
   // "constant", "profile", "auto: ..."); empty when the estimator has none.
   std::string height_model;
+  // Per radar: the range bias and clock offset it was fitted with
+  // ("constant", "range_bias", "clock_offset", "range_bias+clock_offset";
+  // --model=auto chooses them); empty when the estimator has none.
+  std::vector<std::string> nuisance_models;
   // Per radar: its residual tests that ran (batch); empty when none did.
   std::vector<std::vector<DiagnosticOutcome>> diagnostics;
 };
