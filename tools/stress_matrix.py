@@ -41,13 +41,13 @@ ROWS = [
     ("stress_sigma_misfit", "default", [], None),
     ("stress_dropouts", "default", [], None),
     ("stress_clock_offset", "--estimate_time_offset", ["--estimate_time_offset"], None),
-    ("stress_clock_offset", "none", [], "stress_clock_offset/--estimate_time_offset"),
+    ("stress_clock_offset", "none", ["--model=constant"], "stress_clock_offset/--estimate_time_offset"),
     ("stress_clock_offset_large", "--estimate_time_offset",
      ["--estimate_time_offset"], None),
-    ("stress_clock_offset_large", "none", [],
+    ("stress_clock_offset_large", "none", ["--model=constant"],
      "stress_clock_offset_large/--estimate_time_offset"),
     ("stress_range_bias", "--estimate_range_bias", ["--estimate_range_bias"], None),
-    ("stress_range_bias", "none", [], "stress_range_bias/--estimate_range_bias"),
+    ("stress_range_bias", "none", ["--model=constant"], "stress_range_bias/--estimate_range_bias"),
     ("stress_2radar", "default", [], None),
     ("stress_compass_180", "default", [], None),
     ("stress_short_90s", "default", [], None),
@@ -56,7 +56,7 @@ ROWS = [
     # The drone height of 2D radars (issue 13): a climb needs the height profile;
     # antennas on terrain need nothing but the terrain-true height bound.
     ("stress_climb", "--height_model=profile", ["--height_model=profile"], None),
-    ("stress_climb", "none", [], "stress_climb/--height_model=profile"),
+    ("stress_climb", "none", ["--model=constant"], "stress_climb/--height_model=profile"),
     ("stress_terrain", "default", [], None),
     # Deviations the batch model does not represent by default (issue 13): the
     # bound is that of the same flight without them.

@@ -1017,17 +1017,28 @@ std::vector<NuisanceTerms> StatedNuisanceTerms(const FlightLog& log,
   return stated;
 }
 
+// A fitted clutter share this large is no clutter the flight has (the
+// stress problems' densest is 25%) but a model that misses the track.
+constexpr double kAstrayClutterShare = 0.45;
+
 // The terms to try beyond `stated`: those the fit's failed tests call for, of
 // the components chosen automatically; when the solve failed (not the input
-// or the start: c.knots says it got that far), a clock offset on every radar
-// (one beyond the knot interval can keep the fit from settling).
+// or the start: c.knots says it got that far) or went astray, a clock offset
+// on every radar (one beyond the knot interval can keep the fit from
+// settling).
 std::vector<NuisanceTerms> NuisanceToTry(
     const BatchModel& model, const Calibration& c,
     const std::vector<NuisanceTerms>& stated) {
   std::vector<NuisanceTerms> tried = stated;
   const std::vector<NuisanceTerms> called = NuisanceCalledFor(c);
+  // A mixture that calls half a radar's detections clutter is a fit gone
+  // astray just as well (stress_clock_offset_large: offsets beyond the knot
+  // interval, and the residual tests on the remaining inliers see nothing).
+  bool astray = false;
+  for (const RadarCalibration& rc : c.radars)
+    astray = astray || rc.clutter_share >= kAstrayClutterShare;
   for (size_t r = 0; r < tried.size(); ++r) {
-    const bool failed = !c.IsUsable() && c.knots > 0;
+    const bool failed = (!c.IsUsable() && c.knots > 0) || astray;
     if (ChoosesRangeBias(model) && called[r].range_bias)
       tried[r].range_bias = true;
     if (ChoosesTimeOffset(model) && (called[r].clock_offset || failed))

@@ -196,10 +196,17 @@ BatchModel WithNuisanceTerms(const BatchModel& model,
   // least half the clocks are off, the rest agreeing is the weaker
   // assumption (stress_clock_offset_large: a subset left 3.1x the bound, all
   // radars 1.02x), so every radar gets one.
-  int clocks = 0;
-  for (const NuisanceTerms& t : terms) clocks += t.clock_offset ? 1 : 0;
-  if (terms.size() >= 3 && 2 * clocks >= static_cast<int>(terms.size()))
-    all_clock = true;
+  // Likewise range biases: with half the radars' ranges biased, the others
+  // being exact is the weaker assumption (stress_range_bias: a subset left
+  // 1.6x the bound, all radars 1.0x).
+  int clocks = 0, ranges = 0;
+  for (const NuisanceTerms& t : terms) {
+    clocks += t.clock_offset ? 1 : 0;
+    ranges += t.range_bias ? 1 : 0;
+  }
+  const int n = static_cast<int>(terms.size());
+  if (n >= 3 && 2 * clocks >= n) all_clock = true;
+  if (n >= 3 && 2 * ranges >= n) all_range = true;
   // Every radar: the global switch, built exactly as the explicit flag.
   if (all_range) {
     stated.radar_range_bias.clear();
@@ -246,20 +253,19 @@ NuisanceTerms TestNuisanceTerms(const Calibration& without,
                        before.azimuth_correction_model_sigma_rad);
     height = Growth(with.target_height_sigma_m, without.target_height_sigma_m);
   }
+  auto test = [&](const char* term, double estimate, double sigma) {
+    tests->push_back(TestTerm(term, estimate, sigma, inflation, p_threshold));
+    tests->back().radar = rc.id;
+    tests->back().height_inflation = height;
+    return tests->back().kept;
+  };
   NuisanceTerms kept;
-  if (added.range_bias) {
-    tests->push_back(TestTerm("range_bias", rc.range_bias_m,
-                              rc.range_bias_sigma_m, inflation, p_threshold));
-    tests->back().radar = rc.id;
-    tests->back().height_inflation = height;
-    kept.range_bias = tests->back().kept;
-  }
+  if (added.range_bias)
+    kept.range_bias =
+        test("range_bias", rc.range_bias_m, rc.range_bias_sigma_m);
   if (added.clock_offset) {
-    tests->push_back(TestTerm("clock_offset", rc.time_offset_s,
-                              rc.time_offset_sigma_s, inflation, p_threshold));
-    tests->back().radar = rc.id;
-    tests->back().height_inflation = height;
-    kept.clock_offset = tests->back().kept;
+    kept.clock_offset =
+        test("clock_offset", rc.time_offset_s, rc.time_offset_sigma_s);
   }
   return kept;
 }
