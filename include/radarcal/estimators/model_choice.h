@@ -19,14 +19,18 @@
 //    term (kTermInflationLimit when the Wald p-value is below the threshold
 //    squared; the azimuth choice's rule);
 // otherwise it is dropped with a warning that says why, and the flight is
-// fitted once more with the terms that stay. The drone height's sigma growth
+// fitted once more with the terms that stay. Each refit's tests may call for
+// more (kMaxNuisanceFits refits at most, batch.cc); a term called for on at
+// least half the radars (of 3 or more) goes on every radar
+// (WithNuisanceTerms). The drone height's sigma growth
 // is reported too: range biases on most radars of a 2D network trade against
 // the height (stress_range_bias: 0.6 -> 14 m) while the biases' sigmas do not
 // move (the bound 0.0452 -> 0.0454 deg), so it warns instead of dropping
 // them; a height that changes is the height model's (--height_model=auto,
-// fitted around this choice). When the fit without them fails
-// (a clock offset beyond the knot interval can keep it from settling), every
-// radar gets a clock offset, and the same rules decide which keep it.
+// fitted around this choice). When the fit without them fails in its solve,
+// or its mixture calls nearly half a radar's detections clutter (a clock
+// offset beyond the knot interval), every radar gets a clock offset, and the
+// same rules decide which keep it.
 #ifndef RADARCAL_ESTIMATORS_MODEL_CHOICE_H_
 #define RADARCAL_ESTIMATORS_MODEL_CHOICE_H_
 
