@@ -66,6 +66,7 @@ add_test(NAME code_structure
 radarcal_test(azimuth_model_test)
 radarcal_test(azimuth_tilt_test)
 radarcal_test(height_model_test)
+radarcal_test(model_choice_test)
 
 # tools/bench_reference: its argument checks (the comparison is run by hand).
 add_test(NAME bench_reference_args
