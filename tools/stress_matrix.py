@@ -40,6 +40,15 @@ ROWS = [
     ("stress_mixture", "default", [], None),
     ("stress_sigma_misfit", "default", [], None),
     ("stress_dropouts", "default", [], None),
+    # Faults the automatic model choice covers (the default, --model=auto):
+    # the default row, the explicit flag, and the constant model.
+    ("stress_clock_offset", "default", [], None),
+    ("stress_clock_offset_small", "default", [], None),
+    ("stress_clock_offset_large", "default", [], None),
+    ("stress_range_bias", "default", [], None),
+    ("stress_range_bias_small", "default", [], None),
+    ("stress_climb", "default", [], None),
+    ("stress_climb_small", "default", [], None),
     ("stress_clock_offset", "--estimate_time_offset", ["--estimate_time_offset"], None),
     ("stress_clock_offset", "none", ["--model=constant"], "stress_clock_offset/--estimate_time_offset"),
     ("stress_clock_offset_large", "--estimate_time_offset",
@@ -58,12 +67,19 @@ ROWS = [
     ("stress_climb", "--height_model=profile", ["--height_model=profile"], None),
     ("stress_climb", "none", ["--model=constant"], "stress_climb/--height_model=profile"),
     ("stress_terrain", "default", [], None),
-    # Deviations the batch model does not represent by default (issue 13): the
-    # bound is that of the same flight without them.
-    ("stress_bearing_harmonic", "default", [], "unmodelled"),
-    ("stress_range_slope", "default", [], "unmodelled"),
-    ("stress_tilt", "default", [], "unmodelled"),
+    # Azimuth errors the automatic choice models where the route separates
+    # them (issue 13); on the paper route a harmonic and a range slope stay
+    # unseparated (the bound is the model's fitted, constant when auto keeps
+    # it), and the explicit term's row shows the price.
+    ("stress_bearing_harmonic", "default", [], "unseparated"),
+    ("stress_bearing_harmonic", "--azimuth_model=harmonic", ["--azimuth_model=harmonic"], None),
+    ("stress_bearing_harmonic_circle", "default", [], None),
+    ("stress_range_slope", "default", [], "unseparated"),
+    ("stress_range_slope", "--azimuth_model=range", ["--azimuth_model=range"], None),
+    ("stress_tilt", "default", [], None),
+    ("stress_tilt_small", "default", [], None),
     ("stress_tilt", "--azimuth_model=tilt", ["--azimuth_model=tilt"], None),
+    ("single_radar_log", "default", [], None),
 ]
 
 TARGET_EFFICIENCY = 1.15
@@ -157,8 +173,8 @@ def main():
         batch, efficiency = row_cells(stats["batch"], runs, crlb, True)
         nees = stats["batch"]["all_radars"]["nees"]
         failed = stats["batch"]["failed_runs"]
-        if covering == "unmodelled":
-            verdict = "not modelled yet"
+        if covering == "unseparated":
+            verdict = "the route cannot separate it"
         elif covering:
             verdict = "model lacks the fault"
         else:

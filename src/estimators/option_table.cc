@@ -152,7 +152,7 @@ OptionTable<BatchOptions> MakeBatchTable() {
              "offset where its range_offset / clock_offset test fails and a "
              "refit supports it) | constant (one height, one azimuth bias per "
              "radar, nothing else: the estimator before auto) | a "
-             "comma-separated list of profile, harmonic, harmonic2, range, "
+             "comma-separated list of profile, harmonic, harmonic2, range, tilt, "
              "range_bias, clock_offset (estimated, range_bias and "
              "clock_offset on every radar; the components not listed "
              "constant), plus auto (the components not listed chosen). "
