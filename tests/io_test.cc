@@ -16,6 +16,7 @@
 #include "radarcal/io/calibration_io.h"
 #include "radarcal/io/csv.h"
 #include "radarcal/io/file_util.h"
+#include "radarcal/io/format.h"
 #include "radarcal/io/measurements_io.h"
 #include "radarcal/io/network_io.h"
 #include "radarcal/io/schema.h"
@@ -596,6 +597,24 @@ TEST_F(IoTest, TextReadersAgreeWithFileReaders) {
               1e-9);
   EXPECT_FALSE(ParseCalibrations("{}", "c", &results, &error));
   EXPECT_EQ(error, "c:/results: required list is missing");
+}
+
+}  // namespace
+}  // namespace radarcal
+
+namespace radarcal {
+namespace {
+
+// Free text in an output table (a study's model columns, "harmonic,range")
+// is quoted as RFC 4180 has it, so that pandas reads one cell; plain text is
+// left as it is.
+TEST(CsvLineTest, QuotedCellsHoldCommasAndQuotes) {
+  std::string csv;
+  CsvLine line;
+  line.Quoted("harmonic,range").Quoted("auto: constant").Quoted("a \"b\"");
+  line.Quoted("").Text("1");
+  line.AppendTo(&csv);
+  EXPECT_EQ(csv, "\"harmonic,range\",auto: constant,\"a \"\"b\"\"\",,1\n");
 }
 
 }  // namespace

@@ -35,6 +35,14 @@ CsvLine& CsvLine::Text(const std::string& text) {
   return *this;
 }
 
+CsvLine& CsvLine::Quoted(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return Text(text);
+  std::string quoted = "\"";
+  for (char c : text)
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return Text(quoted + "\"");
+}
+
 CsvLine& CsvLine::Fixed(double value, int decimals) {
   return Text(FormatFixed(value, decimals));
 }

@@ -281,9 +281,9 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
             .Integer(o.detections_used[r])
             .Integer(o.outliers[r]);
         IterationCells(o, &line);
-        line.Text(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
-            .Text(o.height_model)
-            .Text(o.nuisance_models.empty() ? "" : o.nuisance_models[r])
+        line.Quoted(o.azimuth_models.empty() ? "" : o.azimuth_models[r])
+            .Quoted(o.height_model)
+            .Quoted(o.nuisance_models.empty() ? "" : o.nuisance_models[r])
             .AppendTo(&csv);
       }
     }

@@ -17,10 +17,14 @@ std::string FormatFixed(double value, int decimals);
 // measured, not estimated).
 std::string FormatCell(double value, int decimals);
 
-// One CSV line built field by field (no quoting: radarcal's CSV has none).
+// One CSV line built field by field (no quoting: radarcal's CSV inputs have
+// none; only free text in an output table is quoted, by Quoted).
 class CsvLine {
  public:
   CsvLine& Text(const std::string& text);
+  // A free-text cell of an output table ("harmonic,range"): in double quotes,
+  // inner quotes doubled (RFC 4180), when it holds a comma, quote or newline.
+  CsvLine& Quoted(const std::string& text);
   CsvLine& Fixed(double value, int decimals);  // FormatFixed
   CsvLine& Cell(double value, int decimals);   // FormatCell: "" for NaN
   CsvLine& Integer(long long value);
