@@ -165,18 +165,27 @@ double PetalReach(const Planner& planner, const std::vector<int>& radars,
   return 0.0;
 }
 
-// One loop of petals from the cluster's centre, one per direction to its
-// radars (directions within 25 deg merged); false with fewer than 2 petals.
-bool PetalLoop(const Planner& planner, const PlanCluster& cluster,
-               std::vector<Eigen::Vector2d>* loop) {
-  const Eigen::Vector2d c = cluster.centre_enu_m;
+// (angle about c, radar) of `radars`, in angle order.
+std::vector<std::pair<double, int>> ByAngle(const Planner& planner,
+                                            const Eigen::Vector2d& c,
+                                            const std::vector<int>& radars) {
   std::vector<std::pair<double, int>> by_angle;
-  for (int r : cluster.radars) {
+  for (int r : radars) {
     const Eigen::Vector2d d =
         planner.network.radars[r].position_enu_m.head<2>() - c;
     by_angle.push_back({std::atan2(d.y(), d.x()), r});
   }
   std::sort(by_angle.begin(), by_angle.end());
+  return by_angle;
+}
+
+// One loop of petals from the cluster's centre, one per direction to its
+// radars (directions within 25 deg merged); false with fewer than 2 petals.
+bool PetalLoop(const Planner& planner, const PlanCluster& cluster,
+               std::vector<Eigen::Vector2d>* loop) {
+  const Eigen::Vector2d c = cluster.centre_enu_m;
+  const std::vector<std::pair<double, int>> by_angle =
+      ByAngle(planner, c, cluster.radars);
   const double w = 2.0 * planner.options.turn_radius_m;
   loop->clear();
   double last_angle = -1e9;
@@ -262,13 +271,8 @@ bool RadarOrbit(const Planner& planner, const std::vector<int>& radars, int r,
 bool OrbitLoop(const Planner& planner, const PlanCluster& cluster,
                std::vector<Eigen::Vector2d>* loop) {
   const Eigen::Vector2d c = cluster.centre_enu_m;
-  std::vector<std::pair<double, int>> by_angle;
-  for (int r : cluster.owned) {
-    const Eigen::Vector2d d =
-        planner.network.radars[r].position_enu_m.head<2>() - c;
-    by_angle.push_back({std::atan2(d.y(), d.x()), r});
-  }
-  std::sort(by_angle.begin(), by_angle.end());
+  const std::vector<std::pair<double, int>> by_angle =
+      ByAngle(planner, c, cluster.owned);
   const int others = OrbitWitnesses(cluster);
   loop->clear();
   for (const auto& [angle, r] : by_angle) {
