@@ -51,6 +51,10 @@ TEST(DroneLogReader, RefusesBadInputWithItsLine) {
             "or height out of range");
   EXPECT_EQ(ReadError(head + "1,54.35,18.64,30\n1,54.35,18.64,30\n"),
             "drone_log.csv:3: time does not increase");
+  // The fuzzer's: a fix at 86 deg south, 15,000 km from the origin.
+  EXPECT_EQ(ReadError(head + "0,54.35,18.64,30\n1,-86,18.7,26\n"),
+            "drone_log.csv:3: fix too far from the network origin (ENU beyond "
+            "1,000 km, or up beyond 20 km)");
   EXPECT_EQ(ReadError(head + "1,54.35,18.64,30\n"),
             "drone_log.csv:2: a drone log needs at least 2 fixes");
   EXPECT_NE(ReadError("time_s,lat_deg,lon_deg\n0,54,18\n")

@@ -95,6 +95,16 @@ bool ParseRow(const std::vector<std::string_view>& f, const Layout& l,
   fix->position_enu_m =
       frame.ToEnu({lat, lon, ellipsoid ? h : origin.height_m});
   if (!ellipsoid) fix->position_enu_m.z() = h;
+  // As route.csv's waypoints: within the limits of a position (core/limits.h);
+  // a fix on the far side of the Earth has an ENU up of thousands of km.
+  if (!(fix->position_enu_m.head<2>().lpNorm<Eigen::Infinity>() <=
+        limits::kMaxHorizontalM) ||
+      !(std::abs(fix->position_enu_m.z()) <= limits::kMaxAbsHeightM)) {
+    *why =
+        "fix too far from the network origin (ENU beyond 1,000 km, or up "
+        "beyond 20 km)";
+    return false;
+  }
   double s[5] = {kNaN, kNaN, kNaN, kNaN, kNaN};
   for (int i = 0; i < 5; ++i) {
     if (l.sigma[i] < 0 || f[l.sigma[i]].empty()) continue;

@@ -38,7 +38,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data,
     FuzzAssert(i == 0 || telemetry.fixes[i - 1].time_s < f.time_s,
                "times do not increase");
     FuzzAssert(f.position_enu_m.allFinite(), "position not finite");
-    FuzzAssert(std::abs(f.position_enu_m.z()) < 1e7, "height out of range");
+    FuzzAssert(f.position_enu_m.head<2>().lpNorm<Eigen::Infinity>() <=
+                       limits::kMaxHorizontalM &&
+                   std::abs(f.position_enu_m.z()) <= limits::kMaxAbsHeightM,
+               "position outside its limits (core/limits.h)");
     for (int k = 0; k < 3; ++k) {
       const double s = f.sigma_enu_m[k];
       FuzzAssert(std::isnan(s) || (s > 0.0 && s < 1e4),
