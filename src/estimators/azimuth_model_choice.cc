@@ -131,6 +131,11 @@ std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c) {
   return chosen;
 }
 
+bool TermSeparated(double inflation, double p, double p_threshold) {
+  return inflation <= kAutoTermInflationLimit ||
+         (inflation <= kTermInflationLimit && p < p_threshold * p_threshold);
+}
+
 std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
   double statistic = 0.0;
   int dof = 0;
@@ -142,10 +147,7 @@ std::string TermRejection(const RadarCalibration& rc, double p_threshold) {
   if (dof == 0) return "";
   const double p = ChiSquareSurvival(statistic, dof);
   const double inflation = rc.azimuth_term_inflation;
-  const bool separated =
-      inflation <= kAutoTermInflationLimit ||
-      (inflation <= kTermInflationLimit && p < p_threshold * p_threshold);
-  if (!separated) {
+  if (!TermSeparated(inflation, p, p_threshold)) {
     const double grow = std::isfinite(inflation) ? inflation : 0.0;
     return "not separated from the bias by the route (its bias sigma would "
            "grow " +

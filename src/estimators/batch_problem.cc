@@ -101,15 +101,23 @@ bool ParseAzimuthModelOption(const std::string& text, BatchModel* model,
   return ParseAzimuthModel(text, &model->azimuth_terms, why);
 }
 
+std::vector<std::string> CommaItems(const std::string& text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    items.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return items;
+}
+
 bool ParseAzimuthModel(const std::string& text,
                        std::array<bool, kNumAzimuthTerms>* terms,
                        std::string* why) {
   terms->fill(false);
   if (text == "constant") return true;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t end = std::min(text.find(',', start), text.size());
-    const std::string part = text.substr(start, end - start);
+  for (const std::string& part : CommaItems(text)) {
     if (part == "harmonic" || part == "harmonic2") {
       (*terms)[kHarmonic1Cos] = (*terms)[kHarmonic1Sin] = true;
       if (part == "harmonic2")
@@ -124,7 +132,6 @@ bool ParseAzimuthModel(const std::string& text,
              "range, tilt)";
       return false;
     }
-    start = end + 1;
   }
   return true;
 }

@@ -45,25 +45,11 @@ constexpr const char* kModelGrammar =
     "auto, constant, or a comma-separated list of auto, profile, harmonic, "
     "harmonic2, range, tilt, range_bias, clock_offset";
 
-// The items of a comma-separated list ("" items included).
-std::vector<std::string> Items(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t end = std::min(text.find(',', start), text.size());
-    items.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return items;
-}
-
 // The rule the azimuth choice uses too (azimuth_model_choice.h): a term that
 // costs its bias more than kAutoTermInflationLimit must be overwhelmingly
 // there. An unknown inflation (no fit without it) passes.
 bool Separated(double inflation, double p, double p_threshold) {
-  if (std::isnan(inflation)) return true;
-  return inflation <= kAutoTermInflationLimit ||
-         (inflation <= kTermInflationLimit && p < p_threshold * p_threshold);
+  return std::isnan(inflation) || TermSeparated(inflation, p, p_threshold);
 }
 
 // The larger of two sigmas' growth; NaN when either is unknown.
@@ -128,7 +114,7 @@ bool ParseModelOption(const std::string& text, BatchModel* model,
   bool automatic = false;
   bool azimuth = false;
   std::set<std::string> seen;
-  const std::vector<std::string> items = Items(text);
+  const std::vector<std::string> items = CommaItems(text);
   for (const std::string& item : items) {
     std::array<bool, kNumAzimuthTerms> terms{};
     std::string unused;

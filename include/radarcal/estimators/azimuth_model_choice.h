@@ -42,6 +42,11 @@ inline constexpr double kAutoTermInflationLimit = 1.5;
 
 using AzimuthTermSet = std::array<bool, kNumAzimuthTerms>;
 
+// The keep rule of a fitted term: its radar's bias sigma grows by at most
+// kAutoTermInflationLimit, or kTermInflationLimit when its Wald p-value is
+// below the threshold squared (false for a NaN inflation).
+bool TermSeparated(double inflation, double p, double p_threshold);
+
 // Per radar, the terms its failed diagnostics call for.
 std::vector<AzimuthTermSet> TermsCalledFor(const Calibration& c);
 

@@ -105,6 +105,9 @@ struct BatchModel {
   bool AnyTimeOffset() const;
 };
 
+// The items of a comma-separated option value ("" items included).
+std::vector<std::string> CommaItems(const std::string& text);
+
 // Parses a list of azimuth terms: "constant", or a comma-separated list of
 // "harmonic" (first bearing harmonic), "harmonic2" (first and second),
 // "range" (a slope in range) and "tilt" (the antenna's levelling error, 3D
