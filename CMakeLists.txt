@@ -85,6 +85,7 @@ add_library(radarcal
   src/estimators/model_choice.cc
   src/estimators/batch.cc
   src/estimators/band_matrix.cc
+  src/estimators/banded_solver.cc
   src/estimators/batch_problem.cc
   src/estimators/cost_functions.cc
   src/estimators/diagnostics.cc

@@ -34,6 +34,7 @@ std::string OtherValue(OptionType type, const std::string& text,
       if (name == "linear_solver") return "cgnr";
       if (name == "baseline_height_model") return "known_height";
       if (name == "covariance") return text == "model" ? "sandwich" : "model";
+      if (name == "solver") return text == "ceres" ? "banded" : "ceres";
       if (name == "azimuth_model")
         return text == "constant" ? "harmonic,range" : "constant";
       if (name == "height_model")

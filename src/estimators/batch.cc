@@ -17,6 +17,7 @@
 #include "radarcal/core/median.h"
 #include "radarcal/core/number_text.h"
 #include "radarcal/estimators/azimuth_model_choice.h"
+#include "radarcal/estimators/banded_solver.h"
 #include "radarcal/estimators/clutter_mixture.h"
 #include "radarcal/estimators/diagnostics.h"
 #include "radarcal/estimators/information.h"
@@ -294,7 +295,11 @@ struct BatchFit {
   std::vector<std::unique_ptr<ceres::LossFunctionWrapper>> problem_losses;
   bool mixture_fitted = false;
   int iterations = 0;  // solver iterations, all solves
+  SolverKind solver_used = SolverKind::kCeres;
+  std::string banded_refusal;  // why SolveBanded refused, if it did
   BuiltProblem built;
+  // For --solver=banded: set up at the first solve of `built`.
+  std::unique_ptr<BandedSolver> banded;
   // The measurement blocks that are not outliers.
   std::vector<ceres::ResidualBlockId> inliers;
 
@@ -382,6 +387,7 @@ void BuildProblem(const BatchOptions& options, BatchFit* fit) {
         loss, ceres::DO_NOT_TAKE_OWNERSHIP));
     problem_losses.push_back(fit->problem_losses.back().get());
   }
+  fit->banded.reset();
   fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
                      problem_losses, &fit->parameters);
 }
@@ -414,6 +420,22 @@ void Solve(const BatchOptions& options, BatchFit* fit,
       converged.Watch(p.height(), kHeightToleranceM);
     solver.callbacks.push_back(&converged);
     solver.update_state_every_iteration = true;
+  }
+  fit->solver_used = SolverKind::kCeres;
+  if (options.solver_kind == SolverKind::kBanded &&
+      fit->banded_refusal.empty()) {
+    if (fit->banded == nullptr) {
+      fit->banded = std::make_unique<BandedSolver>();
+      const auto is_knot = [&p](const double* b) { return p.IsKnot(b); };
+      fit->banded->Init(fit->built.problem.get(), is_knot,
+                        &fit->banded_refusal);
+    }
+    if (fit->banded_refusal.empty() &&
+        fit->banded->Solve(solver, summary, &fit->banded_refusal)) {
+      fit->solver_used = SolverKind::kBanded;
+      return;
+    }
+    VLOG(1) << "banded solver refused: " << fit->banded_refusal;
   }
   ceres::Solve(solver, fit->built.problem.get(), summary);
   VLOG(1) << summary->FullReport();
@@ -889,6 +911,21 @@ void ReportFlight(const BatchOptions& options, const BatchFit& fit,
 
 }  // namespace
 
+bool ParseSolverKind(const std::string& name, SolverKind* kind) {
+  if (name == "ceres") {
+    *kind = SolverKind::kCeres;
+  } else if (name == "banded") {
+    *kind = SolverKind::kBanded;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* SolverKindName(SolverKind kind) {
+  return kind == SolverKind::kBanded ? "banded" : "ceres";
+}
+
 bool ParseCovarianceKind(const std::string& name, CovarianceKind* kind) {
   if (name == "model") {
     *kind = CovarianceKind::kModel;
@@ -1004,6 +1041,8 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& stated) {
                           ? FitMixturesAndSolve(options, &fit, &result, &why)
                           : SolveAndClassify(options, &fit, &result, &why);
   c.iterations = fit.iterations;
+  result.solver_used = fit.solver_used;
+  result.banded_refusal = fit.banded_refusal;
   c.termination =
       ceres::TerminationTypeToString(result.summary.termination_type);
   if (!solved) return fail(why);

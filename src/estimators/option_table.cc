@@ -22,7 +22,7 @@ namespace {
 static_assert(sizeof(BatchModel) == 288 + sizeof(TelemetryModel),
               "BatchModel changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(BatchOptions) == sizeof(BatchModel) +
-                                          sizeof(ceres::Solver::Options) + 32 +
+                                          sizeof(ceres::Solver::Options) + 40 +
                                           sizeof(DiagnosticsOptions),
               "BatchOptions changed: add the new field to MakeBatchTable()");
 static_assert(sizeof(DiagnosticsOptions) == 48,
@@ -319,6 +319,20 @@ OptionTable<BatchOptions> MakeBatchTable() {
                        ? ceres::JACOBI
                        : BatchOptions().solver.preconditioner_type;
                return true;
+             }),
+    Named<O>("solver", "batch: what runs the Levenberg-Marquardt steps: "
+             "ceres (ceres::Solve, SuiteSparse) | banded (the same steps and "
+             "stopping rules on the problem's arrowhead: a banded Cholesky "
+             "over the knots, a Schur complement on the per-radar unknowns; "
+             "several times faster). Default: ceres for calibrate, banded for "
+             "study",
+             [](const O& o) {
+               return std::string(SolverKindName(o.solver_kind));
+             },
+             [](const std::string& text, O* o, std::string* why) {
+               if (ParseSolverKind(text, &o->solver_kind)) return true;
+               *why = "must be ceres or banded, got '" + text + "'";
+               return false;
              }),
     Int<O>("max_iterations", "batch: Levenberg-Marquardt iteration cap",
            [](O& o) -> int& { return o.solver.max_num_iterations; }),

@@ -259,6 +259,7 @@ Problem ScaleProblem(double duration_s) {
 
 struct ScaleFigures {
   double seconds = 0.0;
+  BatchTimings timings;
   double peak_rss_mb = 0.0;
   double measurements = 0.0;
   double knots = 0.0;
@@ -279,6 +280,7 @@ ScaleFigures RunScaleCase(double duration_s, const BatchOptions& options) {
     const BatchResult r = CalibrateBatch(flight.log, options);
     ScaleFigures out;
     out.seconds = r.timings.total_s;
+    out.timings = r.timings;
     out.measurements = static_cast<double>(flight.log.measurements.size());
     out.knots = r.calibration.knots;
     out.usable = r.calibration.IsUsable();
@@ -319,6 +321,12 @@ int BenchScale(const BatchOptions& base) {
                 last.knots, Median(seconds),
                 *std::max_element(rss.begin(), rss.end()),
                 last.usable ? "yes" : "NO");
+    const BatchTimings& t = last.timings;
+    std::printf(
+        "  %-12s (last run: init %.2f, build %.2f, solve %.2f, uncertainty "
+        "%.2f, diagnostics %.2f s)\n",
+        "", t.initialization_s, t.build_s, t.solve_s, t.uncertainty_s,
+        t.diagnostics_s);
   }
   std::printf(
       "  doubling the flight costs %.2fx the time (median of %d each)\n",

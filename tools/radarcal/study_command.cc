@@ -133,6 +133,12 @@ int RunStudy() {
                                     &options.baseline, &error)) {
     return BadInput("study: " + error);
   }
+  // The study is the inner loop: the banded solver unless --solver says.
+  gflags::CommandLineFlagInfo solver_flag;
+  if (gflags::GetCommandLineFlagInfo("solver", &solver_flag) &&
+      solver_flag.is_default) {
+    options.batch.solver_kind = SolverKind::kBanded;
+  }
   if (!options.Check(&error)) return BadInput("study: " + error);
   std::string paper_path;
   nlohmann::json paper;

@@ -23,6 +23,9 @@ class BandMatrix {
   // Entry (i, j) of the lower band (i >= j, i - j <= w).
   double& at(int i, int j) { return values_[Index(i, j)]; }
   double at(int i, int j) const { return values_[Index(i, j)]; }
+  // The band in the layout above, size() (bandwidth() + 1) values.
+  double* data() { return values_.data(); }
+  const double* data() const { return values_.data(); }
   // The symmetric entry, zero outside the band.
   double Symmetric(int i, int j) const;
 

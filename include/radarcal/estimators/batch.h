@@ -29,6 +29,16 @@ enum class CovarianceKind {
 bool ParseCovarianceKind(const std::string& name, CovarianceKind* kind);
 const char* CovarianceKindName(CovarianceKind kind);
 
+// Which solver runs the Levenberg-Marquardt iterations (README, "Speed").
+enum class SolverKind {
+  kCeres,   // ceres::Solve with `BatchOptions::solver`
+  kBanded,  // SolveBanded (banded_solver.h): the same steps on the arrowhead
+};
+
+// "ceres", "banded" <-> SolverKind.
+bool ParseSolverKind(const std::string& name, SolverKind* kind);
+const char* SolverKindName(SolverKind kind);
+
 // How the batch problem is solved (what is estimated lives in `model`).
 struct BatchOptions {
   BatchOptions();
@@ -46,6 +56,10 @@ struct BatchOptions {
   // Ceres settings; defaults: SPARSE_NORMAL_CHOLESKY on SuiteSparse, LM, 1
   // thread, stop at a relative cost change below 1e-8 (see also below).
   ceres::Solver::Options solver;
+  // kBanded takes the same options and stopping rules; where it refuses a
+  // problem (banded_solver.h) the solve falls back to Ceres
+  // (BatchResult::solver_used says which ran).
+  SolverKind solver_kind = SolverKind::kCeres;
   // Also stop once an iteration moves no bias (nor estimated range bias, clock
   // offset, height) beyond a tolerance far below its uncertainty (see
   // batch.cc).
@@ -77,6 +91,10 @@ struct BatchResult {
   std::vector<TrajectorySample> trajectory;  // one per knot
   std::vector<ResidualRecord> residuals;  // one per measurement, in log order
   ceres::Solver::Summary summary;
+  // The solver of the last solve, and why the banded one was refused (empty
+  // when it was not).
+  SolverKind solver_used = SolverKind::kCeres;
+  std::string banded_refusal;
 };
 
 // Calibrates every radar of the log. Never throws; a failure is reported in
