@@ -63,6 +63,11 @@ bool BandMatrix::Factor() {
 }
 
 void BandMatrix::Solve(Columns* b) const {
+  SolveLower(b);
+  SolveUpper(b);
+}
+
+void BandMatrix::SolveLower(Columns* b) const {
   const int w = bandwidth_;
   const int n = static_cast<int>(b->cols());
   double* x = b->data();             // row i at x + i n
@@ -72,6 +77,12 @@ void BandMatrix::Solve(Columns* b) const {
     const double inverse = 1.0 / at(i, i);
     for (int c = 0; c < n; ++c) x[i * n + c] *= inverse;
   }
+}
+
+void BandMatrix::SolveUpper(Columns* b) const {
+  const int w = bandwidth_;
+  const int n = static_cast<int>(b->cols());
+  double* x = b->data();
   for (int i = size_ - 1; i >= 0; --i) {  // L^T x = y
     for (int k = i + 1; k <= std::min(size_ - 1, i + w); ++k)
       AddRow(-at(k, i), x + k * n, x + i * n, n);

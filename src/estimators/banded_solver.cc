@@ -98,28 +98,31 @@ class Arrowhead {
     return y;
   }
 
-  // (H + diag(d)) x = b by a banded Cholesky of A + diag(d_k) and a dense
-  // Cholesky of the Schur complement on the border; false when either is not
-  // positive definite.
+  // (H + diag(d)) x = b by a banded Cholesky L L^T of A + diag(d_k) and a
+  // dense Cholesky of the Schur complement on the border, S = C + diag(d_b)
+  // - Y^T Y with Y = L^-1 B; false when either is not positive definite.
   bool SolveDamped(const Eigen::VectorXd& d, const Eigen::VectorXd& b,
                    Eigen::VectorXd* x) const {
     BandMatrix a = Band();
     for (int i = 0; i < nk_; ++i) a.at(i, i) += d[i];
     if (!a.Factor()) return false;
-    const auto coupling = Coupling();
-    BandMatrix::Columns z(nk_, nb_ + 1);  // A^-1 [B | b_k]
-    z.leftCols(nb_) = coupling;
-    z.col(nb_) = b.head(nk_);
-    a.Solve(&z);
+    BandMatrix::Columns y(nk_, nb_ + 1);  // L^-1 [B | b_k]
+    y.leftCols(nb_) = Coupling();
+    y.col(nb_) = b.head(nk_);
+    a.SolveLower(&y);
     Eigen::MatrixXd s = Border();
     s.diagonal() += d.tail(nb_);
-    s.triangularView<Eigen::Lower>() -= coupling.transpose() * z.leftCols(nb_);
-    const Eigen::VectorXd rb = b.tail(nb_) - coupling.transpose() * z.col(nb_);
+    s.selfadjointView<Eigen::Lower>().rankUpdate(y.leftCols(nb_).transpose(),
+                                                 -1.0);
+    const Eigen::VectorXd rb =
+        b.tail(nb_) - y.leftCols(nb_).transpose() * y.col(nb_);
     const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(s);
     if (llt.info() != Eigen::Success) return false;
     x->resize(nk_ + nb_);
     x->tail(nb_) = llt.solve(rb);
-    x->head(nk_) = z.col(nb_) - z.leftCols(nb_) * x->tail(nb_);
+    BandMatrix::Columns xk = y.col(nb_) - y.leftCols(nb_) * x->tail(nb_);
+    a.SolveUpper(&xk);
+    x->head(nk_) = xk;
     return x->allFinite();
   }
 
@@ -210,8 +213,9 @@ class ArrowheadProblem {
   void AddResidual(ceres::Problem* problem, ceres::ResidualBlockId id);
   void MakeScatter();
   bool EvaluateResidual(const Residual& r, const double* x, bool jacobians);
+  double Weigh(const Residual& r, double* rho1, double* c) const;
   double BlockCost(const Residual& r) const;
-  void Accumulate(const Residual& r, double* h, Eigen::VectorXd* gradient);
+  double Accumulate(const Residual& r, double* h, Eigen::VectorXd* gradient);
 
   std::vector<Block> blocks_;
   std::unordered_map<const double*, int> index_;
@@ -225,6 +229,7 @@ class ArrowheadProblem {
   int border_columns_ = 0;
   int bandwidth_ = 0;
   // Scratch for one residual block.
+  std::vector<double*> blocks_of_residual_;
   std::vector<const double*> values_;
   std::vector<double> residual_;
   std::vector<double> jacobian_;  // each variable parameter's, row-major
@@ -232,6 +237,8 @@ class ArrowheadProblem {
   std::vector<double> transposed_;  // J^T, column k at k * rows
   std::vector<double> jtr_;         // J^T r
 };
+
+constexpr int kConstant = -1;
 
 bool ArrowheadProblem::Layout(ceres::Problem* problem,
                               const std::function<bool(const double*)>& is_knot,
@@ -242,15 +249,16 @@ bool ArrowheadProblem::Layout(ceres::Problem* problem,
   for (ceres::ResidualBlockId id : ids) {
     problem->GetParameterBlocksForResidualBlock(id, &blocks);
     for (double* b : blocks) {
-      if (problem->IsParameterBlockConstant(b) || index_.count(b)) continue;
+      const auto [it, inserted] = index_.emplace(b, kConstant);
+      if (!inserted || problem->IsParameterBlockConstant(b)) continue;
       if (problem->HasManifold(b)) {
         *why = "the banded solver does not take manifolds";
         return false;
       }
       (is_knot(b) ? knots : border).push_back(b);
-      index_[b] = -1;
     }
   }
+  index_.clear();                         // the constant blocks are not in it
   std::sort(knots.begin(), knots.end());  // in memory, so in time order
   int offset = 0;
   for (const std::vector<double*>* part : {&knots, &border}) {
@@ -274,7 +282,7 @@ bool ArrowheadProblem::Layout(ceres::Problem* problem,
 // out of the minimiser's cost (its fixed cost).
 void ArrowheadProblem::AddResidual(ceres::Problem* problem,
                                    ceres::ResidualBlockId id) {
-  std::vector<double*> blocks;
+  std::vector<double*>& blocks = blocks_of_residual_;
   problem->GetParameterBlocksForResidualBlock(id, &blocks);
   Residual r{problem->GetCostFunctionForResidualBlock(id),
              problem->GetLossFunctionForResidualBlock(id),
@@ -403,13 +411,8 @@ bool ArrowheadProblem::EvaluateResidual(const Residual& r, const double* x,
 }
 
 double ArrowheadProblem::BlockCost(const Residual& r) const {
-  double s = 0.0;
-  for (int i = 0; i < r.cost->num_residuals(); ++i)
-    s += residual_[i] * residual_[i];
-  if (r.loss == nullptr) return 0.5 * s;
-  double rho[3];
-  r.loss->Evaluate(s, rho);
-  return 0.5 * rho[0];
+  double rho1, c;
+  return Weigh(r, &rho1, &c);
 }
 
 bool ArrowheadProblem::Cost(const Eigen::VectorXd& x, double* cost) {
@@ -422,23 +425,51 @@ bool ArrowheadProblem::Cost(const Eigen::VectorXd& x, double* cost) {
   return true;
 }
 
-// One evaluated residual block into H and the gradient. With the loss
-// rho(s), s = |r|^2, the block adds J^T W J with W = rho' I + c r r^T:
-// Ceres's corrected Jacobian sqrt(rho') (I - alpha r r^T / s) J gives exactly
-// this, with c = 2 rho'' where rho'' > 0 and c = 0 elsewhere.
-void ArrowheadProblem::Accumulate(const Residual& r, double* h,
-                                  Eigen::VectorXd* gradient) {
+// The pairs (k, l), k >= l, of a block's n columns: (J^T W J)(k, l) =
+// rho' J_k . J_l + c (J_k . r)(J_l . r), each into h at its scatter index.
+// J^T is by columns (column k at jt + k rows); a fixed row count unrolls.
+template <int kRows>
+void AddPairs(const double* jt, int rows, const double* jtr, int n, double rho1,
+              double c, const uint32_t* scatter, double* h) {
+  const int m = kRows > 0 ? kRows : rows;
+  for (int k = 0; k < n; ++k) {
+    const double* jk = jt + k * m;
+    const double ck = c * jtr[k];
+    for (int l = 0; l <= k; ++l) {
+      const double* jl = jt + l * m;
+      double v = 0.0;
+      for (int row = 0; row < m; ++row) v += jk[row] * jl[row];
+      h[*scatter++] += rho1 * v + ck * jtr[l];
+    }
+  }
+}
+
+// The block's cost from its residuals in the scratch, and its weights: with
+// the loss rho(s), s = |r|^2, the block adds J^T W J with W = rho' I + c r
+// r^T. Ceres's corrected Jacobian sqrt(rho') (I - alpha r r^T / s) J gives
+// exactly this, with c = 2 rho'' where rho'' > 0 and c = 0 elsewhere.
+double ArrowheadProblem::Weigh(const Residual& r, double* rho1,
+                               double* c) const {
+  double s = 0.0;
+  for (int i = 0; i < r.cost->num_residuals(); ++i)
+    s += residual_[i] * residual_[i];
+  *rho1 = 1.0;
+  *c = 0.0;
+  if (r.loss == nullptr) return 0.5 * s;
+  double rho[3];
+  r.loss->Evaluate(s, rho);
+  *rho1 = rho[1];
+  if (s > 0.0 && rho[2] > 0.0) *c = 2.0 * rho[2];
+  return 0.5 * rho[0];
+}
+
+// One evaluated residual block into H and the gradient; returns its cost.
+double ArrowheadProblem::Accumulate(const Residual& r, double* h,
+                                    Eigen::VectorXd* gradient) {
   const int rows = r.cost->num_residuals();
   const int n = r.num_columns;
-  double rho1 = 1.0, c = 0.0;
-  if (r.loss != nullptr) {
-    double s = 0.0;
-    for (int i = 0; i < rows; ++i) s += residual_[i] * residual_[i];
-    double rho[3];
-    r.loss->Evaluate(s, rho);
-    rho1 = rho[1];
-    if (s > 0.0 && rho[2] > 0.0) c = 2.0 * rho[2];
-  }
+  double rho1, c;
+  const double cost = Weigh(r, &rho1, &c);
   // J^T by columns of the block, then J^T r.
   transposed_.resize(static_cast<size_t>(rows) * n);
   const double* jacobian = jacobian_.data();
@@ -460,15 +491,21 @@ void ArrowheadProblem::Accumulate(const Residual& r, double* h,
     (*gradient)[columns[k]] += rho1 * v;
   }
   const uint32_t* scatter = scatter_.data() + r.first_pair;
-  for (int k = 0; k < n; ++k) {
-    const double* jk = transposed_.data() + k * rows;
-    for (int l = 0; l <= k; ++l) {
-      const double* jl = transposed_.data() + l * rows;
-      double v = 0.0;
-      for (int row = 0; row < rows; ++row) v += jk[row] * jl[row];
-      h[*scatter++] += rho1 * v + c * jtr_[k] * jtr_[l];
-    }
+  const double* jt = transposed_.data();
+  switch (rows) {
+    case 1:
+      AddPairs<1>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
+      break;
+    case 2:
+      AddPairs<2>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
+      break;
+    case 3:
+      AddPairs<3>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
+      break;
+    default:
+      AddPairs<0>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
   }
+  return cost;
 }
 
 bool ArrowheadProblem::Linearise(const Eigen::VectorXd& x, double* cost,
@@ -478,8 +515,7 @@ bool ArrowheadProblem::Linearise(const Eigen::VectorXd& x, double* cost,
   double total = 0.0;
   for (const Residual& r : residuals_) {
     if (!EvaluateResidual(r, x.data(), true)) return false;
-    total += BlockCost(r);
-    Accumulate(r, h->values(), gradient);
+    total += Accumulate(r, h->values(), gradient);
   }
   *cost = total;
   return true;

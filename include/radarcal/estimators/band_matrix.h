@@ -43,8 +43,11 @@ class BandMatrix {
   // Replaces the matrix by its Cholesky factor L (A = L L^T); false when A is
   // not positive definite.
   bool Factor();
-  // With the factor: x = A^-1 b, for every column of b in place.
+  // With the factor: x = A^-1 b, for every column of b in place; its two
+  // halves, L^-1 b and L^-T b.
   void Solve(Columns* b) const;
+  void SolveLower(Columns* b) const;
+  void SolveUpper(Columns* b) const;
   // With the factor: the entries of A^-1 within the band, in this layout.
   BandMatrix InverseBand() const;
 
