@@ -249,7 +249,7 @@ bool ArrowheadProblem::Layout(ceres::Problem* problem,
   for (ceres::ResidualBlockId id : ids) {
     problem->GetParameterBlocksForResidualBlock(id, &blocks);
     for (double* b : blocks) {
-      const auto [it, inserted] = index_.emplace(b, kConstant);
+      const auto [it, inserted] = index_.try_emplace(b, kConstant);
       if (!inserted || problem->IsParameterBlockConstant(b)) continue;
       if (problem->HasManifold(b)) {
         *why = "the banded solver does not take manifolds";

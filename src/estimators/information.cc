@@ -1,12 +1,10 @@
-// Sparse Schur complement of the (loss-weighted) information onto the blocks of
-// interest, and the sandwich covariance. H is accumulated block by block from
-// each residual block's own Jacobians: nuisance-nuisance terms as a band, the
-// rest densely.
+// Banded Schur complement of the (loss-weighted) information onto the blocks
+// of interest, and the sandwich covariance. H is accumulated block by block
+// from each residual block's own Jacobians, each pair of its columns once:
+// nuisance-nuisance terms as a band, the rest densely.
 #include "radarcal/estimators/information.h"
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,6 +52,8 @@ struct Layout {
 // One residual block at the current values: its whitened residual r, the
 // Jacobians of its variable blocks, and the loss weight W = rho' I + c r r^T
 // (c = 2 rho'', dropped where it would make W indefinite, as Ceres does).
+// The block's variable columns are flattened in the order of its parameter
+// blocks: column k is H's column global[k], J's column k is at jt + k rows.
 class BlockEvaluator {
  public:
   BlockEvaluator(ceres::Problem* problem, const Layout& layout,
@@ -66,46 +66,45 @@ class BlockEvaluator {
         problem_->GetCostFunctionForResidualBlock(id);
     rows_ = cost->num_residuals();
     residual_.resize(rows_);
-    if (jacobians_.size() < blocks_.size()) jacobians_.resize(blocks_.size());
     pointers_.assign(blocks_.size(), nullptr);
-    columns.assign(blocks_.size(), nullptr);
+    sizes_.assign(blocks_.size(), 0);
+    global.clear();
     for (size_t b = 0; b < blocks_.size(); ++b) {
-      columns[b] = layout_.Find(blocks_[b]);
-      if (columns[b] == nullptr) continue;  // held fixed
-      jacobians_[b].resize(rows_ * columns[b]->size);
-      pointers_[b] = jacobians_[b].data();
+      const Column* c = layout_.Find(blocks_[b]);
+      if (c == nullptr) continue;  // held fixed
+      sizes_[b] = c->size;
+      for (int i = 0; i < c->size; ++i) global.push_back(c->offset + i);
+    }
+    const int n = static_cast<int>(global.size());
+    jacobian_.resize(static_cast<size_t>(rows_) * n);
+    for (size_t b = 0, start = 0; b < blocks_.size(); ++b) {
+      if (sizes_[b] == 0) continue;
+      pointers_[b] = jacobian_.data() + start;
+      start += static_cast<size_t>(rows_) * sizes_[b];
     }
     // The cost function directly (no block has a manifold): this is
     // EvaluateResidualBlock without its per-call overhead.
     if (!cost->Evaluate(blocks_.data(), residual_.data(), pointers_.data()))
       return false;
     Weigh(problem_->GetLossFunctionForResidualBlock(id));
-    jtr_.resize(blocks_.size());
-    for (size_t b = 0; b < blocks_.size(); ++b) {
-      if (columns[b] == nullptr) continue;
-      jtr_[b].assign(columns[b]->size, 0.0);
-      for (int i = 0; i < columns[b]->size; ++i) {
-        for (int r = 0; r < rows_; ++r)
-          jtr_[b][i] += pointers_[b][r * columns[b]->size + i] * residual_[r];
-      }
-    }
+    Transpose();
     return true;
   }
 
-  // (J_a^T W J_b)(i, j) for the a-th and b-th parameter blocks.
-  double Information(size_t a, int i, size_t b, int j) const {
-    const int na = columns[a]->size, nb = columns[b]->size;
+  // (J^T W J)(k, l) for the block's columns k and l.
+  double Information(int k, int l) const {
+    const double* jk = jt_.data() + static_cast<size_t>(k) * rows_;
+    const double* jl = jt_.data() + static_cast<size_t>(l) * rows_;
     double h = 0.0;
-    for (int r = 0; r < rows_; ++r)
-      h += pointers_[a][r * na + i] * pointers_[b][r * nb + j];
-    return rho1_ * h + c_ * jtr_[a][i] * jtr_[b][j];
+    for (int r = 0; r < rows_; ++r) h += jk[r] * jl[r];
+    return rho1_ * h + c_ * jtr_[k] * jtr_[l];
   }
 
-  // The score rho' J_a^T r, entry i.
-  double Score(size_t a, int i) const { return rho1_ * jtr_[a][i]; }
+  // The score rho' J^T r, entry k.
+  double Score(int k) const { return rho1_ * jtr_[k]; }
 
-  // Per parameter block: its columns, null when held fixed.
-  std::vector<const Column*> columns;
+  // H's column of each of the block's variable columns.
+  std::vector<int> global;
 
  private:
   void Weigh(const ceres::LossFunction* loss) {
@@ -121,15 +120,35 @@ class BlockEvaluator {
     if (options_.clamp_curvature && rho[1] + 2.0 * rho[2] * s <= 0.0) c_ = 0.0;
   }
 
+  // J^T by columns, and J^T r.
+  void Transpose() {
+    const int n = static_cast<int>(global.size());
+    jt_.resize(static_cast<size_t>(rows_) * n);
+    jtr_.assign(n, 0.0);
+    int k = 0;
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      const int size = sizes_[b];
+      for (int i = 0; i < size; ++i, ++k) {
+        for (int r = 0; r < rows_; ++r) {
+          const double j = pointers_[b][r * size + i];
+          jt_[static_cast<size_t>(k) * rows_ + r] = j;
+          jtr_[k] += j * residual_[r];
+        }
+      }
+    }
+  }
+
   ceres::Problem* problem_;
   const Layout& layout_;
   const MarginalOptions& options_;
   int rows_ = 0;
   std::vector<double*> blocks_;
+  std::vector<int> sizes_;  // per parameter block, 0 when held fixed
   std::vector<double> residual_;
-  std::vector<std::vector<double>> jacobians_;  // row-major
+  std::vector<double> jacobian_;  // each variable block's, row-major
   std::vector<double*> pointers_;
-  std::vector<std::vector<double>> jtr_;  // J_b^T r per block
+  std::vector<double> jt_;   // J^T, column k at k rows
+  std::vector<double> jtr_;  // J^T r
   double rho1_ = 1.0, c_ = 0.0;
 };
 
@@ -153,82 +172,44 @@ int Bandwidth(ceres::Problem* problem,
   return bandwidth;
 }
 
-// H in parts. H_nn is kept as a band below the diagonal: column c holds rows
-// c .. c + bandwidth. The nuisance blocks come in the order given (the knots
-// in time order), so the band is narrow and its memory grows with the
-// unknowns, not with the measurements.
+// H in parts: H_nn as a band (BandMatrix: knots couple only to their
+// neighbours, and the nuisance blocks come in the order given, the knots in
+// time order, so the band is narrow and its memory grows with the unknowns,
+// not with the measurements), H_ni and H_ii dense.
 struct InformationParts {
   InformationParts(const Layout& layout, int bandwidth)
       : num_nuisance(layout.num_nuisance),
-        band_rows(bandwidth + 1),
-        h_nn_band(static_cast<size_t>(num_nuisance) * band_rows, 0.0),
+        h_nn(num_nuisance, bandwidth),
         h_ni(Eigen::MatrixXd::Zero(num_nuisance, layout.num_interest)),
         h_ii(Eigen::MatrixXd::Zero(layout.num_interest, layout.num_interest)) {}
 
-  // Adds one evaluated block: the lower triangle of H_nn (all the
-  // factorisation reads), H_ni and H_ii; H_in is H_ni transposed.
+  // Adds one evaluated block: each pair of its columns once, into the lower
+  // triangle of H_nn (all the factorisation reads), H_ni and H_ii (both
+  // triangles); H_in is H_ni transposed.
   void Add(const BlockEvaluator& e) {
-    for (size_t a = 0; a < e.columns.size(); ++a) {
-      if (e.columns[a] == nullptr) continue;
-      for (size_t b = 0; b < e.columns.size(); ++b) {
-        if (e.columns[b] == nullptr) continue;
-        for (int i = 0; i < e.columns[a]->size; ++i) {
-          for (int j = 0; j < e.columns[b]->size; ++j) {
-            const int row = e.columns[a]->offset + i;
-            const int col = e.columns[b]->offset + j;
-            if (Kept(row, col)) Add(row, col, e.Information(a, i, b, j));
-          }
+    const int n = static_cast<int>(e.global.size()), nn = num_nuisance;
+    for (int k = 0; k < n; ++k) {
+      for (int l = 0; l <= k; ++l) {
+        const int row = std::max(e.global[k], e.global[l]);
+        const int col = std::min(e.global[k], e.global[l]);
+        const double h = e.Information(k, l);
+        if (row < nn) {
+          h_nn.at(row, col) += h;
+        } else if (col < nn) {
+          h_ni(col, row - nn) += h;
+        } else {
+          h_ii(row - nn, col - nn) += h;
+          if (row != col) h_ii(col - nn, row - nn) += h;
         }
       }
     }
   }
 
-  // H_nn as a sparse lower triangle; frees the band.
-  Eigen::SparseMatrix<double> TakeNuisance() {
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(h_nn_band.size());
-    for (int col = 0; col < num_nuisance; ++col) {
-      for (int d = 0; d < band_rows && col + d < num_nuisance; ++d) {
-        const double h = h_nn_band[static_cast<size_t>(col) * band_rows + d];
-        if (h != 0.0 || d == 0) entries.emplace_back(col + d, col, h);
-      }
-    }
-    std::vector<double>().swap(h_nn_band);
-    Eigen::SparseMatrix<double> h_nn(num_nuisance, num_nuisance);
-    h_nn.setFromTriplets(entries.begin(), entries.end());
-    return h_nn;
-  }
-
   const int num_nuisance;
-  const int band_rows;
-  std::vector<double> h_nn_band;
+  BandMatrix h_nn;
   Eigen::MatrixXd h_ni;
   Eigen::MatrixXd h_ii;
-
- private:
-  // Not kept: the upper triangle of H_nn and H_in.
-  bool Kept(int row, int col) const {
-    return col >= num_nuisance || (row < num_nuisance && col <= row);
-  }
-
-  void Add(int row, int col, double h) {
-    const bool nuisance_row = row < num_nuisance,
-               nuisance_col = col < num_nuisance;
-    if (nuisance_row && nuisance_col) {
-      h_nn_band[static_cast<size_t>(col) * band_rows + (row - col)] += h;
-    } else if (nuisance_row) {
-      h_ni(row, col - num_nuisance) += h;
-    } else if (!nuisance_col) {
-      h_ii(row - num_nuisance, col - num_nuisance) += h;
-    }
-  }
 };
-
-// Knots are in time order, so H_nn is banded and factors without fill-in as
-// is.
-using BandFactor =
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
-                          Eigen::NaturalOrdering<int>>;
 
 Eigen::MatrixXd NaNMatrix(int n) {
   return Eigen::MatrixXd::Constant(n, n, kNaN());
@@ -257,36 +238,22 @@ void Invert(const Eigen::MatrixXd& s, MarginalInformation* result) {
           : Eigen::MatrixXd(s.ldlt().solve(Eigen::MatrixXd::Identity(n, n)));
 }
 
-// The diagonal of H_nn^-1 from the band (BandMatrix::InverseBand, Takahashi's
-// recurrence); false when H_nn is not positive definite.
-bool BandInverseDiagonal(const InformationParts& parts,
-                         Eigen::VectorXd* diagonal) {
-  const int n = parts.num_nuisance, w = parts.band_rows - 1;
-  BandMatrix band(n, w);
-  for (int col = 0; col < n; ++col) {
-    for (int d = 0; d <= w && col + d < n; ++d) {
-      band.at(col + d, col) =
-          parts.h_nn_band[static_cast<size_t>(col) * parts.band_rows + d];
-    }
-  }
-  if (!band.Factor()) return false;
-  const BandMatrix inverse = band.InverseBand();
-  diagonal->resize(n);
-  for (int i = 0; i < n; ++i) (*diagonal)(i) = inverse.at(i, i);
-  return true;
+// The diagonal of H_nn^-1 from its Cholesky factor (BandMatrix::InverseBand,
+// Takahashi's recurrence).
+Eigen::VectorXd BandInverseDiagonal(const BandMatrix& factor) {
+  const BandMatrix inverse = factor.InverseBand();
+  Eigen::VectorXd diagonal(factor.size());
+  for (int i = 0; i < factor.size(); ++i) diagonal(i) = inverse.at(i, i);
+  return diagonal;
 }
 
 // Every residual block's score rho' J^T r on its variable columns, kept from
 // the information pass for the sandwich's meat (no second evaluation).
 struct BlockScores {
   void Add(const BlockEvaluator& e) {
-    for (size_t a = 0; a < e.columns.size(); ++a) {
-      const Column* c = e.columns[a];
-      if (c == nullptr) continue;
-      for (int i = 0; i < c->size; ++i) {
-        column.push_back(c->offset + i);
-        value.push_back(e.Score(a, i));
-      }
+    for (size_t k = 0; k < e.global.size(); ++k) {
+      column.push_back(e.global[k]);
+      value.push_back(e.Score(static_cast<int>(k)));
     }
     end.push_back(static_cast<int>(column.size()));
   }
@@ -299,34 +266,44 @@ struct BlockScores {
 // B = sum_c u_c u_c^T (see the header), with `influence` = H_nn^-1 H_ni, and
 // the small-sample factor G / (G - 1) of G clusters.
 void SandwichMeat(const BlockScores& scores, const MarginalOptions& options,
-                  const Layout& layout, const Eigen::MatrixXd& influence,
+                  const Layout& layout, const BandMatrix::Columns& influence,
                   Eigen::MatrixXd* meat, int* num_clusters) {
   const std::vector<long>& clusters = options.clusters;
   const int p = layout.num_interest, nn = layout.num_nuisance;
   std::unordered_map<long, int> index;
-  std::vector<Eigen::VectorXd> sums;
-  Eigen::VectorXd u(p);
-  int entry = 0;
+  std::vector<double> sums;  // cluster c's sum at c p
+  std::vector<double> u(p);
+  int entry = 0, last_cluster = -1;
+  long last_key = 0;
   for (size_t k = 0; k < scores.end.size(); ++k) {
-    u.setZero();
+    std::fill(u.begin(), u.end(), 0.0);
     for (; entry < scores.end[k]; ++entry) {
       const int column = scores.column[entry];
       const double g = scores.value[entry];
       if (column < nn) {
-        u -= g * influence.row(column).transpose();
+        const double* row = influence.data() + static_cast<size_t>(column) * p;
+        for (int i = 0; i < p; ++i) u[i] -= g * row[i];
       } else {
-        u(column - nn) += g;
+        u[column - nn] += g;
       }
     }
     const long key = clusters.empty() ? static_cast<long>(k) : clusters[k];
-    const auto [it, added] =
-        index.try_emplace(key, static_cast<int>(sums.size()));
-    if (added) sums.push_back(Eigen::VectorXd::Zero(p));
-    sums[it->second] += u;
+    if (last_cluster < 0 || key != last_key) {  // runs of a cluster: no lookup
+      const auto [it, added] =
+          index.try_emplace(key, static_cast<int>(sums.size() / p));
+      if (added) sums.resize(sums.size() + p, 0.0);
+      last_cluster = it->second;
+      last_key = key;
+    }
+    double* sum = sums.data() + static_cast<size_t>(last_cluster) * p;
+    for (int i = 0; i < p; ++i) sum[i] += u[i];
   }
+  const int count = p > 0 ? static_cast<int>(sums.size() / p) : 0;
+  const Eigen::Map<const Eigen::MatrixXd> all(sums.data(), p, count);
   *meat = Eigen::MatrixXd::Zero(p, p);
-  for (const Eigen::VectorXd& s : sums) *meat += s * s.transpose();
-  *num_clusters = static_cast<int>(sums.size());
+  meat->selfadjointView<Eigen::Lower>().rankUpdate(all);
+  *meat = meat->selfadjointView<Eigen::Lower>();
+  *num_clusters = count;
   if (*num_clusters > 1) *meat *= *num_clusters / (*num_clusters - 1.0);
 }
 
@@ -350,24 +327,24 @@ bool MarginalizeOnto(ceres::Problem* problem,
     if (options.sandwich) scores.Add(evaluator);
   }
   Eigen::MatrixXd s = parts.h_ii;
-  Eigen::MatrixXd influence(layout.num_nuisance, p);  // H_nn^-1 H_ni
-  Eigen::VectorXd band_inverse_diagonal;              // diag(H_nn^-1)
-  if (options.nuisance_variance &&
-      !BandInverseDiagonal(parts, &band_inverse_diagonal)) {
-    band_inverse_diagonal.setConstant(layout.num_nuisance, kNaN());
-  }
+  Eigen::MatrixXd influence(layout.num_nuisance, p);           // H_nn^-1 H_ni
+  BandMatrix::Columns influence_rows(layout.num_nuisance, p);  // the same
+  Eigen::VectorXd band_inverse_diagonal;                       // diag(H_nn^-1)
   if (layout.num_nuisance > 0) {
-    BandFactor ldlt(parts.TakeNuisance());
-    if (ldlt.info() != Eigen::Success ||
-        (ldlt.vectorD().array() <= 0.0).any()) {
+    BandMatrix& factor = parts.h_nn;  // factored in place
+    if (!factor.Factor()) {
       result->singular = true;
       result->information = s;
       result->covariance = NaNMatrix(p);
       if (options.sandwich) result->sandwich_covariance = NaNMatrix(p);
       return true;
     }
-    influence = ldlt.solve(parts.h_ni);
+    influence_rows = parts.h_ni;
+    factor.Solve(&influence_rows);
+    influence = influence_rows;
     s -= parts.h_ni.transpose() * influence;
+    if (options.nuisance_variance)
+      band_inverse_diagonal = BandInverseDiagonal(factor);
   }
   s = 0.5 * (s + s.transpose());
   Invert(s, result);
@@ -385,7 +362,8 @@ bool MarginalizeOnto(ceres::Problem* problem,
     return true;
   }
   Eigen::MatrixXd meat;
-  SandwichMeat(scores, options, layout, influence, &meat, &result->clusters);
+  SandwichMeat(scores, options, layout, influence_rows, &meat,
+               &result->clusters);
   result->sandwich_covariance = result->covariance * meat * result->covariance;
   return true;
 }

@@ -2,7 +2,10 @@
 // over repeated solves of simulated flights, and as ratios within one run (the
 // machine is shared and noisy, so compare rows of one run, not runs). Suites:
 // clang-format off
-//   paper        the paper 4-radar flight: batch and epoch_average wall time
+//   paper        the paper 4-radar flight: batch (both solvers) and
+//                epoch_average wall time
+//   study        the study's inner loop per run, both solvers, and the
+//                paper's 2 x 95,000-run study at that rate
 //   solvers      each Ceres linear solver on the same flights
 //   derivatives  hand-written vs autodiff Jacobians
 //   scale        32 radars x 1 h at 2 Hz (and 30 min, for the cost of
@@ -34,9 +37,11 @@
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/sapient.h"
 #include "radarcal/sim/simulator.h"
+#include "radarcal/study/study.h"
 
 DEFINE_string(suite, "all",
-              "bench: paper | solvers | derivatives | scale | import | all");
+              "bench: paper | study | solvers | derivatives | scale | import | "
+              "all");
 DEFINE_int32(repetitions, 15,
              "bench: flights (seeds) per configuration; medians are "
              "quoted");
@@ -93,6 +98,33 @@ void PrintTiming(const char* name, const Timing& t, double reference_ms) {
               t.median_iterations, t.failures);
 }
 
+// Each stage's wall time over flights (ms).
+struct StageTimes {
+  std::vector<double> init, build, solve, uncertainty, diagnostics, total;
+
+  void Add(const BatchTimings& t) {
+    init.push_back(1e3 * t.initialization_s);
+    build.push_back(1e3 * t.build_s);
+    solve.push_back(1e3 * t.solve_s);
+    uncertainty.push_back(1e3 * t.uncertainty_s);
+    diagnostics.push_back(1e3 * t.diagnostics_s);
+    total.push_back(1e3 * t.total_s);
+  }
+  void Print(const char* label) const {
+    std::printf(
+        "  %s median total %.2f ms (init %.2f, build %.2f, solve %.2f, "
+        "uncertainty %.2f, diagnostics %.2f)",
+        label, Median(total), Median(init), Median(build), Median(solve),
+        Median(uncertainty), Median(diagnostics));
+  }
+};
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return 1e3 *
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+             .count();
+}
+
 int BenchPaper(const BatchOptions& base) {
   std::string error;
   const std::vector<SimulatedFlight> flights =
@@ -104,47 +136,99 @@ int BenchPaper(const BatchOptions& base) {
       "paper: %zu flights of problems/paper_4radar.json, %.0f measurements "
       "each on average, 1 thread\n",
       flights.size(), static_cast<double>(measurements) / flights.size());
-  // The configuration of before the clutter mixture, the sandwich and the
-  // diagnostics (issue 12) on this build, timed on each flight right after the
-  // current one: their ratio per flight is what the noisy machine can compare.
-  // It is the price of those three options; against the code of before issue
-  // 12 itself (which also lacks this build's solver changes) see
-  // tools/bench_reference.
+  // On each flight, one after the other: the options given, the same with the
+  // other solver (--solver), and the configuration of before the clutter
+  // mixture, the sandwich and the diagnostics (issue 12) on this build. Their
+  // ratio per flight is what the noisy machine can compare. Against the code
+  // of an earlier commit see tools/bench_reference.
+  BatchOptions other = base;
+  other.solver_kind = base.solver_kind == SolverKind::kBanded
+                          ? SolverKind::kCeres
+                          : SolverKind::kBanded;
   BatchOptions before = base;
   before.loss = LossKind::kQuadLog;
   before.covariance = CovarianceKind::kModel;
   before.diagnostics.enabled = false;
-  std::vector<double> init, build, solve, uncertainty, diagnostics, total,
-      baseline;
-  std::vector<double> before_total, ratio;
+  StageTimes given, other_times;
+  std::vector<double> baseline, before_total, ratio, other_ratio;
   for (const SimulatedFlight& flight : flights) {
     const BatchResult r = CalibrateBatch(flight.log, base);
+    const BatchResult o = CalibrateBatch(flight.log, other);
     const BatchResult b = CalibrateBatch(flight.log, before);
+    given.Add(r.timings);
+    other_times.Add(o.timings);
+    other_ratio.push_back(o.timings.total_s / r.timings.total_s);
     before_total.push_back(1e3 * b.timings.total_s);
     ratio.push_back(r.timings.total_s / b.timings.total_s);
-    init.push_back(1e3 * r.timings.initialization_s);
-    build.push_back(1e3 * r.timings.build_s);
-    solve.push_back(1e3 * r.timings.solve_s);
-    uncertainty.push_back(1e3 * r.timings.uncertainty_s);
-    diagnostics.push_back(1e3 * r.timings.diagnostics_s);
-    total.push_back(1e3 * r.timings.total_s);
     EpochAverageOptions baseline_options;
     const auto start = std::chrono::steady_clock::now();
     CalibrateEpochAverage(flight.log, baseline_options);
-    baseline.push_back(1e3 * std::chrono::duration<double>(
-                                 std::chrono::steady_clock::now() - start)
-                                 .count());
+    baseline.push_back(MillisecondsSince(start));
   }
-  std::printf(
-      "  batch median total %.2f ms (init %.2f, build %.2f, solve %.2f, "
-      "uncertainty %.2f, diagnostics %.2f); epoch_average median %.2f ms\n",
-      Median(total), Median(init), Median(build), Median(solve),
-      Median(uncertainty), Median(diagnostics), Median(baseline));
+  given.Print("batch");
+  std::printf("; epoch_average median %.2f ms\n", Median(baseline));
+  const std::string label =
+      std::string("--solver=") + SolverKindName(other.solver_kind) + ":";
+  other_times.Print(label.c_str());
+  std::printf("; per-flight ratio to --solver=%s, median %.3f\n",
+              SolverKindName(base.solver_kind), Median(other_ratio));
   std::printf(
       "  same flights with --loss=quad_log --covariance=model "
       "--diagnostics=false (issue 12's options off, this build): median %.2f "
       "ms; per-flight ratio, median %.3f\n",
       Median(before_total), Median(ratio));
+  return kExitOk;
+}
+
+// The study's inner loop (study.cc RunOneFlight: simulate, batch,
+// epoch_average, the bound at the truth) on the paper's two problems, each
+// solver in turn for a few rounds; the rate per core and what the paper's
+// 2 x 95,000 runs would take on this machine's cores at that rate.
+int BenchStudy(const BatchOptions& base) {
+  const int runs = std::max(10, 2 * FLAGS_repetitions);
+  const int rounds = 3;
+  std::printf(
+      "study: RunOneFlight (simulate, batch, epoch_average, CRLB at the truth) "
+      "on 1 thread, %d runs per round, %d rounds per solver, alternating\n",
+      runs, rounds);
+  std::printf("  %-14s %-8s %10s %10s %24s\n", "problem", "solver",
+              "ms_per_run", "runs_per_s", "95,000 runs on 2 cores");
+  double total_s[2] = {0.0, 0.0};
+  for (const char* name : {"paper_3radar", "paper_4radar"}) {
+    Problem problem;
+    std::string path, error;
+    if (!BundledDataPath(std::string("problems/") + name + ".json", &path,
+                         &error) ||
+        !ReadProblem(path, &problem, &error)) {
+      return BadInput("bench: " + error);
+    }
+    std::vector<double> ms[2];
+    for (int round = 0; round < rounds; ++round) {
+      for (int k = 0; k < 2; ++k) {
+        StudyOptions options;
+        options.batch = base;
+        options.batch.solver_kind =
+            k == 0 ? SolverKind::kCeres : SolverKind::kBanded;
+        options.baseline.target_height_m = problem.route.height_m;
+        const auto start = std::chrono::steady_clock::now();
+        for (int run = 0; run < runs; ++run)
+          RunOneFlight(problem, options, round * runs + run);
+        ms[k].push_back(MillisecondsSince(start) / runs);
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      const double per_run = Median(ms[k]);
+      const double study_s = 95000 * per_run / 1e3 / 2.0;
+      total_s[k] += study_s;
+      std::printf("  %-14s %-8s %10.2f %10.1f %21.1f min\n", name,
+                  k == 0 ? "ceres" : "banded", per_run, 1e3 / per_run,
+                  study_s / 60.0);
+    }
+  }
+  std::printf(
+      "  the 2 x 95,000-run study at these rates on 2 cores: ceres %.1f min, "
+      "banded %.1f min (ratio %.3f)\n",
+      total_s[0] / 60.0, total_s[1] / 60.0, total_s[1] / total_s[0]);
   return kExitOk;
 }
 
@@ -163,33 +247,36 @@ int BenchSolvers(const BatchOptions& base) {
   PrintTimingHeader();
   struct Candidate {
     const char* name;
-    std::function<void(ceres::Solver::Options*)> set;
+    std::function<void(BatchOptions*)> set;
   };
   const std::vector<Candidate> candidates = {
-      {"SPARSE_NORMAL_CHOLESKY suitesparse", [](ceres::Solver::Options*) {}},
+      {"SPARSE_NORMAL_CHOLESKY suitesparse", [](BatchOptions*) {}},
       {"SPARSE_NORMAL_CHOLESKY eigen",
-       [](ceres::Solver::Options* o) {
-         o->sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+       [](BatchOptions* o) {
+         o->solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
        }},
       {"SPARSE_SCHUR suitesparse",
-       [](ceres::Solver::Options* o) {
-         o->linear_solver_type = ceres::SPARSE_SCHUR;
+       [](BatchOptions* o) {
+         o->solver.linear_solver_type = ceres::SPARSE_SCHUR;
        }},
       {"ITERATIVE_SCHUR jacobi",
-       [](ceres::Solver::Options* o) {
-         o->linear_solver_type = ceres::ITERATIVE_SCHUR;
-         o->preconditioner_type = ceres::JACOBI;
+       [](BatchOptions* o) {
+         o->solver.linear_solver_type = ceres::ITERATIVE_SCHUR;
+         o->solver.preconditioner_type = ceres::JACOBI;
        }},
       {"CGNR jacobi",
-       [](ceres::Solver::Options* o) {
-         o->linear_solver_type = ceres::CGNR;
-         o->preconditioner_type = ceres::JACOBI;
+       [](BatchOptions* o) {
+         o->solver.linear_solver_type = ceres::CGNR;
+         o->solver.preconditioner_type = ceres::JACOBI;
        }},
+      {"banded (--solver=banded)",
+       [](BatchOptions* o) { o->solver_kind = SolverKind::kBanded; }},
   };
   double reference = 0.0;
   for (const Candidate& c : candidates) {
     BatchOptions options = base;
-    c.set(&options.solver);
+    options.solver_kind = SolverKind::kCeres;
+    c.set(&options);
     const Timing t = TimeBatch(flights, options);
     if (reference == 0.0) reference = t.median_ms;
     PrintTiming(c.name, t, reference);
@@ -444,16 +531,18 @@ int RunBench() {
   if (!BatchOptionsFromFlags(&options, &error))
     return BadInput("bench: " + error);
   const std::string& suite = FLAGS_suite;
-  if (suite != "all" && suite != "paper" && suite != "solvers" &&
-      suite != "derivatives" && suite != "scale" && suite != "import") {
+  if (suite != "all" && suite != "paper" && suite != "study" &&
+      suite != "solvers" && suite != "derivatives" && suite != "scale" &&
+      suite != "import") {
     return BadInput(
-        "bench: --suite must be paper, solvers, derivatives, scale, import or "
-        "all");
+        "bench: --suite must be paper, study, solvers, derivatives, scale, "
+        "import or all");
   }
   if (FLAGS_repetitions < 1)
     return BadInput("bench: --repetitions must be >= 1");
   int status = kExitOk;
   if (suite == "all" || suite == "paper") status |= BenchPaper(options);
+  if (suite == "all" || suite == "study") status |= BenchStudy(options);
   if (suite == "all" || suite == "solvers") status |= BenchSolvers(options);
   if (suite == "all" || suite == "derivatives")
     status |= BenchDerivatives(options);

@@ -5,8 +5,8 @@
 // without a loss). Split the unknowns into nuisance n (the trajectory knots)
 // and interest i (the radar biases, ...): the information left for i once n is
 // estimated too is the Schur complement S = H_ii - H_in H_nn^-1 H_ni, and S^-1
-// is the model covariance of i. H_nn is sparse and banded (knots couple only
-// to neighbours), so it is factored sparsely.
+// is the model covariance of i. H_nn is banded (knots couple only to
+// neighbours), so it is factored as a band (BandMatrix).
 //
 // The sandwich (Huber-White) covariance S^-1 B S^-1 does not trust the noise
 // model: B = sum_c u_c u_c^T sums the outer products of each cluster's score
