@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <random>
 
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/radar_series.h"
@@ -98,6 +100,72 @@ TEST(SolveEpoch, StopsAtTheIterationCap) {
   options.max_iterations = 1;
   EpochSolution solution;
   EXPECT_FALSE(SolveEpoch(antennas, horizontal, azimuth, options, &solution));
+}
+
+// Eq. (20)'s normal matrix at a point `p` seen by radars at `antennas`, as
+// SolveEpoch builds it.
+Eigen::MatrixXd NormalMatrix(const std::vector<Eigen::Vector2d>& antennas,
+                             const Eigen::Vector2d& p,
+                             std::vector<double>* ranges,
+                             double* range_min_eigenvalue) {
+  const int n = static_cast<int>(antennas.size());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, n + 2);
+  Eigen::Matrix2d range_information = Eigen::Matrix2d::Zero();
+  ranges->clear();
+  for (int r = 0; r < n; ++r) {
+    const double dx = p.x() - antennas[r].x(), dy = p.y() - antennas[r].y();
+    const double d0 = std::hypot(dx, dy);
+    a(2 * r, 0) = dx / d0;
+    a(2 * r, 1) = dy / d0;
+    a(2 * r + 1, 0) = dy / (d0 * d0);
+    a(2 * r + 1, 1) = -dx / (d0 * d0);
+    a(2 * r + 1, 2 + r) = 1.0;
+    const Eigen::Vector2d u(dx / d0, dy / d0);
+    range_information += u * u.transpose();
+    ranges->push_back(d0);
+  }
+  *range_min_eigenvalue =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(range_information)
+          .eigenvalues()(0);
+  return a.transpose() * a;
+}
+
+// SolveEpoch skips the LDLT's condition estimate where NormalConditionBound
+// shows it would pass: the bound must hold over the true 1-norm condition and
+// over the estimate's reciprocal, on good and on nearly degenerate geometry
+// (a point next to a radar, radars almost in a line, up to 64 radars).
+TEST(SolveEpoch, ConditionBoundHoldsOverTheEstimate) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> coordinate(-3000.0, 3000.0);
+  int tight = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = 2 + trial % 63;
+    std::vector<Eigen::Vector2d> antennas;
+    const bool in_a_line = trial % 5 == 1;
+    for (int r = 0; r < n; ++r) {
+      antennas.emplace_back(coordinate(random), in_a_line
+                                                    ? 1e-3 * coordinate(random)
+                                                    : coordinate(random));
+    }
+    Eigen::Vector2d p(coordinate(random), coordinate(random));
+    if (trial % 7 == 2) {  // next to a radar
+      p = antennas[0] +
+          Eigen::Vector2d(1.0, 1.0) * std::pow(10.0, -(trial % 9));
+    }
+    std::vector<double> ranges;
+    double lambda = 0.0;
+    const Eigen::MatrixXd normal = NormalMatrix(antennas, p, &ranges, &lambda);
+    if (!(lambda >= 1e-6)) continue;  // refused before the condition test
+    const double bound = NormalConditionBound(ranges, lambda);
+    const Eigen::MatrixXd inverse = normal.inverse();
+    const double condition = normal.cwiseAbs().colwise().sum().maxCoeff() *
+                             inverse.cwiseAbs().colwise().sum().maxCoeff();
+    EXPECT_LE(condition, bound * (1.0 + 1e-9)) << "trial " << trial;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+    EXPECT_GE(ldlt.rcond(), (1.0 - 1e-9) / bound) << "trial " << trial;
+    tight += bound < 100.0 * condition;
+  }
+  EXPECT_GT(tight, 100);  // the bound is not vacuous
 }
 
 // All radars scan at the same instants (no interpolation error) and the drone

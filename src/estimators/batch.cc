@@ -104,12 +104,17 @@ std::vector<ResidualRecord> ClassifyResiduals(
   std::vector<ResidualRecord> records;
   records.reserve(log.measurements.size());
   inliers->clear();
+  std::vector<double*> blocks;
   for (size_t i = 0; i < log.measurements.size(); ++i) {
     const Measurement& m = log.measurements[i];
     const NoiseSigmas& sigma = sigmas[m.radar];
     double whitened[3] = {0.0, 0.0, 0.0};
-    built.problem->EvaluateResidualBlock(built.blocks.measurements[i], false,
-                                         nullptr, whitened, nullptr);
+    // The cost function directly: EvaluateResidualBlock without its per-call
+    // bookkeeping (the same residuals).
+    const ceres::ResidualBlockId id = built.blocks.measurements[i];
+    built.problem->GetParameterBlocksForResidualBlock(id, &blocks);
+    built.problem->GetCostFunctionForResidualBlock(id)->Evaluate(
+        blocks.data(), whitened, nullptr);
     const double norm2 = whitened[0] * whitened[0] + whitened[1] * whitened[1] +
                          whitened[2] * whitened[2];
     ResidualRecord record;

@@ -62,7 +62,26 @@ double HorizontalRange(double slant_m, double elevation_rad,
   return slant_m * std::cos(elevation_rad);
 }
 
+// The LDLT's condition estimate refuses N = A^T A of Eq. (20) below this
+// reciprocal condition.
+constexpr double kMinReciprocalCondition = 1e-14;
+
 }  // namespace
+
+double NormalConditionBound(const std::vector<double>& ranges_m,
+                            double range_min_eigenvalue) {
+  // N = [R + G^T G, G^T; G, I] = P^T diag(R, I) P with P = [I, 0; G, I]: R
+  // sums the range rows' outer products, G's row r is radar r's azimuth row
+  // (|row| = 1 / d_r). So ||N^-1||_2 <= (1 + ||G||_F)^2 max(1 / lambda_R, 1),
+  // ||N||_2 <= ||A||_F^2 = sum (2 + 1 / d_r^2), and the 1-norm condition of
+  // the (n + 2) x (n + 2) matrix is at most n + 2 times the 2-norm one.
+  double g2 = 0.0;
+  for (double d : ranges_m) g2 += 1.0 / (d * d);
+  const double n = static_cast<double>(ranges_m.size());
+  const double inverse = std::pow(1.0 + std::sqrt(g2), 2) *
+                         std::max(1.0 / range_min_eigenvalue, 1.0);
+  return (n + 2.0) * (2.0 * n + g2) * inverse;
+}
 
 bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
                 const std::vector<double>& horizontal_m,
@@ -80,10 +99,12 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
                                            : Eigen::Vector2d(east, north));
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, n + 2);
   Eigen::VectorXd d(2 * n);
+  std::vector<double> ranges(n);  // d0 of each radar
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     for (int r = 0; r < n; ++r) {
       const double dx = p0.x() - antennas[r].x(), dy = p0.y() - antennas[r].y();
       const double d0 = std::hypot(dx, dy);  // Eq. (16)
+      ranges[r] = d0;
       const double a0 = std::atan2(dx, dy);  // Eq. (17)
       // Eq. (18)-(19): rows [m_Dx, m_Dy, 0..] and [m_Ax, m_Ay, 0.. 1 ..0].
       a(2 * r, 0) = dx / d0;              // m_Dx
@@ -103,17 +124,25 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
       const Eigen::Vector2d u = a.block<1, 2>(2 * r, 0).transpose();
       range_information += u * u.transpose();
     }
-    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(range_information,
+    const double range_min_eigenvalue =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(range_information,
                                                        Eigen::EigenvaluesOnly)
-            .eigenvalues()(0) < kMinRangeGeometry) {
+            .eigenvalues()(0);
+    if (range_min_eigenvalue < kMinRangeGeometry) {
       solution->singular = true;
       return false;
     }
-    // Eq. (20): X = (A^T A)^-1 A^T d.
+    // Eq. (20): X = (A^T A)^-1 A^T d. The condition estimate costs several
+    // solves; it runs only where the bound leaves it a chance to refuse
+    // (with a margin of 100 for rounding: the estimate's reciprocal is never
+    // above the true condition, NormalConditionBound).
     const Eigen::MatrixXd normal = a.transpose() * a;
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+    const bool condition_safe =
+        NormalConditionBound(ranges, range_min_eigenvalue) <=
+        1e-2 / kMinReciprocalCondition;
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
-        ldlt.rcond() < 1e-14) {
+        (!condition_safe && ldlt.rcond() < kMinReciprocalCondition)) {
       solution->singular = true;
       return false;
     }

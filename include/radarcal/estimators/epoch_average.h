@@ -69,6 +69,14 @@ bool SolveEpoch(const std::vector<Eigen::Vector2d>& antennas,
                 const std::vector<double>& azimuth_rad,
                 const EpochAverageOptions& options, EpochSolution* solution);
 
+// An upper bound on the 1-norm condition number of Eq. (20)'s A^T A for
+// radars at horizontal distances `ranges_m` from the linearisation point,
+// whose range rows' information has smallest eigenvalue
+// `range_min_eigenvalue` (epoch_average.cc derives it). SolveEpoch skips the
+// LDLT's condition estimate where the bound shows it would pass.
+double NormalConditionBound(const std::vector<double>& ranges_m,
+                            double range_min_eigenvalue);
+
 EpochAverageResult CalibrateEpochAverage(const FlightLog& log,
                                          const EpochAverageOptions& options);
 
