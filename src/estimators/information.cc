@@ -177,22 +177,23 @@ int Bandwidth(ceres::Problem* problem,
 // time order, so the band is narrow and its memory grows with the unknowns,
 // not with the measurements), H_ni and H_ii dense.
 struct InformationParts {
-  InformationParts(const Layout& layout, int bandwidth)
-      : num_nuisance(layout.num_nuisance),
-        h_nn(num_nuisance, bandwidth),
-        h_ni(Eigen::MatrixXd::Zero(num_nuisance, layout.num_interest)),
-        h_ii(Eigen::MatrixXd::Zero(layout.num_interest, layout.num_interest)) {}
+  InformationParts(int nuisance, int interest, int bandwidth)
+      : num_nuisance(nuisance),
+        h_nn(nuisance, bandwidth),
+        h_ni(Eigen::MatrixXd::Zero(nuisance, interest)),
+        h_ii(Eigen::MatrixXd::Zero(interest, interest)) {}
 
   // Adds one evaluated block: each pair of its columns once, into the lower
   // triangle of H_nn (all the factorisation reads), H_ni and H_ii (both
-  // triangles); H_in is H_ni transposed.
-  void Add(const BlockEvaluator& e) {
+  // triangles); H_in is H_ni transposed. With `scores`, the outer product of
+  // the block's score instead of its information (the sandwich's moments).
+  void Add(const BlockEvaluator& e, bool scores = false) {
     const int n = static_cast<int>(e.global.size()), nn = num_nuisance;
     for (int k = 0; k < n; ++k) {
       for (int l = 0; l <= k; ++l) {
         const int row = std::max(e.global[k], e.global[l]);
         const int col = std::min(e.global[k], e.global[l]);
-        const double h = e.Information(k, l);
+        const double h = scores ? e.Score(k) * e.Score(l) : e.Information(k, l);
         if (row < nn) {
           h_nn.at(row, col) += h;
         } else if (col < nn) {
@@ -307,6 +308,26 @@ void SandwichMeat(const BlockScores& scores, const MarginalOptions& options,
   if (*num_clusters > 1) *meat *= *num_clusters / (*num_clusters - 1.0);
 }
 
+// B with one cluster per block, from the scores' moments (`moments`: their
+// outer products summed as H is, N = sum g_n g_n^T banded, C = sum g_n g_i^T,
+// E = sum g_i g_i^T): u = g_i - F^T g_n with F = H_nn^-1 H_ni gives
+// B = E - F^T C - C^T F + F^T N F, in O(knots) rather than O(blocks) products
+// of the interest's size.
+Eigen::MatrixXd SandwichMeatFromMoments(const InformationParts& moments,
+                                        const BandMatrix::Columns& influence,
+                                        int blocks) {
+  Eigen::MatrixXd meat = moments.h_ii;
+  if (moments.num_nuisance > 0) {
+    const Eigen::MatrixXd f = influence;
+    const Eigen::MatrixXd fc = f.transpose() * moments.h_ni;
+    const Eigen::MatrixXd nf = moments.h_nn.Multiply(influence);
+    meat += f.transpose() * nf - fc - fc.transpose();
+  }
+  meat = 0.5 * (meat + meat.transpose());
+  if (blocks > 1) meat *= blocks / (blocks - 1.0);
+  return meat;
+}
+
 }  // namespace
 
 bool MarginalizeOnto(ceres::Problem* problem,
@@ -318,13 +339,23 @@ bool MarginalizeOnto(ceres::Problem* problem,
   *result = MarginalInformation();
   const Layout layout(problem, nuisance, interest);
   const int p = layout.num_interest;
-  InformationParts parts(layout, Bandwidth(problem, residual_blocks, layout));
+  const int bandwidth = Bandwidth(problem, residual_blocks, layout);
+  InformationParts parts(layout.num_nuisance, p, bandwidth);
   BlockEvaluator evaluator(problem, layout, options);
+  // One cluster per block: the sandwich from its scores' moments; else each
+  // block's scores kept for its cluster's sum.
+  const bool per_block = options.sandwich && options.clusters.empty();
+  InformationParts moments(per_block ? layout.num_nuisance : 0,
+                           per_block ? p : 0, per_block ? bandwidth : 0);
   BlockScores scores;
   for (ceres::ResidualBlockId id : residual_blocks) {
     if (!evaluator.Evaluate(id)) return false;
     parts.Add(evaluator);
-    if (options.sandwich) scores.Add(evaluator);
+    if (per_block) {
+      moments.Add(evaluator, /*scores=*/true);
+    } else if (options.sandwich) {
+      scores.Add(evaluator);
+    }
   }
   Eigen::MatrixXd s = parts.h_ii;
   Eigen::MatrixXd influence(layout.num_nuisance, p);           // H_nn^-1 H_ni
@@ -362,8 +393,13 @@ bool MarginalizeOnto(ceres::Problem* problem,
     return true;
   }
   Eigen::MatrixXd meat;
-  SandwichMeat(scores, options, layout, influence_rows, &meat,
-               &result->clusters);
+  if (per_block) {
+    result->clusters = static_cast<int>(residual_blocks.size());
+    meat = SandwichMeatFromMoments(moments, influence_rows, result->clusters);
+  } else {
+    SandwichMeat(scores, options, layout, influence_rows, &meat,
+                 &result->clusters);
+  }
   result->sandwich_covariance = result->covariance * meat * result->covariance;
   return true;
 }

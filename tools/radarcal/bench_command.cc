@@ -9,8 +9,9 @@
 //   solvers      each Ceres linear solver on the same flights
 //   derivatives  hand-written vs autodiff Jacobians
 //   scale        32 radars x 1 h at 2 Hz (and 30 min, for the cost of
-//                doubling the flight), each in a child process so its peak
-//                RSS is its own
+//                doubling the flight), both solvers, each in a child process
+//                so its peak RSS is its own
+//   border       32, 100 and 200 radars on a 10 min flight, both solvers
 //   import       ParseSapient on a 1 h, 32-radar SAPIENT log at 10 Hz (~1.15 M
 //                detections) in memory, one core; and the peak RSS growth of
 //                reading it from a file, all of it and a 60 s window
@@ -40,8 +41,8 @@
 #include "radarcal/study/study.h"
 
 DEFINE_string(suite, "all",
-              "bench: paper | study | solvers | derivatives | scale | import | "
-              "all");
+              "bench: paper | study | solvers | derivatives | scale | border | "
+              "import | all");
 DEFINE_int32(repetitions, 15,
              "bench: flights (seeds) per configuration; medians are "
              "quoted");
@@ -306,14 +307,21 @@ int BenchDerivatives(const BatchOptions& base) {
 
 // 32 radars on an 8 x 4 grid (1.5 km spacing) all seeing a drone that mows the
 // area for `duration_s` at 10 m/s; every radar scans at 2 Hz.
-Problem ScaleProblem(double duration_s) {
+// `radars` radars (8 x 4 at 1.5 km for 32; else a grid over the same
+// 10.5 x 4.5 km) scanning at 2 Hz, the drone's lawnmower route over them.
+Problem ScaleProblem(double duration_s, int radars = 32) {
   Problem problem;
-  problem.name = "scale_32radar";
-  for (int i = 0; i < 32; ++i) {
+  problem.name = "scale_" + std::to_string(radars) + "radar";
+  const int columns =
+      radars == 32 ? 8 : static_cast<int>(std::ceil(std::sqrt(2.3 * radars)));
+  const int rows = (radars + columns - 1) / columns;
+  const double east_spacing = radars == 32 ? 1500.0 : 10500.0 / columns;
+  const double north_spacing = radars == 32 ? 1500.0 : 4500.0 / rows;
+  for (int i = 0; i < radars; ++i) {
     ProblemRadar radar;
     radar.id = "S" + std::to_string(i + 1);
-    radar.position_enu_m =
-        Eigen::Vector3d(1500.0 * (i % 8), 1500.0 * (i / 8), 2.0);
+    radar.position_enu_m = Eigen::Vector3d(east_spacing * (i % columns),
+                                           north_spacing * (i / columns), 2.0);
     radar.sensor.scan_rate_hz = Distribution::Fixed(2.0);
     radar.sensor.azimuth_bias_deg = {Distribution::Kind::kUniform,
                                      {-15.0, 15.0}};
@@ -354,7 +362,7 @@ struct ScaleFigures {
 };
 
 // Simulates and calibrates in a child process; returns its time and peak RSS.
-ScaleFigures RunScaleCase(double duration_s, const BatchOptions& options) {
+ScaleFigures RunScaleCase(const Problem& problem, const BatchOptions& options) {
   int fds[2];
   ScaleFigures figures;
   if (pipe(fds) != 0) return figures;
@@ -363,7 +371,7 @@ ScaleFigures RunScaleCase(double duration_s, const BatchOptions& options) {
     close(fds[0]);
     SimulatedFlight flight;
     std::string error;
-    Simulate(ScaleProblem(duration_s), 1, SimulateOptions(), &flight, &error);
+    Simulate(problem, 1, SimulateOptions(), &flight, &error);
     const BatchResult r = CalibrateBatch(flight.log, options);
     ScaleFigures out;
     out.seconds = r.timings.total_s;
@@ -385,39 +393,105 @@ ScaleFigures RunScaleCase(double duration_s, const BatchOptions& options) {
   return figures;
 }
 
+// One scale configuration per solver, alternating: the medians of whole
+// calibration and solve time, the largest peak RSS, the last run's figures.
+struct ScaleRow {
+  double seconds[2], solve_seconds[2], rss_mb[2];
+  ScaleFigures last[2];
+};
+
+ScaleRow RunScaleRow(const Problem& problem, const BatchOptions& base,
+                     int repetitions) {
+  ScaleRow row;
+  std::vector<double> seconds[2], solve[2], rss[2];
+  for (int i = 0; i < repetitions; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      BatchOptions options = base;
+      options.solver_kind = k == 0 ? SolverKind::kCeres : SolverKind::kBanded;
+      row.last[k] = RunScaleCase(problem, options);
+      seconds[k].push_back(row.last[k].seconds);
+      solve[k].push_back(row.last[k].timings.solve_s);
+      rss[k].push_back(row.last[k].peak_rss_mb);
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    row.seconds[k] = Median(seconds[k]);
+    row.solve_seconds[k] = Median(solve[k]);
+    row.rss_mb[k] = *std::max_element(rss[k].begin(), rss[k].end());
+  }
+  return row;
+}
+
+const char* kSolverNames[2] = {"ceres", "banded"};
+
 int BenchScale(const BatchOptions& base) {
   std::printf(
-      "scale: 32 radars x 2 Hz, whole calibration (init + build + solve + "
-      "uncertainty), 1 thread; peak RSS of a process that simulates and "
-      "calibrates\n");
-  std::printf("  %-12s %12s %8s %10s %12s %8s\n", "flight", "measurements",
-              "knots", "seconds", "peak_rss_MB", "usable");
+      "scale: 32 radars x 2 Hz, whole calibration (init, build, solve, "
+      "uncertainty, diagnostics), 1 thread, each solver in turn; peak RSS of "
+      "a process that simulates and calibrates\n");
+  std::printf("  %-8s %-7s %12s %7s %9s %9s %12s %7s\n", "flight", "solver",
+              "measurements", "knots", "seconds", "solve_s", "peak_rss_MB",
+              "usable");
   const int repetitions = std::max(1, std::min(FLAGS_repetitions, 3));
-  std::vector<double> medians;
+  std::vector<ScaleRow> rows;
   for (double duration : {1800.0, 3600.0}) {
-    std::vector<double> seconds, rss;
-    ScaleFigures last;
-    for (int i = 0; i < repetitions; ++i) {
-      last = RunScaleCase(duration, base);
-      seconds.push_back(last.seconds);
-      rss.push_back(last.peak_rss_mb);
+    rows.push_back(RunScaleRow(ScaleProblem(duration), base, repetitions));
+    const ScaleRow& row = rows.back();
+    for (int k = 0; k < 2; ++k) {
+      const ScaleFigures& f = row.last[k];
+      std::printf("  %-8s %-7s %12.0f %7.0f %9.2f %9.2f %12.0f %7s\n",
+                  duration == 1800.0 ? "30 min" : "60 min", kSolverNames[k],
+                  f.measurements, f.knots, row.seconds[k], row.solve_seconds[k],
+                  row.rss_mb[k], f.usable ? "yes" : "NO");
     }
-    medians.push_back(Median(seconds));
-    std::printf("  %-12s %12.0f %8.0f %10.2f %12.0f %8s\n",
-                duration == 1800.0 ? "30 min" : "60 min", last.measurements,
-                last.knots, Median(seconds),
-                *std::max_element(rss.begin(), rss.end()),
-                last.usable ? "yes" : "NO");
-    const BatchTimings& t = last.timings;
+    const BatchTimings& t = row.last[1].timings;
     std::printf(
-        "  %-12s (last run: init %.2f, build %.2f, solve %.2f, uncertainty "
-        "%.2f, diagnostics %.2f s)\n",
+        "  %-16s banded, last run: init %.2f, build %.2f, solve %.2f, "
+        "uncertainty %.2f, diagnostics %.2f s; banded / ceres %.3f (solve "
+        "%.3f)\n",
         "", t.initialization_s, t.build_s, t.solve_s, t.uncertainty_s,
-        t.diagnostics_s);
+        t.diagnostics_s, row.seconds[1] / row.seconds[0],
+        row.solve_seconds[1] / row.solve_seconds[0]);
   }
+  for (int k = 0; k < 2; ++k) {
+    std::printf(
+        "  %s: doubling the flight costs %.2fx the time (solve %.2fx; median "
+        "of %d each)\n",
+        kSolverNames[k], rows[1].seconds[k] / rows[0].seconds[k],
+        rows[1].solve_seconds[k] / rows[0].solve_seconds[k], repetitions);
+  }
+  return kExitOk;
+}
+
+// The border's cost: a 10 min flight over 32, 100 and 200 radars (each with
+// its bias, and with --model's terms, in the border of the banded solver's
+// arrowhead), both solvers.
+int BenchBorder(const BatchOptions& base) {
   std::printf(
-      "  doubling the flight costs %.2fx the time (median of %d each)\n",
-      medians[1] / medians[0], repetitions);
+      "border: a 10 min lawnmower flight over N radars at 2 Hz (one border "
+      "block per radar and term), whole calibration and its solve stage, 1 "
+      "thread, each solver in turn\n");
+  std::printf("  %-7s %-7s %12s %7s %9s %9s %12s %7s\n", "radars", "solver",
+              "measurements", "knots", "seconds", "solve_s", "peak_rss_MB",
+              "usable");
+  const int repetitions = std::max(1, std::min(FLAGS_repetitions, 3));
+  for (int radars : {32, 100, 200}) {
+    const ScaleRow row =
+        RunScaleRow(ScaleProblem(600.0, radars), base, repetitions);
+    for (int k = 0; k < 2; ++k) {
+      const ScaleFigures& f = row.last[k];
+      std::printf("  %-7d %-7s %12.0f %7.0f %9.2f %9.2f %12.0f %7s\n", radars,
+                  kSolverNames[k], f.measurements, f.knots, row.seconds[k],
+                  row.solve_seconds[k], row.rss_mb[k], f.usable ? "yes" : "NO");
+    }
+    const BatchTimings& t = row.last[1].timings;
+    std::printf(
+        "  %-15s banded / ceres: %.3f (solve %.3f); banded, last run: init "
+        "%.2f, build %.2f, solve %.2f, uncertainty %.2f, diagnostics %.2f s\n",
+        "", row.seconds[1] / row.seconds[0],
+        row.solve_seconds[1] / row.solve_seconds[0], t.initialization_s,
+        t.build_s, t.solve_s, t.uncertainty_s, t.diagnostics_s);
+  }
   return kExitOk;
 }
 
@@ -533,10 +607,10 @@ int RunBench() {
   const std::string& suite = FLAGS_suite;
   if (suite != "all" && suite != "paper" && suite != "study" &&
       suite != "solvers" && suite != "derivatives" && suite != "scale" &&
-      suite != "import") {
+      suite != "border" && suite != "import") {
     return BadInput(
         "bench: --suite must be paper, study, solvers, derivatives, scale, "
-        "import or all");
+        "border, import or all");
   }
   if (FLAGS_repetitions < 1)
     return BadInput("bench: --repetitions must be >= 1");
@@ -547,6 +621,7 @@ int RunBench() {
   if (suite == "all" || suite == "derivatives")
     status |= BenchDerivatives(options);
   if (suite == "all" || suite == "scale") status |= BenchScale(options);
+  if (suite == "all" || suite == "border") status |= BenchBorder(options);
   if (suite == "all" || suite == "import") status |= BenchImport();
   return status;
 }
