@@ -16,6 +16,7 @@ expect2 --rounds=x
 expect2 --repetitions=
 expect2 --commit=no-such-revision-here
 expect2 --frobnicate
+expect2 --study=many
 rm -f /tmp/bench_reference_args.$$
 "$tool" --help | grep -q -- '--commit' || { echo "FAIL: --help names no --commit"; fail=1; }
 exit $fail

@@ -1054,6 +1054,7 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& stated) {
   timings.solve_s =
       SecondsSince(start) - timings.initialization_s - timings.build_s;
 
+  fit.banded.reset();  // no more solves: its structures are memory now
   ReducedInformation information;
   const bool have_uncertainty = ComputeUncertainty(options, fit, &information);
   c.status = CalibrationStatus::kConverged;
