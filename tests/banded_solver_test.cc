@@ -281,6 +281,27 @@ TEST(BandedSolver, RefusesAWideCouplingAndAManifold) {
   EXPECT_NE(why.find("manifold"), std::string::npos) << why;
 }
 
+// Where the banded solver refuses the options, the batch solves with Ceres,
+// says so, and gives Ceres's result.
+TEST(BandedSolver, BatchFallsBackToCeresWhenRefused) {
+  const SimulatedFlight flight =
+      testing::SimulateOrFail(testing::LoadProblem("paper_4radar"), 2);
+  BatchOptions options;
+  options.solver.jacobi_scaling = true;  // not implemented by SolveBanded
+  const BatchResult by_ceres = CalibrateBatch(flight.log, options);
+  options.solver_kind = SolverKind::kBanded;
+  const BatchResult banded = CalibrateBatch(flight.log, options);
+  EXPECT_EQ(banded.solver_used, SolverKind::kCeres);
+  EXPECT_NE(banded.banded_refusal.find("Jacobi scaling"), std::string::npos)
+      << banded.banded_refusal;
+  ASSERT_EQ(by_ceres.calibration.radars.size(),
+            banded.calibration.radars.size());
+  for (size_t r = 0; r < by_ceres.calibration.radars.size(); ++r) {
+    EXPECT_EQ(by_ceres.calibration.radars[r].azimuth_correction_rad,
+              banded.calibration.radars[r].azimuth_correction_rad);
+  }
+}
+
 // Every bundled problem: one simulated flight, calibrated with the default
 // options by each solver. The corrections must agree to 1e-9 deg, the sigmas
 // to 1e-9 relative, and the chosen models, outliers and iteration counts
