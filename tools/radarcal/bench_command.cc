@@ -424,34 +424,42 @@ ScaleRow RunScaleRow(const Problem& problem, const BatchOptions& base,
 
 const char* kSolverNames[2] = {"ceres", "banded"};
 
+void PrintScaleHeader(const char* first_column) {
+  std::printf("  %-8s %-7s %12s %7s %9s %9s %12s %7s\n", first_column, "solver",
+              "measurements", "knots", "seconds", "solve_s", "peak_rss_MB",
+              "usable");
+}
+
+// A row per solver, then the banded run's stages and its ratio to Ceres.
+void PrintScaleRow(const std::string& label, const ScaleRow& row) {
+  for (int k = 0; k < 2; ++k) {
+    const ScaleFigures& f = row.last[k];
+    std::printf("  %-8s %-7s %12.0f %7.0f %9.2f %9.2f %12.0f %7s\n",
+                label.c_str(), kSolverNames[k], f.measurements, f.knots,
+                row.seconds[k], row.solve_seconds[k], row.rss_mb[k],
+                f.usable ? "yes" : "NO");
+  }
+  const BatchTimings& t = row.last[1].timings;
+  std::printf(
+      "  %-16s banded, last run: init %.2f, build %.2f, solve %.2f, "
+      "uncertainty %.2f, diagnostics %.2f s; banded / ceres %.3f (solve "
+      "%.3f)\n",
+      "", t.initialization_s, t.build_s, t.solve_s, t.uncertainty_s,
+      t.diagnostics_s, row.seconds[1] / row.seconds[0],
+      row.solve_seconds[1] / row.solve_seconds[0]);
+}
+
 int BenchScale(const BatchOptions& base) {
   std::printf(
       "scale: 32 radars x 2 Hz, whole calibration (init, build, solve, "
       "uncertainty, diagnostics), 1 thread, each solver in turn; peak RSS of "
       "a process that simulates and calibrates\n");
-  std::printf("  %-8s %-7s %12s %7s %9s %9s %12s %7s\n", "flight", "solver",
-              "measurements", "knots", "seconds", "solve_s", "peak_rss_MB",
-              "usable");
+  PrintScaleHeader("flight");
   const int repetitions = std::max(1, std::min(FLAGS_repetitions, 3));
   std::vector<ScaleRow> rows;
   for (double duration : {1800.0, 3600.0}) {
     rows.push_back(RunScaleRow(ScaleProblem(duration), base, repetitions));
-    const ScaleRow& row = rows.back();
-    for (int k = 0; k < 2; ++k) {
-      const ScaleFigures& f = row.last[k];
-      std::printf("  %-8s %-7s %12.0f %7.0f %9.2f %9.2f %12.0f %7s\n",
-                  duration == 1800.0 ? "30 min" : "60 min", kSolverNames[k],
-                  f.measurements, f.knots, row.seconds[k], row.solve_seconds[k],
-                  row.rss_mb[k], f.usable ? "yes" : "NO");
-    }
-    const BatchTimings& t = row.last[1].timings;
-    std::printf(
-        "  %-16s banded, last run: init %.2f, build %.2f, solve %.2f, "
-        "uncertainty %.2f, diagnostics %.2f s; banded / ceres %.3f (solve "
-        "%.3f)\n",
-        "", t.initialization_s, t.build_s, t.solve_s, t.uncertainty_s,
-        t.diagnostics_s, row.seconds[1] / row.seconds[0],
-        row.solve_seconds[1] / row.solve_seconds[0]);
+    PrintScaleRow(duration == 1800.0 ? "30 min" : "60 min", rows.back());
   }
   for (int k = 0; k < 2; ++k) {
     std::printf(
@@ -471,26 +479,11 @@ int BenchBorder(const BatchOptions& base) {
       "border: a 10 min lawnmower flight over N radars at 2 Hz (one border "
       "block per radar and term), whole calibration and its solve stage, 1 "
       "thread, each solver in turn\n");
-  std::printf("  %-7s %-7s %12s %7s %9s %9s %12s %7s\n", "radars", "solver",
-              "measurements", "knots", "seconds", "solve_s", "peak_rss_MB",
-              "usable");
+  PrintScaleHeader("radars");
   const int repetitions = std::max(1, std::min(FLAGS_repetitions, 3));
   for (int radars : {32, 100, 200}) {
-    const ScaleRow row =
-        RunScaleRow(ScaleProblem(600.0, radars), base, repetitions);
-    for (int k = 0; k < 2; ++k) {
-      const ScaleFigures& f = row.last[k];
-      std::printf("  %-7d %-7s %12.0f %7.0f %9.2f %9.2f %12.0f %7s\n", radars,
-                  kSolverNames[k], f.measurements, f.knots, row.seconds[k],
-                  row.solve_seconds[k], row.rss_mb[k], f.usable ? "yes" : "NO");
-    }
-    const BatchTimings& t = row.last[1].timings;
-    std::printf(
-        "  %-15s banded / ceres: %.3f (solve %.3f); banded, last run: init "
-        "%.2f, build %.2f, solve %.2f, uncertainty %.2f, diagnostics %.2f s\n",
-        "", row.seconds[1] / row.seconds[0],
-        row.solve_seconds[1] / row.solve_seconds[0], t.initialization_s,
-        t.build_s, t.solve_s, t.uncertainty_s, t.diagnostics_s);
+    PrintScaleRow(std::to_string(radars),
+                  RunScaleRow(ScaleProblem(600.0, radars), base, repetitions));
   }
   return kExitOk;
 }
