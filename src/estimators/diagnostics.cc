@@ -327,10 +327,16 @@ struct Row {
   int global[3] = {};
   double jg[3] = {};
   // The test regressors, whitened: the nonzero ones, by test column (only
-  // in rows made with tests).
+  // in rows made with tests), num_x of them from x_first in the Diagnoser's
+  // pool (RowRegressors while a row is made).
   int num_x = 0;
-  int x_column[kMaxRadarColumns];
-  double x[kMaxRadarColumns];
+  size_t x_first = 0;
+};
+
+// A row's test regressors while it is made, before they go to the pool.
+struct RowRegressors {
+  int column[kMaxRadarColumns];
+  double value[kMaxRadarColumns];
 };
 
 // The information J^T J of the fit's unknowns from a set of rows, each
@@ -453,12 +459,14 @@ struct TestInformation {
 
   // X^T X is summed on the triangle of x_column order (a row's columns
   // increase) and mirrored by Symmetric().
-  void Add(const Row& row, double weight) {
+  // `x_column` and `x_value` are the row's regressors (its num_x of them).
+  void Add(const Row& row, const int* x_column, const double* x_value,
+           double weight) {
     const int stride = static_cast<int>(knot_test.cols());
     double* knot_rows = knot_test.data() + row.knot_column * stride;
     for (int a = 0; a < row.num_x; ++a) {
-      const int j = row.x_column[a];
-      const double x = row.x[a], xs = weight * row.x[a];
+      const int j = x_column[a];
+      const double x = x_value[a], xs = weight * x_value[a];
       for (int p = 0; p < row.knot_width; ++p) {
         double* entry = knot_rows + p * stride + j;
         entry[0] += x * row.jk[p];
@@ -469,8 +477,8 @@ struct TestInformation {
         global_test(row.global[e], m + j) += xs * row.jg[e];
       }
       for (int b = 0; b <= a; ++b) {
-        test(row.x_column[b], j) += x * row.x[b];
-        test_s(row.x_column[b], j) += xs * row.x[b];
+        test(x_column[b], j) += x * x_value[b];
+        test_s(x_column[b], j) += xs * x_value[b];
       }
       score(j) += x * row.y;
     }
@@ -528,7 +536,8 @@ class Diagnoser {
   void PlanLayout();
   void PlanHeightEffect();
   bool MakeGeometry(int i, Geometry* g) const;
-  int MakeRows(int i, bool with_tests, Row* rows) const;
+  int MakeRows(int i, bool with_tests, Row* rows,
+               RowRegressors* regressors) const;
   void MakeAllRows();
   void AddPriors(NuisanceInformation* info) const;
   void AddTelemetryPriors(NuisanceInformation* info) const;
@@ -576,8 +585,10 @@ class Diagnoser {
   Eigen::VectorXd g_;
   std::vector<std::array<ComponentStats, kComponents>> stats_;
   // Every component row of the fit, made once (with the test regressors) and
-  // read by each pass.
+  // read by each pass; the rows' regressors, each row's run in turn.
   std::vector<Row> rows_;
+  std::vector<int> x_columns_;
+  std::vector<double> x_values_;
 };
 
 void Diagnoser::PlanLayout() {
@@ -721,7 +732,8 @@ bool Diagnoser::MakeGeometry(int i, Geometry* g) const {
 
 // The component rows of log row i (0 when the fit left it out); the test
 // regressors only `with_tests`.
-int Diagnoser::MakeRows(int i, bool with_tests, Row* rows) const {
+int Diagnoser::MakeRows(int i, bool with_tests, Row* rows,
+                        RowRegressors* regressors) const {
   const ResidualRecord& rec = (*fit_.residuals)[i];
   Geometry g;
   if (rec.excluded || !std::isfinite(rec.range_residual_m) ||
@@ -785,11 +797,11 @@ int Diagnoser::MakeRows(int i, bool with_tests, Row* rows) const {
     row.num_x = 0;
     for (int j = 0; j < size; ++j) {
       if (x[c][j] == 0.0) continue;
-      row.x_column[row.num_x] = j < own ? l.block_offset[r] + j
-                                : j < own + l.height_size
-                                    ? l.height_offset + (j - own)
+      regressors[c].column[row.num_x] =
+          j < own                   ? l.block_offset[r] + j
+          : j < own + l.height_size ? l.height_offset + (j - own)
                                     : l.height_gain_offset + l.height_slot[r];
-      row.x[row.num_x++] = x[c][j] * w;
+      regressors[c].value[row.num_x++] = x[c][j] * w;
     }
   }
   return num_components;
@@ -799,10 +811,20 @@ void Diagnoser::MakeAllRows() {
   const size_t n = fit_.log->measurements.size();
   rows_.clear();
   rows_.reserve(2 * n);
+  x_columns_.clear();
+  x_values_.clear();
   Row rows[kComponents];
+  RowRegressors regressors[kComponents];
   for (size_t i = 0; i < n; ++i) {
-    const int count = MakeRows(static_cast<int>(i), true, rows);
-    rows_.insert(rows_.end(), rows, rows + count);
+    const int count = MakeRows(static_cast<int>(i), true, rows, regressors);
+    for (int c = 0; c < count; ++c) {
+      rows[c].x_first = x_columns_.size();
+      x_columns_.insert(x_columns_.end(), regressors[c].column,
+                        regressors[c].column + rows[c].num_x);
+      x_values_.insert(x_values_.end(), regressors[c].value,
+                       regressors[c].value + rows[c].num_x);
+      rows_.push_back(rows[c]);
+    }
   }
 }
 
@@ -1025,7 +1047,8 @@ void Diagnoser::ProjectTests() {
     const ComponentStats& s = stats_[row.radar][row.component];
     const double weight = s.variance * s.inflation;
     h_s.Add(row, weight);
-    sums.Add(row, weight);
+    sums.Add(row, x_columns_.data() + row.x_first,
+             x_values_.data() + row.x_first, weight);
   }
   sums.Symmetric();
   const int m = l.num_test_columns;
