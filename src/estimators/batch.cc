@@ -800,8 +800,7 @@ void Diagnose(const BatchOptions& options, const BatchFit& fit,
   // An estimate held at its bound is not free to absorb a height error.
   d.height_free =
       fit.knot_dim == 2 && !options.model.target_height_m &&
-      *p.height() >
-          fit.built.problem->GetParameterLowerBound(p.height(), 0) + 1e-3;
+      *p.height() > DroneHeightLowerBound(fit.log->network) + 1e-3;
   for (int r = 0; r < fit.num_radars(); ++r) {
     const bool seen = fit.counts[r] > 0;
     d.time_offsets_s.push_back(
@@ -1064,6 +1063,9 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& stated) {
                          ": no elevations, so no tilt (--azimuth_model=tilt "
                          "is for 3D radars); left out of its model");
   }
+  // The problem is not read past here (the diagnostics linearise on their
+  // own): its memory goes before theirs is taken.
+  fit.built.problem.reset();
   const double before_diagnostics_s = SecondsSince(start);
   Diagnose(options, fit, result.residuals, &c);
   timings.diagnostics_s = SecondsSince(start) - before_diagnostics_s;
