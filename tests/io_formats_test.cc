@@ -310,6 +310,25 @@ TEST(Sapient, ALogSpanningMoreThan366DaysIsRefused) {
       << error;
 }
 
+// The first node's location becomes network.json's origin: one beyond the
+// 20 km height network.json holds is refused at import (found fuzzing: a node
+// at 1.8e218 m), and one at 19 km is kept.
+TEST(Sapient, AnOriginBeyondNetworkJsonsLimitsIsRefused) {
+  ImportedLog log;
+  std::string error;
+  EXPECT_FALSE(Import(Prefix32({Status(LatLon(54.352, 18.6466, 1.8e218)),
+                                RangeBearing(900.0, 45.0, 1, 1, 1.0)}),
+                      &log, &error));
+  EXPECT_NE(error.find("the network origin (the first node's location) lies "
+                       "at 54.352 deg, 18.6466 deg, 1.8e+218 m up"),
+            std::string::npos)
+      << error;
+  EXPECT_TRUE(Import(Prefix32({Status(LatLon(54.352, 18.6466, 19000.0)),
+                               RangeBearing(900.0, 45.0, 1, 1, 1.0)}),
+                     &log, &error))
+      << error;
+}
+
 TEST(Sapient, HugeLengthPrefixIsAnErrorNotAnAllocation) {
   std::string error;
   ImportedLog log;

@@ -12,6 +12,7 @@
 
 #include "radarcal/core/angles.h"
 #include "radarcal/core/limits.h"
+#include "radarcal/core/number_text.h"
 #include "radarcal/io/file_util.h"
 #include "radarcal/io/format.h"
 #include "radarcal/io/json.h"
@@ -170,6 +171,20 @@ bool ImportBuilder::Finish(ImportedLog* out, std::string* error) {
     std::stable_sort(log_.detections.begin(), log_.detections.end(), by_time);
   }
   // network.json's limits, so that calibrate reads what import writes.
+  if (log_.network.origin) {
+    const GeodeticPoint& o = *log_.network.origin;
+    if (!(std::abs(o.lat_deg) <= 90.0 && std::abs(o.lon_deg) <= 180.0 &&
+          std::abs(o.height_m) <= limits::kMaxAbsHeightM)) {
+      *error = "the network origin (the first node's location) lies at " +
+               GeneralText(o.lat_deg, 9) + " deg, " +
+               GeneralText(o.lon_deg, 9) + " deg, " +
+               GeneralText(o.height_m, 4) +
+               " m up, beyond the latitude, longitude and +-20 km height "
+               "network.json holds; give --network with an origin near the "
+               "radars";
+      return false;
+    }
+  }
   for (const RadarSite& radar : log_.network.radars) {
     const Eigen::Vector3d& p = radar.position_enu_m;
     if (!(std::abs(p.x()) <= limits::kMaxHorizontalM &&
