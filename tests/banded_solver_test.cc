@@ -65,8 +65,9 @@ struct ToyProblem {
   ceres::Problem problem;
   std::vector<std::unique_ptr<ceres::LossFunction>> losses;
 
-  explicit ToyProblem(ceres::LossFunction* loss, double height_mean = -3.0)
+  explicit ToyProblem(ceres::LossFunction* loss, bool bounded = true)
       : problem(Options()) {
+    const double height_mean = -3.0;
     const double stations[3][2] = {{-500, 0}, {400, 300}, {0, -600}};
     const double true_offsets[3] = {3.0, -2.0, 1.0};
     std::mt19937 random(7);
@@ -106,7 +107,7 @@ struct ToyProblem {
         new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(
             new PriorResidual(0.0)),
         nullptr, &offsets[2]);
-    problem.SetParameterLowerBound(&height, 0, 0.0);
+    if (bounded) problem.SetParameterLowerBound(&height, 0, 0.0);
     height = 1.0;
   }
 
@@ -135,8 +136,8 @@ ceres::Solver::Options SolverOptions() {
 // Solves two copies of the toy problem, one by each solver, and compares.
 void ExpectSameAsCeres(ceres::LossFunction* loss,
                        const ceres::Solver::Options& options,
-                       int* iterations = nullptr) {
-  ToyProblem by_ceres(loss), banded(loss);
+                       int* iterations = nullptr, bool bounded = true) {
+  ToyProblem by_ceres(loss, bounded), banded(loss, bounded);
   ceres::Solver::Summary ceres_summary, banded_summary;
   ceres::Solve(options, &by_ceres.problem, &ceres_summary);
   std::string why;
@@ -164,7 +165,7 @@ void ExpectSameAsCeres(ceres::LossFunction* loss,
   }
   const std::vector<double> a = by_ceres.Values(), b = banded.Values();
   for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9) << i;
-  EXPECT_EQ(banded.height, 0.0);  // the bound holds
+  if (bounded) EXPECT_EQ(banded.height, 0.0);  // the bound holds
   if (iterations != nullptr)
     *iterations = static_cast<int>(banded_summary.iterations.size());
 }
@@ -209,6 +210,13 @@ TEST(BandedSolver, SameStoppingRules) {
   o = SolverOptions();
   o.initial_trust_region_radius = 1e-3;  // steps rejected at first
   ExpectSameAsCeres(nullptr, o);
+  // Without bounds Ceres knows |x| only after the first step, so a loose
+  // parameter tolerance cannot stop the first one.
+  o = SolverOptions();
+  o.parameter_tolerance = 0.5;
+  ExpectSameAsCeres(nullptr, o, nullptr, /*bounded=*/false);
+  o.parameter_tolerance = 1e-3;
+  ExpectSameAsCeres(nullptr, o, nullptr, /*bounded=*/false);
 }
 
 // Stops the solve after a given iteration, as the batch's own callback does.

@@ -10,11 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <unordered_map>
 #include <vector>
 
+#include "radarcal/core/number_text.h"
 #include "radarcal/estimators/band_matrix.h"
 
 namespace radarcal {
@@ -28,10 +28,12 @@ double Now() {
       .count();
 }
 
-std::string Printf(const char* format, double a, double b) {
-  char text[160];
-  std::snprintf(text, sizeof(text), format, a, b);
-  return text;
+// Ceres's wording of a stopping test, "<what>: a <= b" (numbers in the C
+// locale, whatever the process's).
+std::string Reached(const std::string& what, double a, const char* relation,
+                    double b) {
+  return what + ": " + GeneralText(a, 6) + " " + relation + " " +
+         GeneralText(b, 6);
 }
 
 // The options SolveBanded implements; `why` names the first one that is not.
@@ -587,7 +589,10 @@ bool Minimizer::IterationZero() {
   it_ = ceres::IterationSummary();
   it_.eta = o_.eta;
   x_ = p_->Project(p_->UserState());
-  x_norm_ = x_.norm();
+  // As Ceres: the norm is known from the start only with bounds (it projects
+  // the start then); without, it is -1 until the first step is taken, so the
+  // first step never meets the parameter tolerance.
+  x_norm_ = p_->HasBounds() ? x_.norm() : -1.0;
   if (!Relinearise()) return false;
   s_->initial_cost = x_cost_ + fixed_cost_;
   it_.step_is_valid = true;
@@ -622,9 +627,8 @@ bool Minimizer::FinalizeIterationAndCheckIfMinimizerCanContinue() {
   }
   if (Now() - start_ >= o_.max_solver_time_in_seconds) {
     return Stop(ceres::NO_CONVERGENCE,
-                Printf("Maximum solver time reached. Total solver time: %e >= "
-                       "%e.",
-                       Now() - start_, o_.max_solver_time_in_seconds));
+                Reached("Maximum solver time reached. Total solver time",
+                        Now() - start_, ">=", o_.max_solver_time_in_seconds));
   }
   if (it_.iteration >= o_.max_num_iterations) {
     return Stop(ceres::NO_CONVERGENCE,
@@ -634,15 +638,15 @@ bool Minimizer::FinalizeIterationAndCheckIfMinimizerCanContinue() {
   if (it_.step_is_successful &&
       it_.gradient_max_norm <= o_.gradient_tolerance) {
     return Stop(ceres::CONVERGENCE,
-                Printf("Gradient tolerance reached. Gradient max norm: %e <= "
-                       "%e",
-                       it_.gradient_max_norm, o_.gradient_tolerance));
+                Reached("Gradient tolerance reached. Gradient max norm",
+                        it_.gradient_max_norm, "<=", o_.gradient_tolerance));
   }
   if (it_.trust_region_radius <= o_.min_trust_region_radius) {
-    return Stop(ceres::CONVERGENCE,
-                Printf("Minimum trust region radius reached. Trust region "
-                       "radius: %e <= %e",
-                       it_.trust_region_radius, o_.min_trust_region_radius));
+    return Stop(
+        ceres::CONVERGENCE,
+        Reached("Minimum trust region radius reached. Trust region "
+                "radius",
+                it_.trust_region_radius, "<=", o_.min_trust_region_radius));
   }
   return true;
 }
@@ -697,16 +701,17 @@ bool Minimizer::ToleranceReached() {
       o_.parameter_tolerance * (x_norm_ + o_.parameter_tolerance);
   if (it_.step_norm <= step_tolerance) {
     Stop(ceres::CONVERGENCE,
-         Printf("Parameter tolerance reached. Relative step_norm: %e <= %e.",
-                it_.step_norm / (x_norm_ + o_.parameter_tolerance),
-                o_.parameter_tolerance));
+         Reached("Parameter tolerance reached. Relative step_norm",
+                 it_.step_norm / (x_norm_ + o_.parameter_tolerance),
+                 "<=", o_.parameter_tolerance));
     return true;
   }
   it_.cost_change = x_cost_ - candidate_cost_;
   if (std::abs(it_.cost_change) <= o_.function_tolerance * x_cost_) {
     Stop(ceres::CONVERGENCE,
-         Printf("Function tolerance reached. |cost_change|/cost: %e <= %e",
-                std::abs(it_.cost_change) / x_cost_, o_.function_tolerance));
+         Reached("Function tolerance reached. |cost_change|/cost",
+                 std::abs(it_.cost_change) / x_cost_,
+                 "<=", o_.function_tolerance));
     return true;
   }
   return false;
