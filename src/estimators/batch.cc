@@ -798,9 +798,8 @@ void Diagnose(const BatchOptions& options, const BatchFit& fit,
   d.model = options.model;
   if (p.telemetry()[4] > 0) d.telemetry = p.telemetry();
   // An estimate held at its bound is not free to absorb a height error.
-  d.height_free =
-      fit.knot_dim == 2 && !options.model.target_height_m &&
-      *p.height() > DroneHeightLowerBound(fit.log->network) + 1e-3;
+  d.height_free = fit.knot_dim == 2 && !options.model.target_height_m &&
+                  *p.height() > DroneHeightLowerBound(fit.log->network) + 1e-3;
   for (int r = 0; r < fit.num_radars(); ++r) {
     const bool seen = fit.counts[r] > 0;
     d.time_offsets_s.push_back(
