@@ -79,10 +79,6 @@ class Arrowhead {
     return CouplingStart() + static_cast<size_t>(nk_) * nb_ +
            static_cast<size_t>(col - nk_) * nb_ + (row - nk_);
   }
-  // Whether (row, col) may hold a value: within the band among the knots.
-  bool InStructure(int row, int col) const {
-    return col >= nk_ || row >= nk_ || row - col <= w_;
-  }
 
   Eigen::VectorXd Diagonal() const {
     Eigen::VectorXd d(nk_ + nb_);
