@@ -426,10 +426,13 @@ bool ArrowheadProblem::Cost(const Eigen::VectorXd& x, double* cost) {
 // The pairs (k, l), k >= l, of a block's n columns: (J^T W J)(k, l) =
 // rho' J_k . J_l + c (J_k . r)(J_l . r), each into h at its scatter index.
 // J^T is by columns (column k at jt + k rows); a fixed row count unrolls.
-template <int kRows>
-void AddPairs(const double* jt, int rows, const double* jtr, int n, double rho1,
-              double c, const uint32_t* scatter, double* h) {
+// Fixed sizes (kRows, kN > 0) unroll: the measurement and motion-prior blocks
+// of 2D knots have 2 rows and 6 columns.
+template <int kRows, int kN = 0>
+void AddPairs(const double* jt, int rows, const double* jtr, int num_columns,
+              double rho1, double c, const uint32_t* scatter, double* h) {
   const int m = kRows > 0 ? kRows : rows;
+  const int n = kN > 0 ? kN : num_columns;
   for (int k = 0; k < n; ++k) {
     const double* jk = jt + k * m;
     const double ck = c * jtr[k];
@@ -495,7 +498,11 @@ double ArrowheadProblem::Accumulate(const Residual& r, double* h,
       AddPairs<1>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
       break;
     case 2:
-      AddPairs<2>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
+      if (n == 6) {
+        AddPairs<2, 6>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
+      } else {
+        AddPairs<2>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);
+      }
       break;
     case 3:
       AddPairs<3>(jt, rows, jtr_.data(), n, rho1, c, scatter, h);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "radarcal/core/angles.h"
@@ -349,6 +350,7 @@ struct NuisanceInformation {
   // fit; the outliers' pull on the fit leaves it nonzero.
   Eigen::VectorXd knot_gradient, global_gradient;
 
+  NuisanceInformation() : knots(0, 0) {}
   explicit NuisanceInformation(const Layout& l)
       : knots(l.num_knot_columns, 2 * l.knot_dim),
         knot_global(KnotRows::Zero(l.num_knot_columns, l.num_globals)),
@@ -417,8 +419,11 @@ struct Elimination {
     *u -= y_b * *v;
   }
 
-  // j^T H^-1 j: the knot part through A^-1's band, the rest through S.
-  double Leverage(const Row& row) const {
+  // j^T H^-1 j: the knot part through A^-1's band, the rest through S as
+  // |q|^2, q = (A^-1 B L^-T)^T j_knot - L^-1 j_global, built in `scratch`
+  // (one entry per global) from contiguous rows of A^-1 B L^-T and columns of
+  // L^-1 (lower triangular: column f from row f).
+  double Leverage(const Row& row, double* scratch) const {
     const int kc = row.knot_column;
     double h = 0.0;
     for (int p = 0; p < row.knot_width; ++p) {
@@ -426,14 +431,21 @@ struct Elimination {
       for (int q = 0; q < p; ++q)
         h += 2.0 * row.jk[p] * row.jk[q] * a_inverse_band.at(kc + p, kc + q);
     }
-    for (int e = 0; e < l_inverse.rows(); ++e) {
-      double q = 0.0;
-      for (int p = 0; p < row.knot_width; ++p)
-        q += y_tilde(kc + p, e) * row.jk[p];
-      for (int f = 0; f < row.num_globals; ++f)
-        q -= l_inverse(e, row.global[f]) * row.jg[f];
-      h += q * q;
+    const int n = static_cast<int>(l_inverse.rows());
+    double* q = scratch;
+    std::fill(q, q + n, 0.0);
+    for (int p = 0; p < row.knot_width; ++p) {
+      const double* y = y_tilde.data() + static_cast<size_t>(kc + p) * n;
+      const double j = row.jk[p];
+      for (int e = 0; e < n; ++e) q[e] += y[e] * j;
     }
+    for (int f = 0; f < row.num_globals; ++f) {
+      const int g = row.global[f];
+      const double* l = l_inverse.data() + static_cast<size_t>(g) * n;
+      const double j = row.jg[f];
+      for (int e = g; e < n; ++e) q[e] -= l[e] * j;
+    }
+    for (int e = 0; e < n; ++e) h += q[e] * q[e];
     return h;
   }
 };
@@ -449,6 +461,7 @@ struct TestInformation {
   Eigen::MatrixXd global_test, test, test_s;
   Eigen::VectorXd score;
 
+  TestInformation() = default;
   explicit TestInformation(const Layout& l)
       : m(l.num_test_columns),
         knot_test(KnotRows::Zero(l.num_knot_columns, 2 * m)),
@@ -489,6 +502,172 @@ struct TestInformation {
     test.triangularView<Eigen::StrictlyLower>() = test.transpose();
     test_s.triangularView<Eigen::StrictlyLower>() = test_s.transpose();
   }
+};
+
+// Columns of `given` and `columns` (block indices) gathered from a radar's
+// block matrix and vector.
+Eigen::MatrixXd Gather(const Eigen::MatrixXd& m, const std::vector<int>& rows,
+                       const std::vector<int>& cols) {
+  Eigen::MatrixXd out(rows.size(), cols.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    for (size_t j = 0; j < cols.size(); ++j) out(i, j) = m(rows[i], cols[j]);
+  }
+  return out;
+}
+
+Eigen::VectorXd Gather(const Eigen::VectorXd& v, const std::vector<int>& rows) {
+  Eigen::VectorXd out(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) out(i) = v(rows[i]);
+  return out;
+}
+
+// The tests' projection onto what the fit leaves free, over the m test
+// columns X, with J the fit's Jacobian and H its information:
+//   M = X^T X - X^T J H^-1 J^T X,
+//   V = X_S^T X - C - C^T + Z^T H_S Z  (the score's sandwich variance),
+// where Z = H^-1 J^T X, C = X_S^T J Z and the subscript S marks the rows'
+// sandwich weights. The tests read M and V only at the columns of the effects
+// they weigh, mostly one radar's: entries are computed when first asked for,
+// by the block of the columns asked for, so that a network of n radars costs
+// n blocks rather than the n^2 of the full matrices.
+class TestProjection {
+ public:
+  // `group` gives each test column's group (its radar's, the flight's), whose
+  // columns are computed together.
+  void Set(TestInformation sums, NuisanceInformation h_s, KnotRows z_knot,
+           Eigen::MatrixXd z_global, const std::vector<int>& group) {
+    groups_.clear();
+    group_of_.assign(group.size(), -1);
+    std::map<int, int> index;
+    for (size_t j = 0; j < group.size(); ++j) {
+      if (group[j] < 0) continue;
+      const auto [it, inserted] = index.try_emplace(group[j], groups_.size());
+      if (inserted) groups_.emplace_back();
+      groups_[it->second].push_back(static_cast<int>(j));
+      group_of_[j] = it->second;
+    }
+    sums_ = std::move(sums);
+    h_s_ = std::move(h_s);
+    z_knot_ = std::move(z_knot);
+    z_global_ = std::move(z_global);
+    const int m = sums_.m;
+    m_.setZero(m, m);
+    v_.setZero(m, m);
+    done_.assign(static_cast<size_t>(m) * m, 0);
+  }
+
+  // M and V at (rows, cols).
+  Eigen::MatrixXd M(const std::vector<int>& rows,
+                    const std::vector<int>& cols) const {
+    return At(m_, rows, cols);
+  }
+  Eigen::MatrixXd V(const std::vector<int>& rows,
+                    const std::vector<int>& cols) const {
+    return At(v_, rows, cols);
+  }
+
+ private:
+  Eigen::MatrixXd At(const Eigen::MatrixXd& full, const std::vector<int>& rows,
+                     const std::vector<int>& cols) const {
+    std::vector<int> all = rows;
+    all.insert(all.end(), cols.begin(), cols.end());
+    Compute(all);
+    return Gather(full, rows, cols);
+  }
+  bool Done(int i, int j) const {
+    return done_[static_cast<size_t>(i) * sums_.m + j] != 0;
+  }
+
+  // Every entry of M and V among `asked` (test columns, repeats allowed) and
+  // the rest of their groups: the rows N of those with an entry missing,
+  // against all of them (S).
+  void Compute(std::vector<int> asked) const {
+    for (size_t a = 0, n = asked.size(); a < n; ++a) {
+      const int g = group_of_[asked[a]];
+      if (g >= 0)
+        asked.insert(asked.end(), groups_[g].begin(), groups_[g].end());
+    }
+    std::sort(asked.begin(), asked.end());
+    asked.erase(std::unique(asked.begin(), asked.end()), asked.end());
+    std::vector<int> missing;
+    for (int i : asked) {
+      for (int j : asked) {
+        if (Done(i, j)) continue;
+        missing.push_back(i);
+        break;
+      }
+    }
+    if (missing.empty()) return;
+    const int m = sums_.m;
+    const std::vector<int>& n = missing;
+    const std::vector<int>& s = asked;
+    const bool same = n.size() == s.size();  // N = S
+    // By column, knot rows over global rows: X^T J plain (U) and weighted
+    // (W), Z, and H_S Z.
+    const auto stacked = [&](const KnotRows& knot,
+                             const Eigen::MatrixXd& global, int offset,
+                             const std::vector<int>& cols) {
+      Eigen::MatrixXd out(knot.rows() + global.rows(), cols.size());
+      for (size_t j = 0; j < cols.size(); ++j) {
+        out.col(j).head(knot.rows()) = knot.col(offset + cols[j]);
+        out.col(j).tail(global.rows()) = global.col(offset + cols[j]);
+      }
+      return out;
+    };
+    const Eigen::MatrixXd u_s =
+        stacked(sums_.knot_test, sums_.global_test, 0, s);
+    const Eigen::MatrixXd w_s =
+        stacked(sums_.knot_test, sums_.global_test, m, s);
+    const Eigen::MatrixXd z_s = stacked(z_knot_, z_global_, 0, s);
+    const Eigen::Index nk = z_knot_.rows();
+    Eigen::MatrixXd hz_s(z_s.rows(), z_s.cols());
+    const KnotRows z_knot_s = z_s.topRows(nk);
+    const auto zg_s = z_s.bottomRows(z_s.rows() - nk);
+    hz_s.topRows(nk) = h_s_.knots.Multiply(z_knot_s) + h_s_.knot_global * zg_s;
+    hz_s.bottomRows(zg_s.rows()) =
+        h_s_.knot_global.transpose() * z_knot_s + h_s_.global * zg_s;
+    // x_N^T y_S + y_N^T x_S: each product with its mirror (the (j, i) entry's),
+    // so that M and V are symmetric to the last bit.
+    std::vector<int> in_s;  // N's columns among S's
+    for (size_t a = 0, k = 0; a < n.size(); ++a) {
+      while (s[k] != n[a]) ++k;
+      in_s.push_back(static_cast<int>(k));
+    }
+    const auto mirrored = [&](const Eigen::MatrixXd& x_s,
+                              const Eigen::MatrixXd& y_s) -> Eigen::MatrixXd {
+      if (same) {
+        const Eigen::MatrixXd p = x_s.transpose() * y_s;
+        return p + p.transpose();
+      }
+      const Eigen::MatrixXd x_n = x_s(Eigen::all, in_s);
+      const Eigen::MatrixXd y_n = y_s(Eigen::all, in_s);
+      return x_n.transpose() * y_s + y_n.transpose() * x_s;
+    };
+    const Eigen::MatrixXd u = mirrored(u_s, z_s);   // 2 X^T J Z
+    const Eigen::MatrixXd c = mirrored(w_s, z_s);   // C + C^T
+    const Eigen::MatrixXd q = mirrored(z_s, hz_s);  // 2 Z^T H_S Z
+    for (size_t a = 0; a < n.size(); ++a) {
+      for (size_t k = 0; k < s.size(); ++k) {
+        const int i = n[a], j = s[k];
+        if (Done(i, j)) continue;
+        const double mv = sums_.test(i, j) - 0.5 * u(a, k);
+        const double vv = sums_.test_s(i, j) - c(a, k) + 0.5 * q(a, k);
+        m_(i, j) = m_(j, i) = mv;
+        v_(i, j) = v_(j, i) = vv;
+        done_[static_cast<size_t>(i) * m + j] = 1;
+        done_[static_cast<size_t>(j) * m + i] = 1;
+      }
+    }
+  }
+
+  TestInformation sums_;
+  NuisanceInformation h_s_;
+  KnotRows z_knot_;           // H^-1 J^T X, knot rows
+  Eigen::MatrixXd z_global_;  // and global rows
+  mutable Eigen::MatrixXd m_, v_;
+  mutable std::vector<char> done_;        // m x m, row by row
+  std::vector<std::vector<int>> groups_;  // their columns
+  std::vector<int> group_of_;             // per column, -1: none
 };
 
 // Per radar and component: the residual sums the tests need.
@@ -579,9 +758,9 @@ class Diagnoser {
   // (the outliers' pull removed), knot and global parts.
   Eigen::VectorXd delta_knot_, delta_global_;
   Eigen::VectorXd knot_gradient_, global_gradient_;  // G
-  // Over all test columns: M = X^T X - X^T J H^-1 J^T X, the efficient score
-  // g = X^T y - Z^T G (Z = H^-1 J^T X), and the score's variance V.
-  Eigen::MatrixXd m_, v_;
+  // Over all test columns: the efficient score g = X^T y - Z^T G
+  // (Z = H^-1 J^T X), and M and its variance V as the tests ask for them.
+  TestProjection projection_;
   Eigen::VectorXd g_;
   std::vector<std::array<ComponentStats, kComponents>> stats_;
   // Every component row of the fit, made once (with the test regressors) and
@@ -964,14 +1143,15 @@ double Diagnoser::Footprint(const Row& row, const Eigen::VectorXd& knot_part,
 // each radar component's variance and sigma test, and its residual series.
 void Diagnoser::MeasureResiduals() {
   stats_.assign(num_radars(), {});
+  std::vector<double> scratch(layout_.num_globals);
   for (const Row& row : rows_) {
     ComponentStats& s = stats_[row.radar][row.component];
     // A residual's variance: 1 - h fitted, 1 + h left out (h = j^T H^-1 j),
     // less the priors' share q = j^T H^-1 Lambda H^-1 j = -dh/dt: they
     // stiffen the fit but add no noise of their own (the drone flies
     // straight between turns).
-    const double h = inverse_.Leverage(row);
-    const double q = (h - stepped_.Leverage(row)) / kPriorStep;
+    const double h = inverse_.Leverage(row, scratch.data());
+    const double q = (h - stepped_.Leverage(row, scratch.data())) / kPriorStep;
     const double expected =
         std::max(0.01, (row.inlier ? 1.0 - h : 1.0 + h) - q);
     const double y = row.y - Footprint(row, delta_knot_, delta_global_);
@@ -1055,38 +1235,17 @@ void Diagnoser::ProjectTests() {
   KnotRows z_knot = sums.knot_test.leftCols(m);
   Eigen::MatrixXd z_global = sums.global_test.leftCols(m);
   inverse_.Solve(&z_knot, &z_global);
-  // [U^T Z; U_S^T Z] in one product.
-  const Eigen::MatrixXd u_z = sums.knot_test.transpose() * z_knot +
-                              sums.global_test.transpose() * z_global;
-  const Eigen::MatrixXd plain = sums.test - u_z.topRows(m);
-  m_ = 0.5 * (plain + plain.transpose());
   g_ = sums.score - z_knot.transpose() * knot_gradient_ -
        z_global.transpose() * global_gradient_;
-  const auto cross = u_z.bottomRows(m);
-  const KnotRows a_z = h_s.knots.Multiply(z_knot);
-  const Eigen::MatrixXd bz = h_s.knot_global.transpose() * z_knot;
-  const Eigen::MatrixXd v =
-      sums.test_s - cross - cross.transpose() + z_knot.transpose() * a_z +
-      z_global.transpose() * bz + bz.transpose() * z_global +
-      z_global.transpose() * h_s.global * z_global;
-  v_ = 0.5 * (v + v.transpose());
-}
-
-// Columns of `given` and `columns` (block indices) gathered from a radar's
-// block matrix and vector.
-Eigen::MatrixXd Gather(const Eigen::MatrixXd& m, const std::vector<int>& rows,
-                       const std::vector<int>& cols) {
-  Eigen::MatrixXd out(rows.size(), cols.size());
-  for (size_t i = 0; i < rows.size(); ++i) {
-    for (size_t j = 0; j < cols.size(); ++j) out(i, j) = m(rows[i], cols[j]);
+  std::vector<int> group(m, -1);  // by radar, the flight's last
+  for (const Effect& effect : effects_) {
+    const int owner = effect.radar >= 0 ? effect.radar : num_radars();
+    for (const std::vector<int>* columns :
+         {&effect.columns, &effect.also_given})
+      for (int j : *columns) group[j] = owner;
   }
-  return out;
-}
-
-Eigen::VectorXd Gather(const Eigen::VectorXd& v, const std::vector<int>& rows) {
-  Eigen::VectorXd out(rows.size());
-  for (size_t i = 0; i < rows.size(); ++i) out(i) = v(rows[i]);
-  return out;
+  projection_.Set(std::move(sums), std::move(h_s), std::move(z_knot),
+                  std::move(z_global), group);
 }
 
 // x^T A^-1 x for a symmetric positive definite A; NaN when A is not (to the
@@ -1110,17 +1269,17 @@ bool Diagnoser::ScoreTest(const Effect& effect, const std::vector<int>& given,
   const std::vector<int>& columns = effect.columns;
   const int k = static_cast<int>(columns.size());
   Eigen::VectorXd g = Gather(g_, columns);
-  Eigen::MatrixXd v = Gather(v_, columns, columns);
+  Eigen::MatrixXd v = projection_.V(columns, columns);
   if (!given.empty()) {
     const Eigen::MatrixXd kt =  // (M_TB M_BB^-1)^T
-        Gather(m_, given, given).ldlt().solve(Gather(m_, given, columns));
+        projection_.M(given, given).ldlt().solve(projection_.M(given, columns));
     if (!kt.allFinite()) return false;
     Eigen::MatrixXd l(k, k + given.size());
     l << Eigen::MatrixXd::Identity(k, k), -kt.transpose();
     std::vector<int> all = columns;
     all.insert(all.end(), given.begin(), given.end());
     g -= kt.transpose() * Gather(g_, given);
-    v = l * Gather(v_, all, all) * l.transpose();
+    v = l * projection_.V(all, all) * l.transpose();
   }
   const double q = InverseQuadraticForm(v, g);
   if (!std::isfinite(q)) return false;
@@ -1156,11 +1315,11 @@ DiagnosticTest Diagnoser::MarginalTest(const Effect& effect) const {
   result.tested = true;
   result.distribution = "F";
   result.dof1 = static_cast<double>(effect.columns.size());
-  const Eigen::MatrixXd m = Gather(m_, effect.columns, effect.columns);
+  const Eigen::MatrixXd m = projection_.M(effect.columns, effect.columns);
   const Eigen::MatrixXd m_inverse =
       m.ldlt().solve(Eigen::MatrixXd::Identity(m.rows(), m.cols()));
   const Eigen::MatrixXd cov =
-      m_inverse * Gather(v_, effect.columns, effect.columns) * m_inverse;
+      m_inverse * projection_.V(effect.columns, effect.columns) * m_inverse;
   SummarizeEffect(spec, Setup(effect), m_inverse * Gather(g_, effect.columns),
                   cov, &result);
   return result;
@@ -1278,13 +1437,13 @@ void Diagnoser::JointEffects(const std::vector<int>& selected,
     columns.insert(columns.end(), effects_[e].columns.begin(),
                    effects_[e].columns.end());
   if (columns.empty()) return;
-  const Eigen::MatrixXd m = Gather(m_, columns, columns);
+  const Eigen::MatrixXd m = projection_.M(columns, columns);
   const Eigen::MatrixXd m_inverse =
       m.ldlt().solve(Eigen::MatrixXd::Identity(m.rows(), m.cols()));
   if (!m_inverse.allFinite()) return;
   const Eigen::VectorXd theta = m_inverse * Gather(g_, columns);
   const Eigen::MatrixXd cov =
-      m_inverse * Gather(v_, columns, columns) * m_inverse;
+      m_inverse * projection_.V(columns, columns) * m_inverse;
   int offset = 0;
   for (int e : selected) {
     const int k = static_cast<int>(effects_[e].columns.size());

@@ -87,11 +87,13 @@ void MixtureLoss::Evaluate(double s, double rho[3]) const {
   // 2 log(1 + C exp(s / 2)); rho' is the inlier probability 1 / (1 + C
   // exp(s / 2)).
   const double t = log_c_ + 0.5 * s;
-  const double gamma = 1.0 / (1.0 + std::exp(t));
-  // Beyond the crossover s - 2 t = -2 log C exactly (no cancellation).
+  const double e = std::exp(t);
+  const double gamma = 1.0 / (1.0 + e);
+  // Beyond the crossover s - 2 t = -2 log C exactly (no cancellation); below
+  // it log(1 + e^t) is Log1pExp(t) with e^t taken once.
   rho[0] = t > kLinearTail
                ? -2.0 * (log_c_ + std::log1p(std::exp(-t)) - offset_)
-               : s - 2.0 * (Log1pExp(t) - offset_);
+               : s - 2.0 * (std::log1p(e) - offset_);
   rho[1] = gamma;
   rho[2] = -0.5 * gamma * (1.0 - gamma);
 }
