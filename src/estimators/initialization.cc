@@ -66,7 +66,7 @@ std::vector<MultilaterationFix> Multilaterate(
   }
   if (n >= 3) {
     // Differences of |p - q_i|^2 = d_i^2 against radar 0 are linear in p.
-    Eigen::MatrixXd a(n - 1, 2);
+    Eigen::Matrix<double, Eigen::Dynamic, 2> a(n - 1, 2);
     Eigen::VectorXd b(n - 1);
     const Eigen::Vector2d q0 = antennas[0].head<2>();
     for (size_t i = 1; i < n; ++i) {
@@ -75,9 +75,9 @@ std::vector<MultilaterationFix> Multilaterate(
       b(i - 1) = qi.squaredNorm() - q0.squaredNorm() -
                  horizontal[i] * horizontal[i] + horizontal[0] * horizontal[0];
     }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(
+    const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 2>> svd(
         a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::VectorXd s = svd.singularValues();
+    const Eigen::Vector2d s = svd.singularValues();
     if (s(1) > 1e-6 * s(0)) {
       fixes.push_back(Refine(antennas, slant_m, height_m, svd.solve(b)));
       return fixes;
