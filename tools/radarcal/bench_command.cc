@@ -430,7 +430,7 @@ void PrintScaleHeader(const char* first_column) {
               "usable");
 }
 
-// A row per solver, then the banded run's stages and its ratio to Ceres.
+// A row per solver, then each solver's last run by stage and the ratio.
 void PrintScaleRow(const std::string& label, const ScaleRow& row) {
   for (int k = 0; k < 2; ++k) {
     const ScaleFigures& f = row.last[k];
@@ -439,14 +439,17 @@ void PrintScaleRow(const std::string& label, const ScaleRow& row) {
                 row.seconds[k], row.solve_seconds[k], row.rss_mb[k],
                 f.usable ? "yes" : "NO");
   }
-  const BatchTimings& t = row.last[1].timings;
-  std::printf(
-      "  %-16s banded, last run: init %.2f, build %.2f, solve %.2f, "
-      "uncertainty %.2f, diagnostics %.2f s; banded / ceres %.3f (solve "
-      "%.3f)\n",
-      "", t.initialization_s, t.build_s, t.solve_s, t.uncertainty_s,
-      t.diagnostics_s, row.seconds[1] / row.seconds[0],
-      row.solve_seconds[1] / row.solve_seconds[0]);
+  for (int k = 0; k < 2; ++k) {
+    const BatchTimings& t = row.last[k].timings;
+    std::printf(
+        "  %-16s %s, last run: init %.2f, build %.2f, solve %.2f, "
+        "uncertainty %.2f, diagnostics %.2f, total %.2f s\n",
+        "", kSolverNames[k], t.initialization_s, t.build_s, t.solve_s,
+        t.uncertainty_s, t.diagnostics_s, t.total_s);
+  }
+  std::printf("  %-16s banded / ceres %.3f (solve %.3f)\n", "",
+              row.seconds[1] / row.seconds[0],
+              row.solve_seconds[1] / row.solve_seconds[0]);
 }
 
 int BenchScale(const BatchOptions& base) {
