@@ -419,34 +419,44 @@ struct Elimination {
     *u -= y_b * *v;
   }
 
-  // j^T H^-1 j: the knot part through A^-1's band, the rest through S as
-  // |q|^2, q = (A^-1 B L^-T)^T j_knot - L^-1 j_global, built in `scratch`
-  // (one entry per global) from contiguous rows of A^-1 B L^-T and columns of
-  // L^-1 (lower triangular: column f from row f).
-  double Leverage(const Row& row, double* scratch) const {
-    const int kc = row.knot_column;
-    double h = 0.0;
-    for (int p = 0; p < row.knot_width; ++p) {
-      h += row.jk[p] * row.jk[p] * a_inverse_band.at(kc + p, kc + p);
-      for (int q = 0; q < p; ++q)
-        h += 2.0 * row.jk[p] * row.jk[q] * a_inverse_band.at(kc + p, kc + q);
-    }
+  // j^T H^-1 j of each of rows [first, last), which share their knot
+  // interval: the knot part through A^-1's band, the rest through S as |q|^2,
+  // q = (A^-1 B L^-T)^T j_knot - L^-1 j_global. The knot parts of all the
+  // rows' q are one product with the interval's rows of A^-1 B L^-T; the
+  // global parts come from columns of L^-1 (lower triangular: column f from
+  // row f). `q` is scratch.
+  void Leverages(const Row* first, const Row* last, Eigen::MatrixXd* q,
+                 double* h) const {
+    using RowMajor =
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const int kc = first->knot_column, width = first->knot_width;
+    const int count = static_cast<int>(last - first);
     const int n = static_cast<int>(l_inverse.rows());
-    double* q = scratch;
-    std::fill(q, q + n, 0.0);
-    for (int p = 0; p < row.knot_width; ++p) {
-      const double* y = y_tilde.data() + static_cast<size_t>(kc + p) * n;
-      const double j = row.jk[p];
-      for (int e = 0; e < n; ++e) q[e] += y[e] * j;
+    Eigen::MatrixXd jk(width, count);
+    for (int i = 0; i < count; ++i) {
+      for (int p = 0; p < width; ++p) jk(p, i) = first[i].jk[p];
     }
-    for (int f = 0; f < row.num_globals; ++f) {
-      const int g = row.global[f];
-      const double* l = l_inverse.data() + static_cast<size_t>(g) * n;
-      const double j = row.jg[f];
-      for (int e = g; e < n; ++e) q[e] -= l[e] * j;
+    const Eigen::Map<const RowMajor> y(
+        y_tilde.data() + static_cast<size_t>(kc) * n, width, n);
+    q->noalias() = y.transpose() * jk;
+    for (int i = 0; i < count; ++i) {
+      const Row& row = first[i];
+      double value = 0.0;
+      for (int p = 0; p < width; ++p) {
+        value += row.jk[p] * row.jk[p] * a_inverse_band.at(kc + p, kc + p);
+        for (int r = 0; r < p; ++r)
+          value +=
+              2.0 * row.jk[p] * row.jk[r] * a_inverse_band.at(kc + p, kc + r);
+      }
+      double* qi = q->col(i).data();
+      for (int f = 0; f < row.num_globals; ++f) {
+        const int g = row.global[f];
+        const double* l = l_inverse.data() + static_cast<size_t>(g) * n;
+        const double j = row.jg[f];
+        for (int e = g; e < n; ++e) qi[e] -= l[e] * j;
+      }
+      h[i] = value + q->col(i).squaredNorm();
     }
-    for (int e = 0; e < n; ++e) h += q[e] * q[e];
-    return h;
   }
 };
 
@@ -603,15 +613,19 @@ class TestProjection {
     const std::vector<int>& s = asked;
     const bool same = n.size() == s.size();  // N = S
     // By column, knot rows over global rows: X^T J plain (U) and weighted
-    // (W), Z, and H_S Z.
+    // (W), Z, and H_S Z. The knot rows (tens of MB for a long flight, row
+    // major) are read once, row by row, not once per column.
     const auto stacked = [&](const KnotRows& knot,
                              const Eigen::MatrixXd& global, int offset,
                              const std::vector<int>& cols) {
-      Eigen::MatrixXd out(knot.rows() + global.rows(), cols.size());
-      for (size_t j = 0; j < cols.size(); ++j) {
-        out.col(j).head(knot.rows()) = knot.col(offset + cols[j]);
-        out.col(j).tail(global.rows()) = global.col(offset + cols[j]);
+      const Eigen::Index nk = knot.rows();
+      Eigen::MatrixXd out(nk + global.rows(), cols.size());
+      for (Eigen::Index r = 0; r < nk; ++r) {
+        const double* row = knot.data() + r * knot.cols() + offset;
+        for (size_t j = 0; j < cols.size(); ++j) out(r, j) = row[cols[j]];
       }
+      for (size_t j = 0; j < cols.size(); ++j)
+        out.col(j).tail(global.rows()) = global.col(offset + cols[j]);
       return out;
     };
     const Eigen::MatrixXd u_s =
@@ -725,6 +739,7 @@ class Diagnoser {
   double Footprint(const Row& row, const Eigen::VectorXd& knot_part,
                    const Eigen::VectorXd& global_part) const;
   void MeasureResiduals();
+  void MeasureResidual(const Row& row, double h, double h_step);
   void FinishComponents();
   void ProjectTests();
   bool ScoreTest(const Effect& effect, const std::vector<int>& given,
@@ -1143,30 +1158,47 @@ double Diagnoser::Footprint(const Row& row, const Eigen::VectorXd& knot_part,
 // each radar component's variance and sigma test, and its residual series.
 void Diagnoser::MeasureResiduals() {
   stats_.assign(num_radars(), {});
-  std::vector<double> scratch(layout_.num_globals);
-  for (const Row& row : rows_) {
-    ComponentStats& s = stats_[row.radar][row.component];
-    // A residual's variance: 1 - h fitted, 1 + h left out (h = j^T H^-1 j),
-    // less the priors' share q = j^T H^-1 Lambda H^-1 j = -dh/dt: they
-    // stiffen the fit but add no noise of their own (the drone flies
-    // straight between turns).
-    const double h = inverse_.Leverage(row, scratch.data());
-    const double q = (h - stepped_.Leverage(row, scratch.data())) / kPriorStep;
-    const double expected =
-        std::max(0.01, (row.inlier ? 1.0 - h : 1.0 + h) - q);
-    const double y = row.y - Footprint(row, delta_knot_, delta_global_);
-    const double u = y / std::sqrt(expected);
-    if (std::abs(u) <= options_.sigma_test_truncation) {
-      ++s.sigma_count;
-      s.sigma_sum_u2 += u * u;
-    }
-    if (!row.inlier) continue;
-    ++s.inliers;
-    s.sum_y2 += y * y;
-    s.dof += expected;
-    s.series.push_back(y);
+  Eigen::MatrixXd scratch;
+  std::vector<double> h, h_step;
+  for (size_t first = 0; first < rows_.size();) {
+    // The rows of one knot interval (time-sorted, so consecutive).
+    size_t last = first + 1;
+    while (last < rows_.size() &&
+           rows_[last].knot_column == rows_[first].knot_column)
+      ++last;
+    h.resize(last - first);
+    h_step.resize(last - first);
+    inverse_.Leverages(&rows_[first], rows_.data() + last, &scratch, h.data());
+    stepped_.Leverages(&rows_[first], rows_.data() + last, &scratch,
+                       h_step.data());
+    for (size_t i = first; i < last; ++i)
+      MeasureResidual(rows_[i], h[i - first], h_step[i - first]);
+    first = last;
   }
   FinishComponents();
+}
+
+// One residual's share of its component's sums, given its leverage h and that
+// of the stepped priors.
+void Diagnoser::MeasureResidual(const Row& row, double h, double h_step) {
+  ComponentStats& s = stats_[row.radar][row.component];
+  // A residual's variance: 1 - h fitted, 1 + h left out (h = j^T H^-1 j),
+  // less the priors' share q = j^T H^-1 Lambda H^-1 j = -dh/dt: they
+  // stiffen the fit but add no noise of their own (the drone flies
+  // straight between turns).
+  const double q = (h - h_step) / kPriorStep;
+  const double expected = std::max(0.01, (row.inlier ? 1.0 - h : 1.0 + h) - q);
+  const double y = row.y - Footprint(row, delta_knot_, delta_global_);
+  const double u = y / std::sqrt(expected);
+  if (std::abs(u) <= options_.sigma_test_truncation) {
+    ++s.sigma_count;
+    s.sigma_sum_u2 += u * u;
+  }
+  if (!row.inlier) return;
+  ++s.inliers;
+  s.sum_y2 += y * y;
+  s.dof += expected;
+  s.series.push_back(y);
 }
 
 // Each component's residual variance and its autocorrelation inflation. The
