@@ -1020,6 +1020,10 @@ void Diagnoser::MakeAllRows() {
       rows_.push_back(rows[c]);
     }
   }
+  // Grown by doubling: up to half of each is spare, and the passes to come
+  // allocate as much again.
+  x_columns_.shrink_to_fit();
+  x_values_.shrink_to_fit();
 }
 
 // The drone log's fixes (estimators/telemetry.h) as priors on the knots
