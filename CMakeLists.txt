@@ -101,6 +101,7 @@ add_library(radarcal
   src/plan/route_files.cc
   src/estimators/association.cc
   src/estimators/telemetry.cc
+  src/estimators/terms.cc
   src/study/records.cc
   src/study/simulated_crlb.cc
   src/study/statistics.cc

@@ -38,6 +38,30 @@ Problem FixedSensorProblem(double range_sigma_m) {
 
 using testing::SimulateOrFail;
 
+// A short flight (22 s) of FixedSensorProblem and its knot grid under `model`.
+SimulatedFlight ShortFlight(uint64_t seed, const BatchModel& model,
+                            KnotGrid* grid) {
+  Problem problem = FixedSensorProblem(1.0);
+  problem.route.waypoints_enu_m = {{-300.0, -200.0}, {-100.0, -100.0}};
+  const SimulatedFlight flight = SimulateOrFail(problem, seed);
+  std::string why;
+  EXPECT_TRUE(BatchGrid(flight.log, model, grid, &why)) << why;
+  return flight;
+}
+
+// Knots on the flown path moved by `offset` (east, north), the height 20 m.
+BatchParameters KnotsOnPath(const SimulatedFlight& flight, const KnotGrid& grid,
+                            Eigen::Vector2d offset) {
+  BatchParameters parameters(grid.count, 2, 4);
+  for (int k = 0; k < grid.count; ++k) {
+    const Eigen::Vector3d p = flight.path.Position(grid.Time(k));
+    parameters.knot(k)[0] = p.x() + offset.x();
+    parameters.knot(k)[1] = p.y() + offset.y();
+  }
+  *parameters.height() = 20.0;
+  return parameters;
+}
+
 TEST(Crlb, KnownTrackGivesSigmaOverRootN) {
   const SimulatedFlight flight = SimulateOrFail(FixedSensorProblem(1e-5), 1);
   BatchModel model;
@@ -52,21 +76,11 @@ TEST(Crlb, KnownTrackGivesSigmaOverRootN) {
 }
 
 TEST(Crlb, SchurComplementEqualsDenseInverse) {
-  Problem problem = FixedSensorProblem(1.0);
-  problem.route.waypoints_enu_m = {{-300.0, -200.0}, {-100.0, -100.0}};  // 22 s
-  const SimulatedFlight flight = SimulateOrFail(problem, 2);
   BatchModel model;
   model.estimate_range_bias = true;
   KnotGrid grid;
-  std::string why;
-  ASSERT_TRUE(BatchGrid(flight.log, model, &grid, &why)) << why;
-  BatchParameters parameters(grid.count, 2, 4);
-  for (int k = 0; k < grid.count; ++k) {
-    const Eigen::Vector3d p = flight.path.Position(grid.Time(k));
-    parameters.knot(k)[0] = p.x();
-    parameters.knot(k)[1] = p.y();
-  }
-  *parameters.height() = 20.0;
+  const SimulatedFlight flight = ShortFlight(2, model, &grid);
+  BatchParameters parameters = KnotsOnPath(flight, grid, {0.0, 0.0});
   std::vector<NoiseSigmas> sigmas(4);
   ceres::Problem ceres_problem(BatchProblemOptions());
   BatchBlocks blocks;
@@ -99,6 +113,64 @@ TEST(Crlb, SchurComplementEqualsDenseInverse) {
   const int n = static_cast<int>(interest.size());
   const Eigen::MatrixXd expected = covariance.bottomRightCorner(n, n);
   EXPECT_LT((marginal.covariance - expected).norm(), 1e-9 * expected.norm());
+}
+
+// The terms alone (TermList, what the bound at the truth uses) and a
+// ceres::Problem built from them give the same marginal to the last bit, with
+// losses, the sandwich and the nuisance variances.
+TEST(Crlb, TermListGivesTheProblemsMarginalBitwise) {
+  BatchModel model;
+  model.estimate_range_bias = true;
+  model.estimate_time_offset = true;
+  KnotGrid grid;
+  const SimulatedFlight flight = ShortFlight(3, model, &grid);
+  // Off the truth: nonzero residuals, so that the loss weighs them.
+  BatchParameters parameters = KnotsOnPath(flight, grid, {3.0, -2.0});
+  *parameters.height() = 25.0;
+  std::vector<NoiseSigmas> sigmas(4);
+  ceres::CauchyLoss loss(2.0);
+  const std::vector<ceres::LossFunction*> losses(4, &loss);
+  ceres::Problem ceres_problem(BatchProblemOptions());
+  TermList terms;
+  BatchBlocks problem_blocks, term_blocks;
+  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
+                    &ceres_problem, &problem_blocks);
+  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
+                    &terms, &term_blocks);
+  ASSERT_EQ(problem_blocks.variable_parameters,
+            term_blocks.variable_parameters);
+  ASSERT_EQ(problem_blocks.measurements.size(),
+            term_blocks.measurements.size());
+  ASSERT_EQ(problem_blocks.priors.size(), term_blocks.priors.size());
+  const auto is_knot = [&](const double* block) {
+    return parameters.IsKnot(block);
+  };
+  const auto all = [](const BatchBlocks& blocks) {
+    std::vector<ceres::ResidualBlockId> ids = blocks.measurements;
+    ids.insert(ids.end(), blocks.priors.begin(), blocks.priors.end());
+    return ids;
+  };
+  MarginalOptions options;
+  options.apply_loss = true;
+  options.clamp_curvature = true;
+  options.sandwich = true;
+  options.nuisance_variance = true;
+  ReducedInformation from_problem, from_terms;
+  ASSERT_TRUE(from_problem.Compute(&ceres_problem, all(problem_blocks),
+                                   problem_blocks.variable_parameters, is_knot,
+                                   options));
+  ASSERT_TRUE(from_terms.Compute(terms, all(term_blocks),
+                                 term_blocks.variable_parameters, is_knot,
+                                 options));
+  const MarginalInformation& a = from_problem.marginal();
+  const MarginalInformation& b = from_terms.marginal();
+  ASSERT_FALSE(a.singular);
+  EXPECT_GT(a.covariance.rows(), 8);  // biases, range biases, clock offsets
+  EXPECT_TRUE(a.information == b.information);
+  EXPECT_TRUE(a.covariance == b.covariance);
+  EXPECT_TRUE(a.sandwich_covariance == b.sandwich_covariance);
+  EXPECT_TRUE(a.nuisance_variance == b.nuisance_variance);
+  EXPECT_EQ(a.min_scaled_eigenvalue, b.min_scaled_eigenvalue);
 }
 
 // Fixed sensors, so every run has the same bound: the batch's empirical RMS

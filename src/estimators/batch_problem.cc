@@ -316,7 +316,7 @@ struct BuildContext {
   const std::vector<NoiseSigmas>& sigmas;
   const KnotGrid& grid;
   BatchParameters* p;
-  ceres::Problem* problem;
+  TermSink* problem;
   BatchBlocks* blocks;
   std::vector<int> counts;  // measurements per radar
 
@@ -343,7 +343,7 @@ void AddTrajectory(BuildContext& b) {
         : profile ? MotionPriorError<3, 0, 2>::Create(dt, sigma)
                   : MotionPriorError<3>::Create(dt, sigma);
     b.blocks->priors.push_back(b.problem->AddResidualBlock(
-        prior, nullptr, b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)));
+        prior, nullptr, {b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)}));
   }
 }
 
@@ -362,7 +362,7 @@ void AddHeight(BuildContext& b) {
   b.blocks->priors.push_back(b.problem->AddResidualBlock(
       ScalarPriorError::Create(HeightPriorMean(b.log.network, b.model),
                                b.model.height_prior_sigma_m),
-      nullptr, height));
+      nullptr, {height}));
   b.blocks->variable_parameters.push_back(height);
 }
 
@@ -383,7 +383,7 @@ void AddHeightProfile(BuildContext& b) {
          ++k) {
       b.problem->SetParameterLowerBound(b.p->knot(k), 2, bound);
       b.blocks->priors.push_back(b.problem->AddResidualBlock(
-          KnotHeightPriorError::Create(mean, sigma), nullptr, b.p->knot(k)));
+          KnotHeightPriorError::Create(mean, sigma), nullptr, {b.p->knot(k)}));
     }
   }
   for (int k = 1; k + 1 < b.grid.count; ++k) {
@@ -391,7 +391,7 @@ void AddHeightProfile(BuildContext& b) {
     b.blocks->priors.push_back(b.problem->AddResidualBlock(
         VerticalMotionPriorError::Create(b.grid.interval_s,
                                          b.model.vertical_motion_sigma_mps2),
-        nullptr, b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)));
+        nullptr, {b.p->knot(k - 1), b.p->knot(k), b.p->knot(k + 1)}));
   }
 }
 
@@ -419,7 +419,7 @@ void AddAzimuthTerms(BuildContext& b) {
                               : b.model.azimuth_harmonic_prior_sigma_deg) /
           AzimuthTermUnitScale(term);
       b.blocks->priors.push_back(b.problem->AddResidualBlock(
-          ScalarPriorError::Create(0.0, sigma), nullptr, x));
+          ScalarPriorError::Create(0.0, sigma), nullptr, {x}));
       b.blocks->variable_parameters.push_back(x);
     }
   }
@@ -445,7 +445,7 @@ std::vector<double*> AddRadarScalars(BuildContext& b,
       continue;
     }
     b.blocks->priors.push_back(b.problem->AddResidualBlock(
-        ScalarPriorError::Create(0.0, prior_sigma), nullptr, x));
+        ScalarPriorError::Create(0.0, prior_sigma), nullptr, {x}));
     estimated.push_back(x);
   }
   b.blocks->variable_parameters.insert(b.blocks->variable_parameters.end(),
@@ -507,15 +507,15 @@ void AddMeasurements(BuildContext& b,
       ceres::CostFunction* cost = b.model.analytic_derivatives
                                       ? new RangeAzimuthAnalyticCost(sample)
                                       : RangeAzimuthError::Create(sample);
-      id = b.problem->AddResidualBlock(cost, loss, p.knot(a), p.knot(a + 1),
-                                       p.height(), p.azimuth_bias(m.radar),
-                                       p.range_bias(m.radar),
-                                       p.time_offset(m.radar));
+      id = b.problem->AddResidualBlock(
+          cost, loss,
+          {p.knot(a), p.knot(a + 1), p.height(), p.azimuth_bias(m.radar),
+           p.range_bias(m.radar), p.time_offset(m.radar)});
     } else {
       id = b.problem->AddResidualBlock(
-          RangeAzimuthElevationError::Create(sample), loss, p.knot(a),
-          p.knot(a + 1), p.azimuth_bias(m.radar), p.range_bias(m.radar),
-          p.time_offset(m.radar));
+          RangeAzimuthElevationError::Create(sample), loss,
+          {p.knot(a), p.knot(a + 1), p.azimuth_bias(m.radar),
+           p.range_bias(m.radar), p.time_offset(m.radar)});
     }
     b.blocks->measurements.push_back(id);
   }
@@ -527,7 +527,7 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<NoiseSigmas>& sigmas,
                        const KnotGrid& grid,
                        const std::vector<ceres::LossFunction*>& losses,
-                       BatchParameters* parameters, ceres::Problem* problem,
+                       BatchParameters* parameters, TermSink* problem,
                        BatchBlocks* blocks) {
   *blocks = BatchBlocks();
   BuildContext b{log,        model,   sigmas, grid,
@@ -544,6 +544,17 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
   AddAzimuthTerms(b);
   AddMeasurements(b, losses);
   AddTelemetry(log, model.telemetry, grid, parameters, problem, blocks);
+}
+
+void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
+                       const std::vector<NoiseSigmas>& sigmas,
+                       const KnotGrid& grid,
+                       const std::vector<ceres::LossFunction*>& losses,
+                       BatchParameters* parameters, ceres::Problem* problem,
+                       BatchBlocks* blocks) {
+  ProblemTerms terms(problem);
+  BuildBatchProblem(log, model, sigmas, grid, losses, parameters, &terms,
+                    blocks);
 }
 
 }  // namespace radarcal

@@ -47,17 +47,17 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& stated,
       *parameters.azimuth_term(r, k) = std::isnan(value) ? 0.0 : value;
     }
   }
-  ceres::Problem problem(BatchProblemOptions());
+  // Evaluated once and never solved: the terms alone, without a Problem.
+  TermList terms;
   BatchBlocks blocks;
-  BuildBatchProblem(log, model, sigmas, grid, {}, &parameters, &problem,
-                    &blocks);
+  BuildBatchProblem(log, model, sigmas, grid, {}, &parameters, &terms, &blocks);
 
   std::vector<ceres::ResidualBlockId> residual_blocks = blocks.measurements;
   residual_blocks.insert(residual_blocks.end(), blocks.priors.begin(),
                          blocks.priors.end());
   ReducedInformation information;
   if (!information.Compute(
-          &problem, residual_blocks, blocks.variable_parameters,
+          terms, residual_blocks, blocks.variable_parameters,
           [&](const double* block) { return parameters.IsKnot(block); })) {
     result.singular = true;
     return result;

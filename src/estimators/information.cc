@@ -26,10 +26,10 @@ struct Column {
 // The columns of H: the nuisance blocks first, in the order given, then the
 // blocks of interest.
 struct Layout {
-  Layout(ceres::Problem* problem, const std::vector<double*>& nuisance,
+  Layout(const TermSource& terms, const std::vector<double*>& nuisance,
          const std::vector<double*>& interest) {
-    for (double* block : nuisance) Add(problem, block, &num_nuisance);
-    for (double* block : interest) Add(problem, block, &num_interest);
+    for (double* block : nuisance) Add(terms, block, &num_nuisance);
+    for (double* block : interest) Add(terms, block, &num_interest);
     for (double* block : interest) columns[block].offset += num_nuisance;
   }
   const Column* Find(const double* block) const {
@@ -42,8 +42,8 @@ struct Layout {
   int num_interest = 0;
 
  private:
-  void Add(ceres::Problem* problem, double* block, int* count) {
-    const int size = problem->ParameterBlockTangentSize(block);
+  void Add(const TermSource& terms, double* block, int* count) {
+    const int size = terms.TangentSize(block);
     columns[block] = {*count, size};
     *count += size;
   }
@@ -56,14 +56,13 @@ struct Layout {
 // blocks: column k is H's column global[k], J's column k is at jt + k rows.
 class BlockEvaluator {
  public:
-  BlockEvaluator(ceres::Problem* problem, const Layout& layout,
+  BlockEvaluator(const TermSource& terms, const Layout& layout,
                  const MarginalOptions& options)
-      : problem_(problem), layout_(layout), options_(options) {}
+      : terms_(terms), layout_(layout), options_(options) {}
 
   bool Evaluate(ceres::ResidualBlockId id) {
-    problem_->GetParameterBlocksForResidualBlock(id, &blocks_);
-    const ceres::CostFunction* cost =
-        problem_->GetCostFunctionForResidualBlock(id);
+    terms_.ParameterBlocks(id, &blocks_);
+    const ceres::CostFunction* cost = terms_.Cost(id);
     rows_ = cost->num_residuals();
     residual_.resize(rows_);
     pointers_.assign(blocks_.size(), nullptr);
@@ -86,7 +85,7 @@ class BlockEvaluator {
     // EvaluateResidualBlock without its per-call overhead.
     if (!cost->Evaluate(blocks_.data(), residual_.data(), pointers_.data()))
       return false;
-    Weigh(problem_->GetLossFunctionForResidualBlock(id));
+    Weigh(terms_.Loss(id));
     Transpose();
     return true;
   }
@@ -138,7 +137,7 @@ class BlockEvaluator {
     }
   }
 
-  ceres::Problem* problem_;
+  const TermSource& terms_;
   const Layout& layout_;
   const MarginalOptions& options_;
   int rows_ = 0;
@@ -153,13 +152,13 @@ class BlockEvaluator {
 };
 
 // The widest span of nuisance columns that one residual block couples.
-int Bandwidth(ceres::Problem* problem,
+int Bandwidth(const TermSource& terms,
               const std::vector<ceres::ResidualBlockId>& residual_blocks,
               const Layout& layout) {
   int bandwidth = 0;
   std::vector<double*> blocks;
   for (ceres::ResidualBlockId id : residual_blocks) {
-    problem->GetParameterBlocksForResidualBlock(id, &blocks);
+    terms.ParameterBlocks(id, &blocks);
     int low = layout.num_nuisance, high = -1;
     for (double* block : blocks) {
       const Column* c = layout.Find(block);
@@ -330,18 +329,18 @@ Eigen::MatrixXd SandwichMeatFromMoments(const InformationParts& moments,
 
 }  // namespace
 
-bool MarginalizeOnto(ceres::Problem* problem,
+bool MarginalizeOnto(const TermSource& terms,
                      const std::vector<ceres::ResidualBlockId>& residual_blocks,
                      const std::vector<double*>& nuisance,
                      const std::vector<double*>& interest,
                      const MarginalOptions& options,
                      MarginalInformation* result) {
   *result = MarginalInformation();
-  const Layout layout(problem, nuisance, interest);
+  const Layout layout(terms, nuisance, interest);
   const int p = layout.num_interest;
-  const int bandwidth = Bandwidth(problem, residual_blocks, layout);
+  const int bandwidth = Bandwidth(terms, residual_blocks, layout);
   InformationParts parts(layout.num_nuisance, p, bandwidth);
-  BlockEvaluator evaluator(problem, layout, options);
+  BlockEvaluator evaluator(terms, layout, options);
   // One cluster per block: the sandwich from its scores' moments; else each
   // block's scores kept for its cluster's sum.
   const bool per_block = options.sandwich && options.clusters.empty();
@@ -408,6 +407,16 @@ bool MarginalizeOnto(ceres::Problem* problem,
                      const std::vector<ceres::ResidualBlockId>& residual_blocks,
                      const std::vector<double*>& nuisance,
                      const std::vector<double*>& interest,
+                     const MarginalOptions& options,
+                     MarginalInformation* result) {
+  return MarginalizeOnto(ProblemTerms(problem), residual_blocks, nuisance,
+                         interest, options, result);
+}
+
+bool MarginalizeOnto(ceres::Problem* problem,
+                     const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                     const std::vector<double*>& nuisance,
+                     const std::vector<double*>& interest,
                      MarginalInformation* result) {
   return MarginalizeOnto(problem, residual_blocks, nuisance, interest,
                          MarginalOptions(), result);
@@ -415,6 +424,16 @@ bool MarginalizeOnto(ceres::Problem* problem,
 
 bool ReducedInformation::Compute(
     ceres::Problem* problem,
+    const std::vector<ceres::ResidualBlockId>& residual_blocks,
+    const std::vector<double*>& variable_blocks,
+    const std::function<bool(const double*)>& is_nuisance,
+    const MarginalOptions& options) {
+  return Compute(ProblemTerms(problem), residual_blocks, variable_blocks,
+                 is_nuisance, options);
+}
+
+bool ReducedInformation::Compute(
+    const TermSource& terms,
     const std::vector<ceres::ResidualBlockId>& residual_blocks,
     const std::vector<double*>& variable_blocks,
     const std::function<bool(const double*)>& is_nuisance,
@@ -430,9 +449,9 @@ bool ReducedInformation::Compute(
     }
     nuisance.push_back(block);
     nuisance_offset_[block] = offset;
-    offset += problem->ParameterBlockTangentSize(block);
+    offset += terms.TangentSize(block);
   }
-  return MarginalizeOnto(problem, residual_blocks, nuisance, interest_, options,
+  return MarginalizeOnto(terms, residual_blocks, nuisance, interest_, options,
                          &marginal_);
 }
 

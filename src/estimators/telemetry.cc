@@ -269,7 +269,7 @@ namespace {
 
 // The log's unknowns as parameter blocks: estimated, or held constant.
 void AddTelemetryBlocks(const TelemetryModel& model, int knot_dim, double* x,
-                        ceres::Problem* problem, BatchBlocks* blocks) {
+                        TermSink* problem, BatchBlocks* blocks) {
   for (int i = 0; i < 4; ++i) problem->AddParameterBlock(x + i, 1);
   if (model.estimate_clock_offset) {
     blocks->variable_parameters.push_back(x);
@@ -284,7 +284,7 @@ void AddTelemetryBlocks(const TelemetryModel& model, int knot_dim, double* x,
     }
     blocks->priors.push_back(problem->AddResidualBlock(
         ScalarPriorError::Create(0.0, model.position_offset_prior_sigma_m),
-        nullptr, x + i));
+        nullptr, {x + i}));
     blocks->variable_parameters.push_back(x + i);
   }
 }
@@ -316,7 +316,7 @@ std::vector<TelemetryRow> TelemetryRows(const DroneTelemetry& log,
 
 void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
                   const KnotGrid& grid, BatchParameters* parameters,
-                  ceres::Problem* problem, BatchBlocks* blocks) {
+                  TermSink* problem, BatchBlocks* blocks) {
   if (log.telemetry.empty() || grid.count < 2) return;
   double* x = parameters->telemetry();
   if (std::isnan(x[0])) {
@@ -335,14 +335,16 @@ void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
       id = problem->AddResidualBlock(
           TelemetryError2d::Create(fix, grid.Time(a), grid.interval_s,
                                    row.sigma_m),
-          nullptr, parameters->knot(a), parameters->knot(a + 1),
-          parameters->height(), x, x + 1, x + 2, x + 3);
+          nullptr,
+          {parameters->knot(a), parameters->knot(a + 1), parameters->height(),
+           x, x + 1, x + 2, x + 3});
     } else {
       id = problem->AddResidualBlock(
           TelemetryError3d::Create(fix, grid.Time(a), grid.interval_s,
                                    row.sigma_m),
-          nullptr, parameters->knot(a), parameters->knot(a + 1), x, x + 1,
-          x + 2, x + 3);
+          nullptr,
+          {parameters->knot(a), parameters->knot(a + 1), x, x + 1, x + 2,
+           x + 3});
     }
     blocks->priors.push_back(id);
     ++used;

@@ -27,7 +27,8 @@ set(RADARCAL_INTERNAL_HEADERS
   radarcal/estimators/initialization.h
   radarcal/estimators/noise.h
   radarcal/estimators/radar_series.h
-  radarcal/estimators/telemetry.h)
+  radarcal/estimators/telemetry.h
+  radarcal/estimators/terms.h)
 file(GLOB_RECURSE RADARCAL_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
      CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/radarcal/*.h)
 list(REMOVE_ITEM RADARCAL_PUBLIC_HEADERS ${RADARCAL_INTERNAL_HEADERS})

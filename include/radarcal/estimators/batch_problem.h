@@ -1,7 +1,8 @@
 // The batch calibration problem as a Ceres problem: where the unknowns live
 // (BatchParameters) and how the residual blocks are built from a BatchModel
-// (batch_model.h). Shared by the batch estimator and by the Cramer-Rao bound,
-// which evaluates the same model at the truth. Internal: not installed.
+// (batch_model.h), into a ceres::Problem or any TermSink (terms.h). Shared by
+// the batch estimator and by the Cramer-Rao bound, which evaluates the same
+// model at the truth (into a TermList). Internal: not installed.
 #ifndef RADARCAL_ESTIMATORS_BATCH_PROBLEM_H_
 #define RADARCAL_ESTIMATORS_BATCH_PROBLEM_H_
 
@@ -17,6 +18,7 @@
 #include "radarcal/core/azimuth_model.h"
 #include "radarcal/core/types.h"
 #include "radarcal/estimators/batch_model.h"
+#include "radarcal/estimators/terms.h"
 
 namespace radarcal {
 
@@ -123,12 +125,19 @@ void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
                        const std::vector<ceres::LossFunction*>& losses,
                        BatchParameters* parameters, ceres::Problem* problem,
                        BatchBlocks* blocks);
+// The same into any sink: a TermList for terms that are only evaluated.
+void BuildBatchProblem(const FlightLog& log, const BatchModel& model,
+                       const std::vector<NoiseSigmas>& sigmas,
+                       const KnotGrid& grid,
+                       const std::vector<ceres::LossFunction*>& losses,
+                       BatchParameters* parameters, TermSink* problem,
+                       BatchBlocks* blocks);
 
 // The drone log's fixes as measurements of the knots, its clock offset and
 // position offset (estimators/telemetry.cc); nothing without a log.
 void AddTelemetry(const FlightLog& log, const TelemetryModel& model,
                   const KnotGrid& grid, BatchParameters* parameters,
-                  ceres::Problem* problem, BatchBlocks* blocks);
+                  TermSink* problem, BatchBlocks* blocks);
 
 // Problem options for BuildBatchProblem: the problem owns the cost functions
 // but not the loss functions.

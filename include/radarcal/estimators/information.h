@@ -24,6 +24,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "radarcal/estimators/terms.h"
+
 namespace radarcal {
 
 struct MarginalInformation {
@@ -70,6 +72,14 @@ bool MarginalizeOnto(ceres::Problem* problem,
                      const MarginalOptions& options,
                      MarginalInformation* result);
 
+// The same over any source of the terms (a TermList, a ceres::Problem).
+bool MarginalizeOnto(const TermSource& terms,
+                     const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                     const std::vector<double*>& nuisance,
+                     const std::vector<double*>& interest,
+                     const MarginalOptions& options,
+                     MarginalInformation* result);
+
 // The same without loss weights or sandwich: J^T J reduced.
 bool MarginalizeOnto(ceres::Problem* problem,
                      const std::vector<ceres::ResidualBlockId>& residual_blocks,
@@ -85,6 +95,11 @@ class ReducedInformation {
   // Splits `variable_blocks` (in order) by `is_nuisance` and marginalises;
   // false when a cost function fails to evaluate.
   bool Compute(ceres::Problem* problem,
+               const std::vector<ceres::ResidualBlockId>& residual_blocks,
+               const std::vector<double*>& variable_blocks,
+               const std::function<bool(const double*)>& is_nuisance,
+               const MarginalOptions& options = MarginalOptions());
+  bool Compute(const TermSource& terms,
                const std::vector<ceres::ResidualBlockId>& residual_blocks,
                const std::vector<double*>& variable_blocks,
                const std::function<bool(const double*)>& is_nuisance,
