@@ -19,6 +19,9 @@ constexpr size_t kHugePage = size_t{2} << 20;
 // nothing becomes resident; a page is faulted in (2 MB at a time) when first
 // used. Best effort: without the address space or THP, the heap is as before.
 void ReserveHugePageHeap() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return;  // a sanitizer's allocator replaces glibc's, and would poison 1 GB
+#endif
   // glibc hands a freed block above a moving threshold (128 KB at first) back
   // to the system: blocks of up to kHeapReserve come from the heap (not mmap)
   // and stay in it.
