@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <thread>
 
@@ -615,6 +618,72 @@ TEST(CsvLineTest, QuotedCellsHoldCommasAndQuotes) {
   line.Quoted("").Text("1");
   line.AppendTo(&csv);
   EXPECT_EQ(csv, "\"harmonic,range\",auto: constant,\"a \"\"b\"\"\",,1\n");
+}
+
+// FormatFixed rounds by integer arithmetic where it can; it must print what
+// std::to_chars prints (the exact binary value rounded, ties to even), less
+// the sign of a value that rounds to zero.
+std::string ToCharsFixed(double value, int decimals) {
+  char buffer[400];
+  const auto [end, status] =
+      std::to_chars(buffer, buffer + sizeof(buffer), value,
+                    std::chars_format::fixed, decimals);
+  std::string text(buffer, status == std::errc() ? end : buffer);
+  if (!text.empty() && text[0] == '-' &&
+      text.find_first_not_of("-0.") == std::string::npos)
+    text.erase(0, 1);
+  return text;
+}
+
+TEST(FormatFixed, PrintsWhatToCharsPrints) {
+  std::mt19937_64 random(18);
+  std::uniform_int_distribution<int> decimals(0, 19);
+  std::uniform_real_distribution<double> exponent(-12.0, 19.0);
+  int checked = 0;
+  const auto check = [&](double value, int d) {
+    ASSERT_EQ(FormatFixed(value, d), ToCharsFixed(value, d))
+        << std::hexfloat << value << " with " << d << " decimals";
+    std::string csv;
+    CsvLine().Fixed(value, d).AppendTo(&csv);
+    ASSERT_EQ(csv, ToCharsFixed(value, d) + "\n");
+    ++checked;
+  };
+  for (int i = 0; i < 300000; ++i) {
+    // Values over 31 decades, both signs; and any bit pattern that is finite.
+    const double magnitude = std::pow(10.0, exponent(random));
+    check(random() % 2 ? magnitude : -magnitude, decimals(random));
+    uint64_t bits = random();
+    double any;
+    std::memcpy(&any, &bits, sizeof(any));
+    if (std::isfinite(any)) check(any, decimals(random));
+  }
+  // Exact ties (k / 2^j has j binary digits, so a tie at fewer decimals),
+  // their neighbours, and values next to the limits of the integer path.
+  for (int j = 1; j <= 24; ++j) {
+    for (int k = -64; k <= 64; ++k) {
+      const double tie = std::ldexp(k, -j);
+      for (int d = 0; d <= j && d <= 19; ++d) {
+        check(tie, d);
+        check(std::nextafter(tie, 1e300), d);
+        check(std::nextafter(tie, -1e300), d);
+      }
+    }
+  }
+  for (int d = 0; d <= 19; ++d) {
+    const double limit = std::ldexp(1.0, 63) / std::pow(10.0, d);
+    for (double v : {limit, std::nextafter(limit, 0.0), limit * 0.5,
+                     limit * 2.0, -limit, 0.0, -0.0, 5e-324, -5e-324, 1e308,
+                     -1e308, 0.5, 1.5, 2.5, -2.5, 9.5, 0.125, 0.375})
+      check(v, d);
+  }
+  for (int d : {20, 25, 60}) check(0.1, d), check(-123.456, d);
+  EXPECT_EQ(FormatFixed(-0.0004, 3), "0.000");
+  EXPECT_EQ(FormatFixed(2.5, 0), "2");
+  EXPECT_EQ(FormatFixed(0.125, 2), "0.12");
+  EXPECT_EQ(FormatFixed(-1.25, 1), "-1.2");
+  EXPECT_EQ(FormatFixed(std::nan(""), 3), "nan");
+  EXPECT_EQ(FormatFixed(-INFINITY, 3), "-inf");
+  EXPECT_GT(checked, 400000);
 }
 
 }  // namespace
