@@ -19,4 +19,5 @@ expect2 --frobnicate
 expect2 --study=many
 rm -f /tmp/bench_reference_args.$$
 "$tool" --help | grep -q -- '--commit' || { echo "FAIL: --help names no --commit"; fail=1; }
+"$tool" --help | grep -q -- '--scale' || { echo "FAIL: --help names no --scale"; fail=1; }
 exit $fail
