@@ -422,20 +422,16 @@ struct Elimination {
   // j^T H^-1 j of each of rows [first, last), which share their knot
   // interval: the knot part through A^-1's band, the rest through S as |q|^2,
   // q = (A^-1 B L^-T)^T j_knot - L^-1 j_global. The knot parts of all the
-  // rows' q are one product with the interval's rows of A^-1 B L^-T; the
-  // global parts come from columns of L^-1 (lower triangular: column f from
-  // row f). `q` is scratch.
-  void Leverages(const Row* first, const Row* last, Eigen::MatrixXd* q,
-                 double* h) const {
+  // rows' q are one product of the interval's rows of A^-1 B L^-T with `jk`
+  // (the rows' knot Jacobians by column); the global parts come from columns
+  // of L^-1 (lower triangular: column f from row f). `q` is scratch.
+  void Leverages(const Row* first, const Row* last, const Eigen::MatrixXd& jk,
+                 Eigen::MatrixXd* q, double* h) const {
     using RowMajor =
         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     const int kc = first->knot_column, width = first->knot_width;
     const int count = static_cast<int>(last - first);
     const int n = static_cast<int>(l_inverse.rows());
-    Eigen::MatrixXd jk(width, count);
-    for (int i = 0; i < count; ++i) {
-      for (int p = 0; p < width; ++p) jk(p, i) = first[i].jk[p];
-    }
     const Eigen::Map<const RowMajor> y(
         y_tilde.data() + static_cast<size_t>(kc) * n, width, n);
     q->noalias() = y.transpose() * jk;
@@ -514,8 +510,7 @@ struct TestInformation {
   }
 };
 
-// Columns of `given` and `columns` (block indices) gathered from a radar's
-// block matrix and vector.
+// Entries (rows, cols) of a matrix, and entries `rows` of a vector.
 Eigen::MatrixXd Gather(const Eigen::MatrixXd& m, const std::vector<int>& rows,
                        const std::vector<int>& cols) {
   Eigen::MatrixXd out(rows.size(), cols.size());
@@ -1162,7 +1157,7 @@ double Diagnoser::Footprint(const Row& row, const Eigen::VectorXd& knot_part,
 // each radar component's variance and sigma test, and its residual series.
 void Diagnoser::MeasureResiduals() {
   stats_.assign(num_radars(), {});
-  Eigen::MatrixXd scratch;
+  Eigen::MatrixXd jk, scratch;
   std::vector<double> h, h_step;
   for (size_t first = 0; first < rows_.size();) {
     // The rows of one knot interval (time-sorted, so consecutive).
@@ -1170,11 +1165,18 @@ void Diagnoser::MeasureResiduals() {
     while (last < rows_.size() &&
            rows_[last].knot_column == rows_[first].knot_column)
       ++last;
-    h.resize(last - first);
-    h_step.resize(last - first);
-    inverse_.Leverages(&rows_[first], rows_.data() + last, &scratch, h.data());
-    stepped_.Leverages(&rows_[first], rows_.data() + last, &scratch,
-                       h_step.data());
+    const int count = static_cast<int>(last - first);
+    const int width = rows_[first].knot_width;
+    jk.resize(width, count);
+    for (int i = 0; i < count; ++i) {
+      for (int p = 0; p < width; ++p) jk(p, i) = rows_[first + i].jk[p];
+    }
+    h.resize(count);
+    h_step.resize(count);
+    const Row* begin = rows_.data() + first;
+    const Row* end = rows_.data() + last;
+    inverse_.Leverages(begin, end, jk, &scratch, h.data());
+    stepped_.Leverages(begin, end, jk, &scratch, h_step.data());
     for (size_t i = first; i < last; ++i)
       MeasureResidual(rows_[i], h[i - first], h_step[i - first]);
     first = last;

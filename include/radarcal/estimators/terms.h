@@ -80,7 +80,9 @@ class ProblemTerms : public TermSink, public TermSource {
 };
 
 // The terms alone: cost functions (owned), losses (not owned) and parameter
-// blocks, for evaluation only (constancy and bounds are not kept). Its ids
+// blocks, for evaluation only (constancy and bounds are not kept; a block's
+// size is known once AddParameterBlock has named it, as BuildBatchProblem
+// does for every block it estimates). Its ids
 // are handles to its own entries, valid while it lives: they are never
 // dereferenced as Ceres residual blocks, and no Problem accepts them.
 class TermList : public TermSink, public TermSource {
