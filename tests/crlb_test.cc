@@ -8,11 +8,13 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/batch_problem.h"
 #include "radarcal/estimators/information.h"
+#include "radarcal/estimators/terms.h"
 #include "radarcal/sim/simulator.h"
 #include "radarcal/study/simulated_crlb.h"
 #include "test_util.h"
@@ -171,6 +173,82 @@ TEST(Crlb, TermListGivesTheProblemsMarginalBitwise) {
   EXPECT_TRUE(a.sandwich_covariance == b.sandwich_covariance);
   EXPECT_TRUE(a.nuisance_variance == b.nuisance_variance);
   EXPECT_EQ(a.min_scaled_eigenvalue, b.min_scaled_eigenvalue);
+}
+
+// What the banded solver reads of a TermList is what it would read of the
+// Problem built directly (the residual blocks in order, their parameter
+// blocks, cost functions and losses, each block's size, constancy and
+// bounds), and a Problem replayed from the list is that Problem: the same
+// parameter blocks in the same order, with the same sizes, constancy and
+// bounds, and the same residual blocks over them. Held constant here: the
+// range biases (not estimated); bounded: the height.
+TEST(Crlb, TermListReplaysIntoTheProblemBuiltDirectly) {
+  BatchModel model;
+  model.estimate_time_offset = true;
+  KnotGrid grid;
+  const SimulatedFlight flight = ShortFlight(4, model, &grid);
+  BatchParameters parameters = KnotsOnPath(flight, grid, {1.0, 1.0});
+  std::vector<NoiseSigmas> sigmas(4);
+  ceres::HuberLoss loss(1.0);
+  const std::vector<ceres::LossFunction*> losses(4, &loss);
+  ceres::Problem direct(BatchProblemOptions());
+  TermList list;
+  BatchBlocks direct_blocks, list_blocks;
+  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
+                    &direct, &direct_blocks);
+  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters, &list,
+                    &list_blocks);
+  ceres::Problem replayed(ReplayedProblemOptions());
+  ProblemTerms replay_sink(&replayed);
+  list.Replay(&replay_sink);
+
+  const ProblemTerms direct_terms(&direct);
+  std::vector<ceres::ResidualBlockId> direct_ids, list_ids, replayed_ids;
+  direct_terms.ResidualBlocks(&direct_ids);
+  list.ResidualBlocks(&list_ids);
+  replay_sink.ResidualBlocks(&replayed_ids);
+  ASSERT_EQ(direct_ids.size(), list_ids.size());
+  ASSERT_EQ(direct_ids.size(), replayed_ids.size());
+  EXPECT_EQ(list.NumResidualBlocks(), direct.NumResidualBlocks());
+  EXPECT_EQ(replayed.NumResiduals(), direct.NumResiduals());
+  std::vector<double*> a, b, c;
+  for (size_t i = 0; i < direct_ids.size(); ++i) {
+    direct_terms.ParameterBlocks(direct_ids[i], &a);
+    list.ParameterBlocks(list_ids[i], &b);
+    replay_sink.ParameterBlocks(replayed_ids[i], &c);
+    ASSERT_EQ(a, b) << i;
+    ASSERT_EQ(a, c) << i;
+    ASSERT_EQ(direct_terms.Loss(direct_ids[i]), list.Loss(list_ids[i])) << i;
+    ASSERT_EQ(list.Cost(list_ids[i]), replay_sink.Cost(replayed_ids[i])) << i;
+    ASSERT_EQ(direct_terms.Cost(direct_ids[i])->num_residuals(),
+              list.Cost(list_ids[i])->num_residuals());
+  }
+  std::vector<double*> direct_parameters, replayed_parameters;
+  direct.GetParameterBlocks(&direct_parameters);
+  replayed.GetParameterBlocks(&replayed_parameters);
+  ASSERT_EQ(direct_parameters, replayed_parameters);
+  int constant = 0, bounded = 0;
+  for (double* block : direct_parameters) {
+    const int size = direct.ParameterBlockSize(block);
+    EXPECT_EQ(replayed.ParameterBlockSize(block), size);
+    EXPECT_EQ(list.TangentSize(block), size);
+    const bool fixed = direct.IsParameterBlockConstant(block);
+    constant += fixed;
+    EXPECT_EQ(list.IsConstant(block), fixed);
+    EXPECT_EQ(replayed.IsParameterBlockConstant(block), fixed);
+    for (int i = 0; i < size; ++i) {
+      const double low = direct.GetParameterLowerBound(block, i);
+      bounded += low > -std::numeric_limits<double>::max();
+      EXPECT_EQ(list.LowerBound(block, i), low);
+      EXPECT_EQ(replayed.GetParameterLowerBound(block, i), low);
+      EXPECT_EQ(list.UpperBound(block, i),
+                direct.GetParameterUpperBound(block, i));
+      EXPECT_EQ(replayed.GetParameterUpperBound(block, i),
+                direct.GetParameterUpperBound(block, i));
+    }
+  }
+  EXPECT_GE(constant, 4);  // the range biases
+  EXPECT_GE(bounded, 1);   // the height
 }
 
 // Fixed sensors, so every run has the same bound: the batch's empirical RMS

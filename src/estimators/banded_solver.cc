@@ -16,6 +16,7 @@
 
 #include "radarcal/core/number_text.h"
 #include "radarcal/estimators/band_matrix.h"
+#include "radarcal/estimators/terms.h"
 
 namespace radarcal {
 namespace {
@@ -150,7 +151,7 @@ class Arrowhead {
 // evaluate at any state.
 class ArrowheadProblem {
  public:
-  bool Init(ceres::Problem* problem,
+  bool Init(const TermSource& terms,
             const std::function<bool(const double*)>& is_knot,
             std::string* why);
 
@@ -205,10 +206,11 @@ class ArrowheadProblem {
     size_t first_pair;
   };
 
-  bool Layout(ceres::Problem* problem,
+  bool Layout(const TermSource& terms,
+              const std::vector<ceres::ResidualBlockId>& ids,
               const std::function<bool(const double*)>& is_knot,
               std::string* why);
-  void AddResidual(ceres::Problem* problem, ceres::ResidualBlockId id);
+  void AddResidual(const TermSource& terms, ceres::ResidualBlockId id);
   void MakeScatter();
   bool EvaluateResidual(const Residual& r, const double* x, bool jacobians);
   double Weigh(const Residual& r, double* rho1, double* c) const;
@@ -238,18 +240,17 @@ class ArrowheadProblem {
 
 constexpr int kConstant = -1;
 
-bool ArrowheadProblem::Layout(ceres::Problem* problem,
+bool ArrowheadProblem::Layout(const TermSource& terms,
+                              const std::vector<ceres::ResidualBlockId>& ids,
                               const std::function<bool(const double*)>& is_knot,
                               std::string* why) {
-  std::vector<ceres::ResidualBlockId> ids;
-  problem->GetResidualBlocks(&ids);
   std::vector<double*> blocks, knots, border;
   for (ceres::ResidualBlockId id : ids) {
-    problem->GetParameterBlocksForResidualBlock(id, &blocks);
+    terms.ParameterBlocks(id, &blocks);
     for (double* b : blocks) {
       const auto [it, inserted] = index_.try_emplace(b, kConstant);
-      if (!inserted || problem->IsParameterBlockConstant(b)) continue;
-      if (problem->HasManifold(b)) {
+      if (!inserted || terms.IsConstant(b)) continue;
+      if (terms.HasManifold(b)) {
         *why = "the banded solver does not take manifolds";
         return false;
       }
@@ -261,13 +262,13 @@ bool ArrowheadProblem::Layout(ceres::Problem* problem,
   int offset = 0;
   for (const std::vector<double*>* part : {&knots, &border}) {
     for (double* b : *part) {
-      const int size = problem->ParameterBlockSize(b);
+      const int size = terms.TangentSize(b);  // no manifold
       index_[b] = static_cast<int>(blocks_.size());
       blocks_.push_back({b, offset, size, part == &knots});
       offset += size;
       for (int i = 0; i < size; ++i) {
-        lower_.push_back(problem->GetParameterLowerBound(b, i));
-        upper_.push_back(problem->GetParameterUpperBound(b, i));
+        lower_.push_back(terms.LowerBound(b, i));
+        upper_.push_back(terms.UpperBound(b, i));
       }
     }
     if (part == &knots) knot_columns_ = offset;
@@ -278,12 +279,12 @@ bool ArrowheadProblem::Layout(ceres::Problem* problem,
 
 // Residual blocks on constant blocks only are kept apart: Ceres leaves them
 // out of the minimiser's cost (its fixed cost).
-void ArrowheadProblem::AddResidual(ceres::Problem* problem,
+void ArrowheadProblem::AddResidual(const TermSource& terms,
                                    ceres::ResidualBlockId id) {
   std::vector<double*>& blocks = blocks_of_residual_;
-  problem->GetParameterBlocksForResidualBlock(id, &blocks);
-  Residual r{problem->GetCostFunctionForResidualBlock(id),
-             problem->GetLossFunctionForResidualBlock(id),
+  terms.ParameterBlocks(id, &blocks);
+  Residual r{terms.Cost(id),
+             terms.Loss(id),
              static_cast<int>(parameters_.size()),
              static_cast<int>(blocks.size()),
              0,
@@ -337,13 +338,13 @@ void ArrowheadProblem::MakeScatter() {
   }
 }
 
-bool ArrowheadProblem::Init(ceres::Problem* problem,
+bool ArrowheadProblem::Init(const TermSource& terms,
                             const std::function<bool(const double*)>& is_knot,
                             std::string* why) {
-  if (!Layout(problem, is_knot, why)) return false;
   std::vector<ceres::ResidualBlockId> ids;
-  problem->GetResidualBlocks(&ids);
-  for (ceres::ResidualBlockId id : ids) AddResidual(problem, id);
+  terms.ResidualBlocks(&ids);
+  if (!Layout(terms, ids, is_knot, why)) return false;
+  for (ceres::ResidualBlockId id : ids) AddResidual(terms, id);
   if (bandwidth_ > kMaxBandedBandwidth) {
     *why = "a residual couples knots " + std::to_string(bandwidth_) +
            " columns apart (the banded solver takes at most " +
@@ -770,19 +771,33 @@ void Minimizer::Loop() {
 
 struct BandedSolver::Impl {
   ArrowheadProblem problem;
+  int num_residual_blocks = 0;
+  int num_residuals = 0;
 };
 
 BandedSolver::BandedSolver() = default;
 BandedSolver::~BandedSolver() = default;
 
-bool BandedSolver::Init(ceres::Problem* problem,
+bool BandedSolver::Init(const TermSource& terms,
                         const std::function<bool(const double*)>& is_knot,
                         std::string* why) {
   impl_ = std::make_unique<Impl>();
-  problem_ = problem;
-  if (impl_->problem.Init(problem, is_knot, why)) return true;
-  impl_.reset();
-  return false;
+  if (!impl_->problem.Init(terms, is_knot, why)) {
+    impl_.reset();
+    return false;
+  }
+  std::vector<ceres::ResidualBlockId> ids;
+  terms.ResidualBlocks(&ids);
+  impl_->num_residual_blocks = static_cast<int>(ids.size());
+  for (ceres::ResidualBlockId id : ids)
+    impl_->num_residuals += terms.Cost(id)->num_residuals();
+  return true;
+}
+
+bool BandedSolver::Init(ceres::Problem* problem,
+                        const std::function<bool(const double*)>& is_knot,
+                        std::string* why) {
+  return Init(ProblemTerms(problem), is_knot, why);
 }
 
 bool BandedSolver::Solve(const ceres::Solver::Options& options,
@@ -808,8 +823,8 @@ bool BandedSolver::Solve(const ceres::Solver::Options& options,
   summary->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   summary->num_parameters = summary->num_effective_parameters =
       arrowhead.size();
-  summary->num_residual_blocks = problem_->NumResidualBlocks();
-  summary->num_residuals = problem_->NumResiduals();
+  summary->num_residual_blocks = impl_->num_residual_blocks;
+  summary->num_residuals = impl_->num_residuals;
   Minimizer minimizer(options, &arrowhead, summary);
   minimizer.Minimize();
   summary->minimizer_time_in_seconds = Now() - start;

@@ -26,6 +26,7 @@
 #include "radarcal/estimators/noise.h"
 #include "radarcal/estimators/radar_series.h"
 #include "radarcal/estimators/telemetry.h"
+#include "radarcal/estimators/terms.h"
 
 namespace radarcal {
 namespace {
@@ -77,19 +78,50 @@ std::string Fixed(double value, int decimals) {
 }
 
 // One built problem over `parameters` with its residual block ids.
+// The fit's terms. For Ceres, a ceres::Problem built directly; for the banded
+// solver, a TermList (no Problem's bookkeeping), replayed into the Problem
+// BuildBatchProblem would have built only if Ceres must solve after all.
 struct BuiltProblem {
-  std::unique_ptr<ceres::Problem> problem;
   BatchBlocks blocks;
+  std::unique_ptr<TermList> list;               // banded
+  std::unique_ptr<ceres::Problem> problem;      // built directly, or replayed
+  std::unique_ptr<ProblemTerms> problem_terms;  // when built directly
+
+  const TermSource& terms() const {
+    return list != nullptr ? static_cast<const TermSource&>(*list)
+                           : *problem_terms;
+  }
+  ceres::Problem* CeresProblem() {
+    if (problem == nullptr) {
+      problem = std::make_unique<ceres::Problem>(ReplayedProblemOptions());
+      ProblemTerms sink(problem.get());
+      list->Replay(&sink);
+    }
+    return problem.get();
+  }
+  // The terms' memory (the blocks' ids stay, never read again).
+  void Release() {
+    problem_terms.reset();
+    problem.reset();
+    list.reset();
+  }
 };
 
 BuiltProblem Build(const FlightLog& log, const BatchModel& model,
                    const std::vector<NoiseSigmas>& sigmas, const KnotGrid& grid,
-                   const std::vector<ceres::LossFunction*>& losses,
+                   const std::vector<ceres::LossFunction*>& losses, bool banded,
                    BatchParameters* parameters) {
   BuiltProblem built;
-  built.problem = std::make_unique<ceres::Problem>(BatchProblemOptions());
-  BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
-                    built.problem.get(), &built.blocks);
+  if (banded) {
+    built.list = std::make_unique<TermList>();
+    BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
+                      built.list.get(), &built.blocks);
+  } else {
+    built.problem = std::make_unique<ceres::Problem>(BatchProblemOptions());
+    built.problem_terms = std::make_unique<ProblemTerms>(built.problem.get());
+    BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
+                      built.problem.get(), &built.blocks);
+  }
   return built;
 }
 
@@ -105,6 +137,7 @@ std::vector<ResidualRecord> ClassifyResiduals(
   records.reserve(log.measurements.size());
   inliers->clear();
   std::vector<double*> blocks;
+  const TermSource& terms = built.terms();
   for (size_t i = 0; i < log.measurements.size(); ++i) {
     const Measurement& m = log.measurements[i];
     const NoiseSigmas& sigma = sigmas[m.radar];
@@ -112,9 +145,8 @@ std::vector<ResidualRecord> ClassifyResiduals(
     // The cost function directly: EvaluateResidualBlock without its per-call
     // bookkeeping (the same residuals).
     const ceres::ResidualBlockId id = built.blocks.measurements[i];
-    built.problem->GetParameterBlocksForResidualBlock(id, &blocks);
-    built.problem->GetCostFunctionForResidualBlock(id)->Evaluate(
-        blocks.data(), whitened, nullptr);
+    terms.ParameterBlocks(id, &blocks);
+    terms.Cost(id)->Evaluate(blocks.data(), whitened, nullptr);
     const double norm2 = whitened[0] * whitened[0] + whitened[1] * whitened[1] +
                          whitened[2] * whitened[2];
     ResidualRecord record;
@@ -393,8 +425,9 @@ void BuildProblem(const BatchOptions& options, BatchFit* fit) {
     problem_losses.push_back(fit->problem_losses.back().get());
   }
   fit->banded.reset();
-  fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
-                     problem_losses, &fit->parameters);
+  fit->built =
+      Build(*fit->log, options.model, fit->sigmas, fit->grid, problem_losses,
+            options.solver_kind == SolverKind::kBanded, &fit->parameters);
 }
 
 // Step 4: Levenberg-Marquardt, stopped once no reported unknown moves.
@@ -432,8 +465,7 @@ void Solve(const BatchOptions& options, BatchFit* fit,
     if (fit->banded == nullptr) {
       fit->banded = std::make_unique<BandedSolver>();
       const auto is_knot = [&p](const double* b) { return p.IsKnot(b); };
-      fit->banded->Init(fit->built.problem.get(), is_knot,
-                        &fit->banded_refusal);
+      fit->banded->Init(fit->built.terms(), is_knot, &fit->banded_refusal);
     }
     if (fit->banded_refusal.empty() &&
         fit->banded->Solve(solver, summary, &fit->banded_refusal)) {
@@ -442,7 +474,7 @@ void Solve(const BatchOptions& options, BatchFit* fit,
     }
     VLOG(1) << "banded solver refused: " << fit->banded_refusal;
   }
-  ceres::Solve(solver, fit->built.problem.get(), summary);
+  ceres::Solve(solver, fit->built.CeresProblem(), summary);
   VLOG(1) << summary->FullReport();
 }
 
@@ -597,7 +629,7 @@ bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
   blocks.insert(blocks.end(), fit.built.blocks.priors.begin(),
                 fit.built.blocks.priors.end());
   const auto is_knot = [&p](const double* block) { return p.IsKnot(block); };
-  if (!information->Compute(fit.built.problem.get(), blocks,
+  if (!information->Compute(fit.built.terms(), blocks,
                             fit.built.blocks.variable_parameters, is_knot,
                             marginal)) {
     return false;
@@ -606,7 +638,7 @@ bool ComputeUncertainty(const BatchOptions& options, const BatchFit& fit,
   // The exact Hessian of the redescending mixture can be singular where clutter
   // dominates; its clamped form cannot.
   marginal.clamp_curvature = true;
-  return information->Compute(fit.built.problem.get(), blocks,
+  return information->Compute(fit.built.terms(), blocks,
                               fit.built.blocks.variable_parameters, is_knot,
                               marginal);
 }
@@ -1064,7 +1096,7 @@ BatchResult FitBatchOnce(const FlightLog& log, const BatchOptions& stated) {
   }
   // The problem is not read past here (the diagnostics linearise on their
   // own): its memory goes before theirs is taken.
-  fit.built.problem.reset();
+  fit.built.Release();
   const double before_diagnostics_s = SecondsSince(start);
   Diagnose(options, fit, result.residuals, &c);
   timings.diagnostics_s = SecondsSince(start) - before_diagnostics_s;

@@ -1,6 +1,9 @@
 // TermSink and TermSource over a ceres::Problem, and the plain TermList.
 #include "radarcal/estimators/terms.h"
 
+#include <cstdint>
+#include <limits>
+
 namespace radarcal {
 
 void ProblemTerms::AddParameterBlock(double* block, int size) {
@@ -23,6 +26,11 @@ ceres::ResidualBlockId ProblemTerms::AddResidualBlock(ceres::CostFunction* cost,
   return problem_->AddResidualBlock(cost, loss, blocks, num_blocks);
 }
 
+void ProblemTerms::ResidualBlocks(
+    std::vector<ceres::ResidualBlockId>* ids) const {
+  problem_->GetResidualBlocks(ids);
+}
+
 int ProblemTerms::TangentSize(const double* block) const {
   return problem_->ParameterBlockTangentSize(block);
 }
@@ -40,23 +48,65 @@ const ceres::LossFunction* ProblemTerms::Loss(ceres::ResidualBlockId id) const {
   return problem_->GetLossFunctionForResidualBlock(id);
 }
 
+bool ProblemTerms::IsConstant(const double* block) const {
+  return problem_->IsParameterBlockConstant(block);
+}
+
+bool ProblemTerms::HasManifold(const double* block) const {
+  return problem_->HasManifold(block);
+}
+
+double ProblemTerms::LowerBound(const double* block, int index) const {
+  return problem_->GetParameterLowerBound(block, index);
+}
+
+double ProblemTerms::UpperBound(const double* block, int index) const {
+  return problem_->GetParameterUpperBound(block, index);
+}
+
+TermList::~TermList() {
+  for (const Term& term : terms_) delete term.cost;
+}
+
 void TermList::AddParameterBlock(double* block, int size) {
   sizes_[block] = size;
+  calls_.push_back({Call::kParameter, block, size, 0.0});
+}
+
+void TermList::SetParameterBlockConstant(double* block) {
+  constant_.insert(block);
+  calls_.push_back({Call::kConstant, block, 0, 0.0});
+}
+
+void TermList::SetParameterLowerBound(double* block, int index, double bound) {
+  std::vector<double>& lower = lower_[block];
+  if (static_cast<int>(lower.size()) <= index)
+    lower.resize(index + 1, -std::numeric_limits<double>::max());
+  lower[index] = bound;
+  calls_.push_back({Call::kLowerBound, block, index, bound});
 }
 
 ceres::ResidualBlockId TermList::AddResidualBlock(ceres::CostFunction* cost,
                                                   ceres::LossFunction* loss,
                                                   double* const* blocks,
                                                   int num_blocks) {
-  Term& term = terms_.emplace_back();
-  term.cost.reset(cost);
-  term.loss = loss;
-  term.blocks.assign(blocks, blocks + num_blocks);
-  return reinterpret_cast<ceres::ResidualBlockId>(&term);
+  const int index = static_cast<int>(terms_.size());
+  terms_.push_back({cost, loss, static_cast<int>(blocks_.size()), num_blocks});
+  blocks_.insert(blocks_.end(), blocks, blocks + num_blocks);
+  calls_.push_back({Call::kResidual, nullptr, index, 0.0});
+  // A handle, never a pointer: the entry's index plus one (never null).
+  return reinterpret_cast<ceres::ResidualBlockId>(
+      static_cast<uintptr_t>(index) + 1);
 }
 
-const TermList::Term& TermList::Of(ceres::ResidualBlockId id) {
-  return *reinterpret_cast<const Term*>(id);
+const TermList::Term& TermList::Of(ceres::ResidualBlockId id) const {
+  return terms_[reinterpret_cast<uintptr_t>(id) - 1];
+}
+
+void TermList::ResidualBlocks(std::vector<ceres::ResidualBlockId>* ids) const {
+  ids->clear();
+  for (uintptr_t i = 1; i <= terms_.size(); ++i)
+    ids->push_back(reinterpret_cast<ceres::ResidualBlockId>(i));
 }
 
 int TermList::TangentSize(const double* block) const {
@@ -65,15 +115,63 @@ int TermList::TangentSize(const double* block) const {
 
 void TermList::ParameterBlocks(ceres::ResidualBlockId id,
                                std::vector<double*>* blocks) const {
-  *blocks = Of(id).blocks;
+  const Term& term = Of(id);
+  const auto first = blocks_.begin() + term.first_block;
+  blocks->assign(first, first + term.num_blocks);
 }
 
 const ceres::CostFunction* TermList::Cost(ceres::ResidualBlockId id) const {
-  return Of(id).cost.get();
+  return Of(id).cost;
 }
 
 const ceres::LossFunction* TermList::Loss(ceres::ResidualBlockId id) const {
   return Of(id).loss;
+}
+
+bool TermList::IsConstant(const double* block) const {
+  return constant_.count(block) != 0;
+}
+
+double TermList::LowerBound(const double* block, int index) const {
+  const auto it = lower_.find(block);
+  return it == lower_.end() || index >= static_cast<int>(it->second.size())
+             ? -std::numeric_limits<double>::max()
+             : it->second[index];
+}
+
+double TermList::UpperBound(const double*, int) const {
+  return std::numeric_limits<double>::max();
+}
+
+void TermList::Replay(TermSink* sink) const {
+  for (const Call& call : calls_) {
+    switch (call.kind) {
+      case Call::kParameter:
+        sink->AddParameterBlock(call.block, call.index);
+        break;
+      case Call::kConstant:
+        sink->SetParameterBlockConstant(call.block);
+        break;
+      case Call::kLowerBound:
+        sink->SetParameterLowerBound(call.block, call.index, call.bound);
+        break;
+      case Call::kResidual: {
+        const Term& term = terms_[call.index];
+        sink->AddResidualBlock(term.cost, term.loss,
+                               blocks_.data() + term.first_block,
+                               term.num_blocks);
+        break;
+      }
+    }
+  }
+}
+
+ceres::Problem::Options ReplayedProblemOptions() {
+  ceres::Problem::Options options;
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.disable_all_safety_checks = true;
+  return options;
 }
 
 }  // namespace radarcal

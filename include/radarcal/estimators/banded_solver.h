@@ -28,6 +28,8 @@
 
 namespace radarcal {
 
+class TermSource;  // estimators/terms.h (internal)
+
 // The widest knot coupling the banded solver takes, in columns: a residual
 // block whose knots span more is refused (it would not be banded).
 constexpr int kMaxBandedBandwidth = 64;
@@ -42,7 +44,11 @@ class BandedSolver {
   ~BandedSolver();
 
   // False, with `why`, when the problem is outside what the solver
-  // implements (see SolveBanded).
+  // implements (see SolveBanded). The terms' cost functions, losses and
+  // parameter blocks must outlive the solver; the source itself need not.
+  bool Init(const TermSource& terms,
+            const std::function<bool(const double*)>& is_knot,
+            std::string* why);
   bool Init(ceres::Problem* problem,
             const std::function<bool(const double*)>& is_knot,
             std::string* why);
@@ -54,7 +60,6 @@ class BandedSolver {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  ceres::Problem* problem_ = nullptr;
 };
 
 // Minimises `problem` from the values in its parameter blocks, like

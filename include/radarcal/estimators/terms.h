@@ -1,18 +1,20 @@
 // A least-squares problem's terms, written and read without tying the writer
 // or the reader to ceres::Problem: BuildBatchProblem writes to a TermSink,
-// MarginalizeOnto reads a TermSource. A ceres::Problem is both (ProblemTerms);
-// so is a TermList, which keeps only the terms and so skips a Problem's
-// bookkeeping where nothing is solved (the Cramer-Rao bound at the truth, built
-// once per study run). Internal: not installed.
+// MarginalizeOnto and the banded solver read a TermSource. A ceres::Problem is
+// both (ProblemTerms); so is a TermList, which keeps the terms in flat arrays
+// and so skips a Problem's bookkeeping where Ceres does not solve (the
+// Cramer-Rao bound at the truth, and every fit with --solver=banded); it can
+// be replayed into a Problem when Ceres must solve after all. Internal: not
+// installed.
 #ifndef RADARCAL_ESTIMATORS_TERMS_H_
 #define RADARCAL_ESTIMATORS_TERMS_H_
 
 #include <ceres/ceres.h>
 
-#include <deque>
 #include <initializer_list>
 #include <memory>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace radarcal {
@@ -44,16 +46,24 @@ class TermSink {
   }
 };
 
-// What an evaluation of the terms reads: each residual block's parameter
-// blocks, cost function and loss, and each parameter block's size.
+// What an evaluation or a solve of the terms reads: the residual blocks in the
+// order they were added, each one's parameter blocks, cost function and loss,
+// and each parameter block's size, constancy, manifold and bounds.
 class TermSource {
  public:
   virtual ~TermSource() = default;
+  virtual void ResidualBlocks(
+      std::vector<ceres::ResidualBlockId>* ids) const = 0;
   virtual int TangentSize(const double* block) const = 0;
   virtual void ParameterBlocks(ceres::ResidualBlockId id,
                                std::vector<double*>* blocks) const = 0;
   virtual const ceres::CostFunction* Cost(ceres::ResidualBlockId id) const = 0;
   virtual const ceres::LossFunction* Loss(ceres::ResidualBlockId id) const = 0;
+  virtual bool IsConstant(const double* block) const = 0;
+  virtual bool HasManifold(const double* block) const = 0;
+  // -/+ std::numeric_limits<double>::max() where unbounded, as Ceres's.
+  virtual double LowerBound(const double* block, int index) const = 0;
+  virtual double UpperBound(const double* block, int index) const = 0;
 };
 
 // A ceres::Problem as a sink and a source (its cost functions owned as its
@@ -69,48 +79,85 @@ class ProblemTerms : public TermSink, public TermSource {
                                           ceres::LossFunction* loss,
                                           double* const* blocks,
                                           int num_blocks) override;
+  void ResidualBlocks(std::vector<ceres::ResidualBlockId>* ids) const override;
   int TangentSize(const double* block) const override;
   void ParameterBlocks(ceres::ResidualBlockId id,
                        std::vector<double*>* blocks) const override;
   const ceres::CostFunction* Cost(ceres::ResidualBlockId id) const override;
   const ceres::LossFunction* Loss(ceres::ResidualBlockId id) const override;
+  bool IsConstant(const double* block) const override;
+  bool HasManifold(const double* block) const override;
+  double LowerBound(const double* block, int index) const override;
+  double UpperBound(const double* block, int index) const override;
 
  private:
   ceres::Problem* problem_;
 };
 
-// The terms alone: cost functions (owned), losses (not owned) and parameter
-// blocks, for evaluation only (constancy and bounds are not kept; a block's
-// size is known once AddParameterBlock has named it, as BuildBatchProblem
-// does for every block it estimates). Its ids
-// are handles to its own entries, valid while it lives: they are never
-// dereferenced as Ceres residual blocks, and no Problem accepts them.
+// The terms alone: cost functions (owned), losses (not owned), parameter
+// blocks with their constancy and lower bounds (no upper bounds, no manifolds:
+// BuildBatchProblem sets neither), in flat arrays. A block's size is known
+// once AddParameterBlock has named it, as BuildBatchProblem does for every
+// block it estimates. Its ids are handles to its own entries, valid while it
+// lives: they are never dereferenced as Ceres residual blocks, and no Problem
+// accepts them.
 class TermList : public TermSink, public TermSource {
  public:
+  TermList() = default;
+  TermList(const TermList&) = delete;
+  TermList& operator=(const TermList&) = delete;
+  ~TermList() override;
+
   void AddParameterBlock(double* block, int size) override;
-  void SetParameterBlockConstant(double*) override {}
-  void SetParameterLowerBound(double*, int, double) override {}
+  void SetParameterBlockConstant(double* block) override;
+  void SetParameterLowerBound(double* block, int index, double bound) override;
   using TermSink::AddResidualBlock;
   ceres::ResidualBlockId AddResidualBlock(ceres::CostFunction* cost,
                                           ceres::LossFunction* loss,
                                           double* const* blocks,
                                           int num_blocks) override;
+  void ResidualBlocks(std::vector<ceres::ResidualBlockId>* ids) const override;
   int TangentSize(const double* block) const override;
   void ParameterBlocks(ceres::ResidualBlockId id,
                        std::vector<double*>* blocks) const override;
   const ceres::CostFunction* Cost(ceres::ResidualBlockId id) const override;
   const ceres::LossFunction* Loss(ceres::ResidualBlockId id) const override;
+  bool IsConstant(const double* block) const override;
+  bool HasManifold(const double*) const override { return false; }
+  double LowerBound(const double* block, int index) const override;
+  double UpperBound(const double*, int) const override;
+
+  int NumResidualBlocks() const { return static_cast<int>(terms_.size()); }
+  // Every call this list took, in the order it took them, into `sink` (the
+  // cost functions stay this list's: a ceres::Problem must not own them).
+  // A Problem built so is the one BuildBatchProblem would have built.
+  void Replay(TermSink* sink) const;
 
  private:
   struct Term {
-    std::unique_ptr<ceres::CostFunction> cost;
-    const ceres::LossFunction* loss;
-    std::vector<double*> blocks;
+    ceres::CostFunction* cost;
+    ceres::LossFunction* loss;
+    int first_block;  // into blocks_
+    int num_blocks;
   };
-  static const Term& Of(ceres::ResidualBlockId id);
-  std::deque<Term> terms_;  // stable addresses: the ids
+  struct Call {  // one sink call, for Replay
+    enum Kind { kParameter, kConstant, kLowerBound, kResidual } kind;
+    double* block;  // kResidual: unused
+    int index;      // size, bound index or term
+    double bound;
+  };
+  const Term& Of(ceres::ResidualBlockId id) const;
+  std::vector<Term> terms_;
+  std::vector<double*> blocks_;
+  std::vector<Call> calls_;
   std::unordered_map<const double*, int> sizes_;
+  std::unordered_set<const double*> constant_;
+  std::unordered_map<const double*, std::vector<double>> lower_;
 };
+
+// Problem options for a Problem replayed from a TermList: it owns neither the
+// cost functions nor the losses, and skips Ceres's per-block checks.
+ceres::Problem::Options ReplayedProblemOptions();
 
 }  // namespace radarcal
 
