@@ -228,6 +228,8 @@ class ArrowheadProblem {
   int knot_columns_ = 0;
   int border_columns_ = 0;
   int bandwidth_ = 0;
+  // Over all residual blocks, their parameter blocks (Layout counts them).
+  size_t parameter_uses_ = 0;
   // Scratch for one residual block.
   std::vector<double*> blocks_of_residual_;
   std::vector<const double*> values_;
@@ -247,6 +249,7 @@ bool ArrowheadProblem::Layout(const TermSource& terms,
   std::vector<double*> blocks, knots, border;
   for (ceres::ResidualBlockId id : ids) {
     terms.ParameterBlocks(id, &blocks);
+    parameter_uses_ += blocks.size();
     for (double* b : blocks) {
       const auto [it, inserted] = index_.try_emplace(b, kConstant);
       if (!inserted || terms.IsConstant(b)) continue;
@@ -325,6 +328,10 @@ double ArrowheadProblem::FixedCost() {
 // known).
 void ArrowheadProblem::MakeScatter() {
   const Arrowhead shape = Shape();
+  size_t pairs = 0;
+  for (const Residual& r : residuals_)
+    pairs += static_cast<size_t>(r.num_columns) * (r.num_columns + 1) / 2;
+  scatter_.reserve(pairs);
   for (Residual& r : residuals_) {
     r.first_pair = scatter_.size();
     const int* columns = columns_.data() + r.first_column;
@@ -344,6 +351,8 @@ bool ArrowheadProblem::Init(const TermSource& terms,
   std::vector<ceres::ResidualBlockId> ids;
   terms.ResidualBlocks(&ids);
   if (!Layout(terms, ids, is_knot, why)) return false;
+  residuals_.reserve(ids.size());
+  parameters_.reserve(parameter_uses_);
   for (ceres::ResidualBlockId id : ids) AddResidual(terms, id);
   if (bandwidth_ > kMaxBandedBandwidth) {
     *why = "a residual couples knots " + std::to_string(bandwidth_) +

@@ -114,6 +114,7 @@ BuiltProblem Build(const FlightLog& log, const BatchModel& model,
   BuiltProblem built;
   if (banded) {
     built.list = std::make_unique<TermList>();
+    built.list->Reserve(log.measurements.size() + grid.count);
     BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
                       built.list.get(), &built.blocks);
   } else {

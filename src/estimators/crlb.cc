@@ -49,6 +49,7 @@ CrlbResult ComputeCrlb(const FlightLog& log, const BatchModel& stated,
   }
   // Evaluated once and never solved: the terms alone, without a Problem.
   TermList terms;
+  terms.Reserve(log.measurements.size() + grid.count);
   BatchBlocks blocks;
   BuildBatchProblem(log, model, sigmas, grid, {}, &parameters, &terms, &blocks);
 

@@ -99,6 +99,12 @@ ceres::ResidualBlockId TermList::AddResidualBlock(ceres::CostFunction* cost,
       static_cast<uintptr_t>(index) + 1);
 }
 
+void TermList::Reserve(size_t residual_blocks) {
+  terms_.reserve(residual_blocks);
+  blocks_.reserve(4 * residual_blocks);  // a measurement's: two knots and more
+  calls_.reserve(residual_blocks);
+}
+
 const TermList::Term& TermList::Of(ceres::ResidualBlockId id) const {
   return terms_[reinterpret_cast<uintptr_t>(id) - 1];
 }

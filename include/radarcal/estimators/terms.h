@@ -128,6 +128,9 @@ class TermList : public TermSink, public TermSource {
   double UpperBound(const double*, int) const override;
 
   int NumResidualBlocks() const { return static_cast<int>(terms_.size()); }
+  // Room for about this many residual blocks (their parameter blocks and
+  // calls), so that a large build allocates once.
+  void Reserve(size_t residual_blocks);
   // Every call this list took, in the order it took them, into `sink` (the
   // cost functions stay this list's: a ceres::Problem must not own them).
   // A Problem built so is the one BuildBatchProblem would have built.
