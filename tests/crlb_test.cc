@@ -117,6 +117,33 @@ TEST(Crlb, SchurComplementEqualsDenseInverse) {
   EXPECT_LT((marginal.covariance - expected).norm(), 1e-9 * expected.norm());
 }
 
+// One short flight's terms built twice over the same parameters, off the
+// truth (nonzero residuals, so that the loss weighs them): into a
+// ceres::Problem and into a TermList.
+struct TwoBuilds {
+  TwoBuilds(const BatchModel& model, uint64_t seed, ceres::LossFunction* loss)
+      : flight(ShortFlight(seed, model, &grid)),
+        parameters(KnotsOnPath(flight, grid, {3.0, -2.0})),
+        sigmas(4),
+        losses(4, loss),
+        problem(BatchProblemOptions()) {
+    *parameters.height() = 25.0;
+    BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
+                      &problem, &problem_blocks);
+    BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
+                      &list, &list_blocks);
+  }
+
+  KnotGrid grid;
+  SimulatedFlight flight;
+  BatchParameters parameters;
+  std::vector<NoiseSigmas> sigmas;
+  std::vector<ceres::LossFunction*> losses;
+  ceres::Problem problem;
+  TermList list;
+  BatchBlocks problem_blocks, list_blocks;
+};
+
 // The terms alone (TermList, what the bound at the truth uses) and a
 // ceres::Problem built from them give the same marginal to the last bit, with
 // losses, the sandwich and the nuisance variances.
@@ -124,21 +151,13 @@ TEST(Crlb, TermListGivesTheProblemsMarginalBitwise) {
   BatchModel model;
   model.estimate_range_bias = true;
   model.estimate_time_offset = true;
-  KnotGrid grid;
-  const SimulatedFlight flight = ShortFlight(3, model, &grid);
-  // Off the truth: nonzero residuals, so that the loss weighs them.
-  BatchParameters parameters = KnotsOnPath(flight, grid, {3.0, -2.0});
-  *parameters.height() = 25.0;
-  std::vector<NoiseSigmas> sigmas(4);
   ceres::CauchyLoss loss(2.0);
-  const std::vector<ceres::LossFunction*> losses(4, &loss);
-  ceres::Problem ceres_problem(BatchProblemOptions());
-  TermList terms;
-  BatchBlocks problem_blocks, term_blocks;
-  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
-                    &ceres_problem, &problem_blocks);
-  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
-                    &terms, &term_blocks);
+  TwoBuilds built(model, 3, &loss);
+  ceres::Problem& ceres_problem = built.problem;
+  const TermList& terms = built.list;
+  const BatchBlocks& problem_blocks = built.problem_blocks;
+  const BatchBlocks& term_blocks = built.list_blocks;
+  const BatchParameters& parameters = built.parameters;
   ASSERT_EQ(problem_blocks.variable_parameters,
             term_blocks.variable_parameters);
   ASSERT_EQ(problem_blocks.measurements.size(),
@@ -185,19 +204,10 @@ TEST(Crlb, TermListGivesTheProblemsMarginalBitwise) {
 TEST(Crlb, TermListReplaysIntoTheProblemBuiltDirectly) {
   BatchModel model;
   model.estimate_time_offset = true;
-  KnotGrid grid;
-  const SimulatedFlight flight = ShortFlight(4, model, &grid);
-  BatchParameters parameters = KnotsOnPath(flight, grid, {1.0, 1.0});
-  std::vector<NoiseSigmas> sigmas(4);
   ceres::HuberLoss loss(1.0);
-  const std::vector<ceres::LossFunction*> losses(4, &loss);
-  ceres::Problem direct(BatchProblemOptions());
-  TermList list;
-  BatchBlocks direct_blocks, list_blocks;
-  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters,
-                    &direct, &direct_blocks);
-  BuildBatchProblem(flight.log, model, sigmas, grid, losses, &parameters, &list,
-                    &list_blocks);
+  TwoBuilds built(model, 4, &loss);
+  ceres::Problem& direct = built.problem;
+  const TermList& list = built.list;
   ceres::Problem replayed(ReplayedProblemOptions());
   ProblemTerms replay_sink(&replayed);
   list.Replay(&replay_sink);
