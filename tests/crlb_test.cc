@@ -261,6 +261,31 @@ TEST(Crlb, TermListReplaysIntoTheProblemBuiltDirectly) {
   EXPECT_GE(bounded, 1);   // the height
 }
 
+// A block that only a residual names has the size that residual declares, in
+// the list as in the Problem replayed from it (Ceres's implicit add).
+struct SumOfThree {
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    residual[0] = x[0] + x[1] + x[2];
+    return true;
+  }
+};
+
+TEST(Crlb, TermListSizesABlockOnlyAResidualNames) {
+  double x[3] = {1.0, 2.0, 3.0}, y = 0.0;
+  TermList list;
+  list.AddParameterBlock(&y, 1);
+  list.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<SumOfThree, 1, 3>(new SumOfThree),
+      nullptr, {x});
+  EXPECT_EQ(list.TangentSize(x), 3);
+  EXPECT_EQ(list.TangentSize(&y), 1);
+  ceres::Problem replayed(ReplayedProblemOptions());
+  ProblemTerms sink(&replayed);
+  list.Replay(&sink);
+  EXPECT_EQ(replayed.ParameterBlockSize(x), 3);
+}
+
 // Fixed sensors, so every run has the same bound: the batch's empirical RMS
 // error over 200 flights must match it (within the Monte Carlo's own +-10% at 3
 // sigma).

@@ -1,6 +1,8 @@
 // TermSink and TermSource over a ceres::Problem, and the plain TermList.
 #include "radarcal/estimators/terms.h"
 
+#include <glog/logging.h>
+
 #include <cstdint>
 #include <limits>
 
@@ -116,7 +118,16 @@ void TermList::ResidualBlocks(std::vector<ceres::ResidualBlockId>* ids) const {
 }
 
 int TermList::TangentSize(const double* block) const {
-  return sizes_.at(block);
+  const auto it = sizes_.find(block);
+  if (it != sizes_.end()) return it->second;
+  for (const Term& term : terms_) {
+    for (int b = 0; b < term.num_blocks; ++b) {
+      if (blocks_[term.first_block + b] == block)
+        return term.cost->parameter_block_sizes()[b];
+    }
+  }
+  LOG(FATAL) << "TermList: a parameter block no term names";
+  return 0;
 }
 
 void TermList::ParameterBlocks(ceres::ResidualBlockId id,

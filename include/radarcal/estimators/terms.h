@@ -96,11 +96,12 @@ class ProblemTerms : public TermSink, public TermSource {
 
 // The terms alone: cost functions (owned), losses (not owned), parameter
 // blocks with their constancy and lower bounds (no upper bounds, no manifolds:
-// BuildBatchProblem sets neither), in flat arrays. A block's size is known
-// once AddParameterBlock has named it, as BuildBatchProblem does for every
-// block it estimates. Its ids are handles to its own entries, valid while it
-// lives: they are never dereferenced as Ceres residual blocks, and no Problem
-// accepts them.
+// BuildBatchProblem sets neither), in flat arrays. A block's size is the one
+// AddParameterBlock gave it, as BuildBatchProblem does for every block it
+// estimates; else, as a ceres::Problem takes it, the size the first residual
+// block over it declares (looked up then: a scan). Its ids are handles to its
+// own entries, valid while it lives: they are never dereferenced as Ceres
+// residual blocks, and no Problem accepts them.
 class TermList : public TermSink, public TermSource {
  public:
   TermList() = default;
