@@ -156,6 +156,11 @@ class ArrowheadProblem {
             std::string* why);
 
   int size() const { return knot_columns_ + border_columns_; }
+  // Every residual block, on variable blocks or not, and their residuals.
+  int num_residual_blocks() const {
+    return static_cast<int>(residuals_.size() + fixed_residuals_.size());
+  }
+  int num_residuals() const { return num_residuals_; }
   bool HasBounds() const {
     for (size_t i = 0; i < lower_.size(); ++i) {
       if (lower_[i] > -std::numeric_limits<double>::max() ||
@@ -230,6 +235,7 @@ class ArrowheadProblem {
   int bandwidth_ = 0;
   // Over all residual blocks, their parameter blocks (Layout counts them).
   size_t parameter_uses_ = 0;
+  int num_residuals_ = 0;
   // Scratch for one residual block.
   std::vector<double*> blocks_of_residual_;
   std::vector<const double*> values_;
@@ -309,6 +315,7 @@ void ArrowheadProblem::AddResidual(const TermSource& terms,
   }
   bandwidth_ = std::max(bandwidth_, high - low);
   const size_t rows = r.cost->num_residuals();
+  num_residuals_ += static_cast<int>(rows);
   values_.resize(std::max(values_.size(), blocks.size()));
   jacobian_pointers_.resize(values_.size());
   residual_.resize(std::max(residual_.size(), rows));
@@ -780,8 +787,6 @@ void Minimizer::Loop() {
 
 struct BandedSolver::Impl {
   ArrowheadProblem problem;
-  int num_residual_blocks = 0;
-  int num_residuals = 0;
 };
 
 BandedSolver::BandedSolver() = default;
@@ -791,16 +796,9 @@ bool BandedSolver::Init(const TermSource& terms,
                         const std::function<bool(const double*)>& is_knot,
                         std::string* why) {
   impl_ = std::make_unique<Impl>();
-  if (!impl_->problem.Init(terms, is_knot, why)) {
-    impl_.reset();
-    return false;
-  }
-  std::vector<ceres::ResidualBlockId> ids;
-  terms.ResidualBlocks(&ids);
-  impl_->num_residual_blocks = static_cast<int>(ids.size());
-  for (ceres::ResidualBlockId id : ids)
-    impl_->num_residuals += terms.Cost(id)->num_residuals();
-  return true;
+  if (impl_->problem.Init(terms, is_knot, why)) return true;
+  impl_.reset();
+  return false;
 }
 
 bool BandedSolver::Init(ceres::Problem* problem,
@@ -832,8 +830,8 @@ bool BandedSolver::Solve(const ceres::Solver::Options& options,
   summary->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   summary->num_parameters = summary->num_effective_parameters =
       arrowhead.size();
-  summary->num_residual_blocks = impl_->num_residual_blocks;
-  summary->num_residuals = impl_->num_residuals;
+  summary->num_residual_blocks = arrowhead.num_residual_blocks();
+  summary->num_residuals = arrowhead.num_residuals();
   Minimizer minimizer(options, &arrowhead, summary);
   minimizer.Minimize();
   summary->minimizer_time_in_seconds = Now() - start;

@@ -77,10 +77,10 @@ std::string Fixed(double value, int decimals) {
   return out.str();
 }
 
-// One built problem over `parameters` with its residual block ids.
-// The fit's terms. For Ceres, a ceres::Problem built directly; for the banded
-// solver, a TermList (no Problem's bookkeeping), replayed into the Problem
-// BuildBatchProblem would have built only if Ceres must solve after all.
+// The fit's terms over `parameters`, with their residual block ids. For Ceres,
+// a ceres::Problem built directly; for the banded solver, a TermList (no
+// Problem's bookkeeping), replayed into the Problem BuildBatchProblem would
+// have built only if Ceres must solve after all.
 struct BuiltProblem {
   BatchBlocks blocks;
   std::unique_ptr<TermList> list;               // banded
