@@ -458,10 +458,13 @@ StudyResult RunSmallStudy(const std::string& problem_name, long runs,
   }
   const Options o = OptionsFromKeywords(kwargs, ids, problem.route.height_m);
   StudyOptions options;
+  options.batch = o.batch;
+  // As radarcal study: the banded solver unless the keywords say.
+  if (!kwargs.contains("solver"))
+    options.batch.solver_kind = SolverKind::kBanded;
   options.runs = runs;
   options.seed = seed;
   options.threads = threads;
-  options.batch = o.batch;
   options.baseline = o.baseline;
   Require(options.Check(&error), "study: " + error);
   StudyResult result;
@@ -626,5 +629,5 @@ PYBIND11_MODULE(radarcal, m) {
   m.def("study", &RunSmallStudy, py::arg("problem") = "paper_4radar",
         py::arg("runs") = 20, py::arg("seed") = 1, py::arg("threads") = 1,
         "A small Monte Carlo study in process (both estimators and the CRLB "
-        "per run, as radarcal study).");
+        "per run, as radarcal study: solver='banded' unless given).");
 }
