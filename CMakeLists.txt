@@ -81,6 +81,7 @@ add_library(radarcal
   src/sim/telemetry_sim.cc
   src/estimators/crlb.cc
   src/estimators/epoch_average.cc
+  src/estimators/grouped_cost.cc
   src/estimators/azimuth_model_choice.cc
   src/estimators/model_choice.cc
   src/estimators/batch.cc

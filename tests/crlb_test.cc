@@ -261,6 +261,85 @@ TEST(Crlb, TermListReplaysIntoTheProblemBuiltDirectly) {
   EXPECT_GE(bounded, 1);   // the height
 }
 
+// rho(s) = s + s^2 / 10: rho'' > 0 everywhere, so that Ceres's corrector takes
+// its rank-one branch (the batch's own losses are concave).
+class ConvexLoss : public ceres::LossFunction {
+ public:
+  void Evaluate(double s, double rho[3]) const override {
+    rho[0] = s + 0.1 * s * s;
+    rho[1] = 1.0 + 0.2 * s;
+    rho[2] = 0.2;
+  }
+};
+
+// J^T J of a Jacobian as Ceres::Problem::Evaluate gives it.
+Eigen::MatrixXd Normal(const ceres::CRSMatrix& j) {
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(j.num_rows, j.num_cols);
+  for (int r = 0; r < j.num_rows; ++r) {
+    for (int k = j.rows[r]; k < j.rows[r + 1]; ++k)
+      dense(r, j.cols[k]) = j.values[k];
+  }
+  return dense.transpose() * dense;
+}
+
+// The Problem replayed with each knot interval's residual blocks as one
+// (ReplayGrouped, what Ceres solves) has the cost, gradient and J^T J of the
+// one replayed block by block, at a point off the truth, in far fewer blocks.
+void ExpectGroupedAsPerBlock(ceres::LossFunction* loss) {
+  BatchModel model;
+  model.estimate_time_offset = true;
+  TwoBuilds built(model, 5, loss);
+  ceres::Problem per_block(ReplayedProblemOptions());
+  ceres::Problem grouped(ReplayedProblemOptions());
+  ProblemTerms per_block_sink(&per_block), grouped_sink(&grouped);
+  built.list.Replay(&per_block_sink);
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  built.list.ReplayGrouped(
+      &grouped_sink,
+      [&](const double* b) { return built.parameters.IsKnot(b); }, &costs);
+  EXPECT_FALSE(costs.empty());
+  EXPECT_LT(grouped.NumResidualBlocks(), per_block.NumResidualBlocks() / 2);
+
+  ceres::Problem::EvaluateOptions options;  // the same columns in both
+  per_block.GetParameterBlocks(&options.parameter_blocks);
+  std::vector<double*> grouped_blocks;
+  grouped.GetParameterBlocks(&grouped_blocks);
+  ASSERT_EQ(grouped_blocks.size(), options.parameter_blocks.size());
+  double cost_a = 0.0, cost_b = 0.0;
+  std::vector<double> gradient_a, gradient_b;
+  ceres::CRSMatrix jacobian_a, jacobian_b;
+  ASSERT_TRUE(
+      per_block.Evaluate(options, &cost_a, nullptr, &gradient_a, &jacobian_a));
+  ASSERT_TRUE(
+      grouped.Evaluate(options, &cost_b, nullptr, &gradient_b, &jacobian_b));
+  EXPECT_GT(cost_a, 0.0);
+  EXPECT_NEAR(cost_b, cost_a, 1e-12 * cost_a);
+  const Eigen::Map<const Eigen::VectorXd> ga(gradient_a.data(),
+                                             gradient_a.size());
+  const Eigen::Map<const Eigen::VectorXd> gb(gradient_b.data(),
+                                             gradient_b.size());
+  ASSERT_EQ(ga.size(), gb.size());
+  EXPECT_LE((ga - gb).lpNorm<Eigen::Infinity>(),
+            1e-12 * ga.lpNorm<Eigen::Infinity>());
+  const Eigen::MatrixXd ha = Normal(jacobian_a), hb = Normal(jacobian_b);
+  EXPECT_LE((ha - hb).lpNorm<Eigen::Infinity>(),
+            1e-12 * ha.lpNorm<Eigen::Infinity>());
+}
+
+TEST(Crlb, GroupedReplayEvaluatesAsPerBlockWithAConcaveLoss) {
+  ceres::CauchyLoss loss(2.0);  // rho'' < 0: Ceres drops the curvature
+  ExpectGroupedAsPerBlock(&loss);
+}
+
+TEST(Crlb, GroupedReplayEvaluatesAsPerBlockWithAConvexLoss) {
+  ConvexLoss loss;
+  ExpectGroupedAsPerBlock(&loss);
+}
+
+TEST(Crlb, GroupedReplayEvaluatesAsPerBlockWithoutALoss) {
+  ExpectGroupedAsPerBlock(nullptr);
+}
+
 // A block that only a residual names has the size that residual declares, in
 // the list as in the Problem replayed from it (Ceres's implicit add).
 struct SumOfThree {

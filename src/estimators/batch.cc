@@ -77,52 +77,46 @@ std::string Fixed(double value, int decimals) {
   return out.str();
 }
 
-// The fit's terms over `parameters`, with their residual block ids. For Ceres,
-// a ceres::Problem built directly; for the banded solver, a TermList (no
-// Problem's bookkeeping), replayed into the Problem BuildBatchProblem would
-// have built only if Ceres must solve after all.
+// The fit's terms over `parameters`, with their residual block ids: a
+// TermList (no Problem's bookkeeping), which the classification, the
+// uncertainty and the banded solver read. Ceres solves a Problem replayed from
+// it with each knot interval's residual blocks grouped into one, made when
+// first asked for.
 struct BuiltProblem {
   BatchBlocks blocks;
-  std::unique_ptr<TermList> list;               // banded
-  std::unique_ptr<ceres::Problem> problem;      // built directly, or replayed
-  std::unique_ptr<ProblemTerms> problem_terms;  // when built directly
+  std::unique_ptr<TermList> list;
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<std::unique_ptr<ceres::CostFunction>> grouped;  // problem's
 
-  const TermSource& terms() const {
-    return list != nullptr ? static_cast<const TermSource&>(*list)
-                           : *problem_terms;
-  }
-  ceres::Problem* CeresProblem() {
+  const TermSource& terms() const { return *list; }
+  ceres::Problem* CeresProblem(const BatchParameters& parameters) {
     if (problem == nullptr) {
       problem = std::make_unique<ceres::Problem>(ReplayedProblemOptions());
       ProblemTerms sink(problem.get());
-      list->Replay(&sink);
+      list->ReplayGrouped(
+          &sink,
+          [&parameters](const double* b) { return parameters.IsKnot(b); },
+          &grouped);
     }
     return problem.get();
   }
   // The terms' memory (the blocks' ids stay, never read again).
   void Release() {
-    problem_terms.reset();
     problem.reset();
+    grouped.clear();
     list.reset();
   }
 };
 
 BuiltProblem Build(const FlightLog& log, const BatchModel& model,
                    const std::vector<NoiseSigmas>& sigmas, const KnotGrid& grid,
-                   const std::vector<ceres::LossFunction*>& losses, bool banded,
+                   const std::vector<ceres::LossFunction*>& losses,
                    BatchParameters* parameters) {
   BuiltProblem built;
-  if (banded) {
-    built.list = std::make_unique<TermList>();
-    built.list->Reserve(log.measurements.size() + grid.count);
-    BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
-                      built.list.get(), &built.blocks);
-  } else {
-    built.problem = std::make_unique<ceres::Problem>(BatchProblemOptions());
-    built.problem_terms = std::make_unique<ProblemTerms>(built.problem.get());
-    BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
-                      built.problem.get(), &built.blocks);
-  }
+  built.list = std::make_unique<TermList>();
+  built.list->Reserve(log.measurements.size() + grid.count);
+  BuildBatchProblem(log, model, sigmas, grid, losses, parameters,
+                    built.list.get(), &built.blocks);
   return built;
 }
 
@@ -426,9 +420,8 @@ void BuildProblem(const BatchOptions& options, BatchFit* fit) {
     problem_losses.push_back(fit->problem_losses.back().get());
   }
   fit->banded.reset();
-  fit->built =
-      Build(*fit->log, options.model, fit->sigmas, fit->grid, problem_losses,
-            options.solver_kind == SolverKind::kBanded, &fit->parameters);
+  fit->built = Build(*fit->log, options.model, fit->sigmas, fit->grid,
+                     problem_losses, &fit->parameters);
 }
 
 // Step 4: Levenberg-Marquardt, stopped once no reported unknown moves.
@@ -475,7 +468,7 @@ void Solve(const BatchOptions& options, BatchFit* fit,
     }
     VLOG(1) << "banded solver refused: " << fit->banded_refusal;
   }
-  ceres::Solve(solver, fit->built.CeresProblem(), summary);
+  ceres::Solve(solver, fit->built.CeresProblem(p), summary);
   VLOG(1) << summary->FullReport();
 }
 

@@ -3,8 +3,12 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
+
+#include "radarcal/estimators/grouped_cost.h"
 
 namespace radarcal {
 
@@ -162,24 +166,115 @@ double TermList::UpperBound(const double*, int) const {
 
 void TermList::Replay(TermSink* sink) const {
   for (const Call& call : calls_) {
-    switch (call.kind) {
-      case Call::kParameter:
-        sink->AddParameterBlock(call.block, call.index);
-        break;
-      case Call::kConstant:
-        sink->SetParameterBlockConstant(call.block);
-        break;
-      case Call::kLowerBound:
-        sink->SetParameterLowerBound(call.block, call.index, call.bound);
-        break;
-      case Call::kResidual: {
-        const Term& term = terms_[call.index];
-        sink->AddResidualBlock(term.cost, term.loss,
-                               blocks_.data() + term.first_block,
-                               term.num_blocks);
-        break;
+    if (call.kind != Call::kResidual) {
+      ReplayParameterCall(call, sink);
+      continue;
+    }
+    const Term& term = terms_[call.index];
+    sink->AddResidualBlock(term.cost, term.loss,
+                           blocks_.data() + term.first_block, term.num_blocks);
+  }
+}
+
+void TermList::ReplayParameterCall(const Call& call, TermSink* sink) {
+  switch (call.kind) {
+    case Call::kParameter:
+      sink->AddParameterBlock(call.block, call.index);
+      break;
+    case Call::kConstant:
+      sink->SetParameterBlockConstant(call.block);
+      break;
+    case Call::kLowerBound:
+      sink->SetParameterLowerBound(call.block, call.index, call.bound);
+      break;
+    case Call::kResidual:
+      LOG(FATAL) << "TermList: a residual call is not a parameter call";
+  }
+}
+
+std::vector<std::vector<int>> TermList::GroupByKnots(
+    const std::function<bool(const double*)>& is_knot,
+    std::vector<int>* group) const {
+  // The groups by their first knot, each with its knots.
+  std::unordered_map<const double*, std::vector<int>> groups_at;
+  std::vector<std::vector<const double*>> group_knots;
+  std::vector<std::vector<int>> members;
+  std::vector<const double*> knots;
+  group->assign(terms_.size(), -1);
+  for (size_t t = 0; t < terms_.size(); ++t) {
+    const Term& term = terms_[t];
+    if (term.num_blocks > GroupedCost::kMaxMemberBlocks) continue;
+    knots.clear();
+    for (int b = 0; b < term.num_blocks; ++b) {
+      const double* block = blocks_[term.first_block + b];
+      if (is_knot(block)) knots.push_back(block);
+    }
+    if (knots.empty()) continue;
+    std::vector<int>& candidates = groups_at[knots.front()];
+    int g = -1;
+    for (int c : candidates) {
+      if (group_knots[c] == knots) g = c;
+    }
+    if (g < 0) {
+      g = static_cast<int>(members.size());
+      candidates.push_back(g);
+      group_knots.push_back(knots);
+      members.emplace_back();
+    }
+    members[g].push_back(static_cast<int>(t));
+    (*group)[t] = g;
+  }
+  return members;
+}
+
+std::unique_ptr<GroupedCost> TermList::Group(
+    const std::vector<int>& members, std::vector<double*>* blocks) const {
+  auto cost = std::make_unique<GroupedCost>();
+  std::vector<int> sizes;
+  blocks->clear();
+  std::array<int, GroupedCost::kMaxMemberBlocks> indices;
+  for (int t : members) {
+    const Term& term = terms_[t];
+    for (int b = 0; b < term.num_blocks; ++b) {
+      double* block = blocks_[term.first_block + b];
+      const auto it = std::find(blocks->begin(), blocks->end(), block);
+      indices[b] = static_cast<int>(it - blocks->begin());
+      if (it == blocks->end()) {
+        blocks->push_back(block);
+        sizes.push_back(term.cost->parameter_block_sizes()[b]);
       }
     }
+    cost->AddMember(term.cost, term.loss, indices.data(), term.num_blocks);
+  }
+  cost->SetBlockSizes(sizes);
+  return cost;
+}
+
+void TermList::ReplayGrouped(
+    TermSink* sink, const std::function<bool(const double*)>& is_knot,
+    std::vector<std::unique_ptr<ceres::CostFunction>>* grouped) const {
+  std::vector<int> group;
+  const std::vector<std::vector<int>> members = GroupByKnots(is_knot, &group);
+  std::vector<char> added(members.size(), 0);
+  std::vector<double*> blocks;
+  for (const Call& call : calls_) {
+    if (call.kind != Call::kResidual) {
+      ReplayParameterCall(call, sink);
+      continue;
+    }
+    const int g = group[call.index];
+    if (g < 0 || members[g].size() == 1) {
+      const Term& term = terms_[call.index];
+      sink->AddResidualBlock(term.cost, term.loss,
+                             blocks_.data() + term.first_block,
+                             term.num_blocks);
+      continue;
+    }
+    if (added[g]) continue;  // a group goes in at its first member's call
+    added[g] = 1;
+    std::unique_ptr<GroupedCost> cost = Group(members[g], &blocks);
+    sink->AddResidualBlock(cost.get(), nullptr, blocks);
+    grouped->push_back(std::move(cost));
   }
 }
 

@@ -23,6 +23,7 @@ set(RADARCAL_INTERNAL_HEADERS
   radarcal/estimators/batch_problem.h
   radarcal/estimators/clutter_mixture.h
   radarcal/estimators/cost_functions.h
+  radarcal/estimators/grouped_cost.h
   radarcal/estimators/information.h
   radarcal/estimators/initialization.h
   radarcal/estimators/noise.h

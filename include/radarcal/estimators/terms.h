@@ -3,14 +3,16 @@
 // MarginalizeOnto and the banded solver read a TermSource. A ceres::Problem is
 // both (ProblemTerms); so is a TermList, which keeps the terms in flat arrays
 // and so skips a Problem's bookkeeping where Ceres does not solve (the
-// Cramer-Rao bound at the truth, and every fit with --solver=banded); it can
-// be replayed into a Problem when Ceres must solve after all. Internal: not
-// installed.
+// Cramer-Rao bound at the truth, the banded solver, the classification and
+// the uncertainty); where Ceres solves, it is replayed into a Problem, each
+// knot interval's residual blocks grouped into one (ReplayGrouped). Internal:
+// not installed.
 #ifndef RADARCAL_ESTIMATORS_TERMS_H_
 #define RADARCAL_ESTIMATORS_TERMS_H_
 
 #include <ceres/ceres.h>
 
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <unordered_map>
@@ -18,6 +20,8 @@
 #include <vector>
 
 namespace radarcal {
+
+class GroupedCost;  // estimators/grouped_cost.h
 
 // What a problem's builder does with it.
 class TermSink {
@@ -136,6 +140,14 @@ class TermList : public TermSink, public TermSource {
   // cost functions stay this list's: a ceres::Problem must not own them).
   // A Problem built so is the one BuildBatchProblem would have built.
   void Replay(TermSink* sink) const;
+  // As Replay, but the residual blocks over the same knots (`is_knot`, in the
+  // same order) go in as one GroupedCost each, kept in `*grouped` (a block
+  // over no knots, or alone on its knots, goes in as it is). The Problem so
+  // built has the cost, gradient and Gauss-Newton matrix of the one Replay
+  // builds, to rounding, in far fewer residual blocks (issue 18, Part A).
+  void ReplayGrouped(
+      TermSink* sink, const std::function<bool(const double*)>& is_knot,
+      std::vector<std::unique_ptr<ceres::CostFunction>>* grouped) const;
 
  private:
   struct Term {
@@ -151,6 +163,15 @@ class TermList : public TermSink, public TermSource {
     double bound;
   };
   const Term& Of(ceres::ResidualBlockId id) const;
+  static void ReplayParameterCall(const Call& call, TermSink* sink);
+  // The groups ReplayGrouped makes (each its terms' indices, in order), and
+  // each term's group (-1: none).
+  std::vector<std::vector<int>> GroupByKnots(
+      const std::function<bool(const double*)>& is_knot,
+      std::vector<int>* group) const;
+  // One group's cost, and its parameter blocks into `blocks`.
+  std::unique_ptr<GroupedCost> Group(const std::vector<int>& members,
+                                     std::vector<double*>* blocks) const;
   std::vector<Term> terms_;
   std::vector<double*> blocks_;
   std::vector<Call> calls_;
