@@ -13,6 +13,7 @@
 #include "radarcal/core/angles.h"
 #include "radarcal/estimators/batch.h"
 #include "radarcal/estimators/batch_problem.h"
+#include "radarcal/estimators/grouped_cost.h"
 #include "radarcal/estimators/information.h"
 #include "radarcal/estimators/terms.h"
 #include "radarcal/sim/simulator.h"
@@ -338,6 +339,43 @@ TEST(Crlb, GroupedReplayEvaluatesAsPerBlockWithAConvexLoss) {
 
 TEST(Crlb, GroupedReplayEvaluatesAsPerBlockWithoutALoss) {
   ExpectGroupedAsPerBlock(nullptr);
+}
+
+// Residual blocks on the same two knots and one border block each, as many
+// radars on a knot interval: grouped while the group spans at most
+// GroupedCost::kMaxGroupBlocks variable blocks, block by block beyond.
+struct KnotsAndBorder {
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* border, T* residual) const {
+    residual[0] = a[0] + b[0] + border[0] - 1.0;
+    return true;
+  }
+};
+
+int ResidualBlocksOfGroupedReplay(int border_blocks) {
+  std::vector<double> knots(2, 0.5), border(border_blocks, 0.1);
+  TermList list;
+  for (double& k : knots) list.AddParameterBlock(&k, 1);
+  for (double& b : border) {
+    list.AddParameterBlock(&b, 1);
+    list.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<KnotsAndBorder, 1, 1, 1, 1>(
+            new KnotsAndBorder),
+        nullptr, {&knots[0], &knots[1], &b});
+  }
+  ceres::Problem grouped(ReplayedProblemOptions());
+  ProblemTerms sink(&grouped);
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  list.ReplayGrouped(
+      &sink, [&](const double* b) { return b == &knots[0] || b == &knots[1]; },
+      &costs);
+  return grouped.NumResidualBlocks();
+}
+
+TEST(Crlb, GroupedReplayLeavesWideGroupsBlockByBlock) {
+  const int widest = GroupedCost::kMaxGroupBlocks - 2;  // with the two knots
+  EXPECT_EQ(ResidualBlocksOfGroupedReplay(widest), 1);
+  EXPECT_EQ(ResidualBlocksOfGroupedReplay(widest + 1), widest + 1);
 }
 
 // A block that only a residual names has the size that residual declares, in

@@ -224,6 +224,26 @@ std::vector<std::vector<int>> TermList::GroupByKnots(
     members[g].push_back(static_cast<int>(t));
     (*group)[t] = g;
   }
+  // A group over more variable blocks than GroupedCost::kMaxGroupBlocks
+  // (many radars on the same knots) costs Ceres more in its zero-padded
+  // Jacobian and J^T J than it saves in bookkeeping: its terms go in alone.
+  std::vector<const double*> in_group;
+  for (std::vector<int>& m : members) {
+    in_group.clear();
+    for (int t : m) {
+      const Term& term = terms_[t];
+      for (int b = 0; b < term.num_blocks; ++b) {
+        const double* block = blocks_[term.first_block + b];
+        if (!IsConstant(block)) in_group.push_back(block);
+      }
+    }
+    std::sort(in_group.begin(), in_group.end());
+    const auto distinct = static_cast<int>(
+        std::unique(in_group.begin(), in_group.end()) - in_group.begin());
+    if (distinct <= GroupedCost::kMaxGroupBlocks) continue;
+    for (int t : m) (*group)[t] = -1;
+    m.clear();
+  }
   return members;
 }
 

@@ -21,6 +21,13 @@ class GroupedCost final : public ceres::CostFunction {
  public:
   // The most parameter blocks a member may have.
   static constexpr int kMaxMemberBlocks = 16;
+  // The most variable parameter blocks a group may span. Wider groups (many
+  // radars on the same knots) cost Ceres more in their zero-padded Jacobian
+  // and J^T J than they save: measured, a knot interval seen by all 32 radars
+  // of bench's scale case took 1.6 s grouped against 1.2 s block by block,
+  // while the paper's 4 radars (7 blocks) gain 11% and stress_8radar's 8
+  // (11 blocks) 9% of the calibration's instructions.
+  static constexpr int kMaxGroupBlocks = 16;
 
   // A member over the group's parameter blocks `blocks` (indices into the
   // group's list, one per parameter of `cost`); neither `cost` nor `loss`
