@@ -212,6 +212,19 @@ def test_small_study_matches_the_cli(tmp_path):
     assert summary == json.loads((tmp_path / "summary.json").read_text())
 
 
+def test_small_study_takes_the_solver_as_the_cli_does(tmp_path):
+    # The two solvers differ in the last bits, so each summary must match
+    # the CLI's with the same solver exactly.
+    run_cli("study", f"--problem={SOURCE}/problems/paper_3radar.json",
+            "--runs=2", "--seed=5", "--threads=1", "--progress=none",
+            "--solver=ceres", f"--output_dir={tmp_path}")
+    ceres = radarcal.study("paper_3radar", runs=2, seed=5, solver="ceres")
+    assert ceres.summary() == json.loads(
+        (tmp_path / "summary.json").read_text())
+    banded = radarcal.study("paper_3radar", runs=2, seed=5)
+    assert banded.summary() != ceres.summary()
+
+
 def test_data_dir_is_the_build_trees_share():
     here = radarcal.data_dir()
     assert os.path.isfile(os.path.join(here, "problems", "paper_4radar.json"))
