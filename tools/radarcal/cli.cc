@@ -139,10 +139,10 @@ const std::vector<Command>& Commands() {
                kBatchFlags}),
        RunPlan},
       {"bench",
-       "time the batch solver on simulated flights (linear solvers, "
-       "derivatives, scale) and the SAPIENT import",
-       "[--suite=paper|solvers|derivatives|scale|import|all] "
-       "[--repetitions=N]",
+       "time the batch solver on simulated flights (both solvers on the paper "
+       "flight, the study's inner loop, linear solvers, derivatives, scale, "
+       "the border's cost) and the SAPIENT import",
+       "[--suite=NAME (below)] [--repetitions=N]",
        Concat({{"suite", "repetitions", "seed"}, kBatchFlags}), RunBench},
   };
   return commands;
