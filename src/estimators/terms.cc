@@ -170,10 +170,14 @@ void TermList::Replay(TermSink* sink) const {
       ReplayParameterCall(call, sink);
       continue;
     }
-    const Term& term = terms_[call.index];
-    sink->AddResidualBlock(term.cost, term.loss,
-                           blocks_.data() + term.first_block, term.num_blocks);
+    ReplayTerm(call.index, sink);
   }
+}
+
+void TermList::ReplayTerm(int t, TermSink* sink) const {
+  const Term& term = terms_[t];
+  sink->AddResidualBlock(term.cost, term.loss,
+                         blocks_.data() + term.first_block, term.num_blocks);
 }
 
 void TermList::ReplayParameterCall(const Call& call, TermSink* sink) {
@@ -284,10 +288,7 @@ void TermList::ReplayGrouped(
     }
     const int g = group[call.index];
     if (g < 0 || members[g].size() == 1) {
-      const Term& term = terms_[call.index];
-      sink->AddResidualBlock(term.cost, term.loss,
-                             blocks_.data() + term.first_block,
-                             term.num_blocks);
+      ReplayTerm(call.index, sink);
       continue;
     }
     if (added[g]) continue;  // a group goes in at its first member's call

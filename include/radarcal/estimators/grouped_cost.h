@@ -25,8 +25,8 @@ class GroupedCost final : public ceres::CostFunction {
   // radars on the same knots) cost Ceres more in their zero-padded Jacobian
   // and J^T J than they save: measured, a knot interval seen by all 32 radars
   // of bench's scale case took 1.6 s grouped against 1.2 s block by block,
-  // while the paper's 4 radars (7 blocks) gain 11% and stress_8radar's 8
-  // (11 blocks) 9% of the calibration's instructions.
+  // while grouping saves 10% of the paper flight's instructions (4 radars,
+  // 7 blocks) and 8% of stress_8radar's (11 blocks).
   static constexpr int kMaxGroupBlocks = 16;
 
   // A member over the group's parameter blocks `blocks` (indices into the
@@ -39,7 +39,6 @@ class GroupedCost final : public ceres::CostFunction {
   // The group's parameter block sizes; the residuals are the members' in
   // order, then the one carrying the rest of the cost.
   void SetBlockSizes(const std::vector<int>& sizes);
-  int num_members() const { return static_cast<int>(members_.size()); }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;

@@ -141,10 +141,12 @@ class TermList : public TermSink, public TermSource {
   // A Problem built so is the one BuildBatchProblem would have built.
   void Replay(TermSink* sink) const;
   // As Replay, but the residual blocks over the same knots (`is_knot`, in the
-  // same order) go in as one GroupedCost each, kept in `*grouped` (a block
-  // over no knots, or alone on its knots, goes in as it is). The Problem so
-  // built has the cost, gradient and Gauss-Newton matrix of the one Replay
-  // builds, to rounding, in far fewer residual blocks (issue 18, Part A).
+  // same order) go in as one GroupedCost each, kept in `*grouped`; a block
+  // over no knots, alone on its knots, or on knots whose blocks span more than
+  // GroupedCost::kMaxGroupBlocks variable blocks goes in as it is. The
+  // Problem so built has the cost, gradient and Gauss-Newton matrix of the
+  // one Replay builds, to rounding, in far fewer residual blocks (issue 18,
+  // Part A).
   void ReplayGrouped(
       TermSink* sink, const std::function<bool(const double*)>& is_knot,
       std::vector<std::unique_ptr<ceres::CostFunction>>* grouped) const;
@@ -164,6 +166,7 @@ class TermList : public TermSink, public TermSource {
   };
   const Term& Of(ceres::ResidualBlockId id) const;
   static void ReplayParameterCall(const Call& call, TermSink* sink);
+  void ReplayTerm(int term, TermSink* sink) const;
   // The groups ReplayGrouped makes (each its terms' indices, in order), and
   // each term's group (-1: none).
   std::vector<std::vector<int>> GroupByKnots(
