@@ -6,8 +6,9 @@
 // 2 rho'' J^T r r^T J where rho'' > 0), so that the gradient and the
 // Gauss-Newton matrix are exactly those of the members. One extra residual,
 // with a zero Jacobian, carries the rest of the cost (sum of rho minus the
-// corrected residuals' squares, never negative for the concave losses the
-// batch uses), so that the cost is the members' too. Internal: not installed.
+// corrected residuals' squares: never negative where rho(0) = 0 and rho is
+// concave in s, rho(s) >= s rho'(s), as every loss of the batch is), so that
+// the cost is the members' too. Internal: not installed.
 #ifndef RADARCAL_ESTIMATORS_GROUPED_COST_H_
 #define RADARCAL_ESTIMATORS_GROUPED_COST_H_
 
