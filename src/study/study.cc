@@ -182,6 +182,11 @@ std::string WithoutShard(const std::string& config_text) {
 
 }  // namespace
 
+void StudyOptions::SetBatch(const BatchOptions& user, bool solver_chosen) {
+  batch = user;
+  if (!solver_chosen) batch.solver_kind = SolverKind::kBanded;
+}
+
 bool StudyOptions::Check(std::string* why) const {
   auto fail = [why](const std::string& reason) {
     *why = reason;

@@ -458,10 +458,7 @@ StudyResult RunSmallStudy(const std::string& problem_name, long runs,
   }
   const Options o = OptionsFromKeywords(kwargs, ids, problem.route.height_m);
   StudyOptions options;
-  options.batch = o.batch;
-  // As radarcal study: the banded solver unless the keywords say.
-  if (!kwargs.contains("solver"))
-    options.batch.solver_kind = SolverKind::kBanded;
+  options.SetBatch(o.batch, kwargs.contains("solver"));
   options.runs = runs;
   options.seed = seed;
   options.threads = threads;

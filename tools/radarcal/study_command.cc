@@ -128,17 +128,16 @@ int RunStudy() {
     site.id = radar.id;
     ids.radars.push_back(site);
   }
-  if (!BatchOptionsFromFlags(&options.batch, &error) ||
+  BatchOptions batch;
+  if (!BatchOptionsFromFlags(&batch, &error) ||
       !EpochAverageOptionsFromFlags(ids, problem.route.height_m,
                                     &options.baseline, &error)) {
     return BadInput("study: " + error);
   }
-  // The study is the inner loop: the banded solver unless --solver says.
   gflags::CommandLineFlagInfo solver_flag;
-  if (gflags::GetCommandLineFlagInfo("solver", &solver_flag) &&
-      solver_flag.is_default) {
-    options.batch.solver_kind = SolverKind::kBanded;
-  }
+  options.SetBatch(batch,
+                   gflags::GetCommandLineFlagInfo("solver", &solver_flag) &&
+                       !solver_flag.is_default);
   if (!options.Check(&error)) return BadInput("study: " + error);
   std::string paper_path;
   nlohmann::json paper;

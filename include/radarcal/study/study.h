@@ -33,6 +33,9 @@ struct StudyOptions {
   EpochAverageOptions baseline;  // target_height_m: the problem's drone height
 
   bool Check(std::string* why) const;
+  // Takes the user's batch options; the study is the inner loop, so it runs
+  // the banded solver unless the user chose the solver (`solver_chosen`).
+  void SetBatch(const BatchOptions& user, bool solver_chosen);
 };
 
 // The run indices [first, last) of a shard: contiguous, balanced, covering all
